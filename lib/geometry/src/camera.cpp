@@ -1,0 +1,28 @@
+#include "handeye/geometry/camera.h"
+
+namespace handeye {
+
+Eigen::Matrix3d CameraIntrinsics::K() const {
+  Eigen::Matrix3d k;
+  k << fx_px, 0, cx_px, 0, fy_px, cy_px, 0, 0, 1;
+  return k;
+}
+
+bool CameraIntrinsics::HasDistortion() const {
+  for (double d : distortion)
+    if (d != 0.0) return true;
+  return false;
+}
+
+Eigen::Vector2d CameraIntrinsics::Project(const Eigen::Vector3d& p) const {
+  const double x = p.x() / p.z(), y = p.y() / p.z();
+  const double r2 = x * x + y * y;
+  const double k1 = distortion[0], k2 = distortion[1], p1 = distortion[2], p2 = distortion[3],
+               k3 = distortion[4];
+  const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+  const double xd = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
+  const double yd = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
+  return {fx_px * xd + cx_px, fy_px * yd + cy_px};
+}
+
+}  // namespace handeye

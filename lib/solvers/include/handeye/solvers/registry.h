@@ -1,0 +1,25 @@
+// The list of methods `handeye calibrate --method` accepts, with the input each needs.
+// An unknown name is an error, never a silent default.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "handeye/solvers/types.h"
+
+namespace handeye {
+
+struct MethodInfo {
+  std::string name;         // --method NAME
+  std::string description;  // one line: who, what, reference
+  std::string needs;        // inputs: e.g. "robot poses + target poses (cam_from_target)"
+  std::string notes;        // caveats a user should know
+  std::function<HandEyeResult(const std::vector<PoseSample>&, const SolverOptions&)> solve;
+};
+
+const std::vector<MethodInfo>& Methods();
+// nullptr when no method has that name.
+const MethodInfo* FindMethod(const std::string& name);
+
+}  // namespace handeye

@@ -1,0 +1,14 @@
+# Shared matchers and dataset locations (tests/support), then one folder per library layer.
+add_library(handeye_test_support STATIC support/test_main.cpp support/datasets.cpp)
+target_include_directories(handeye_test_support PUBLIC support/include)
+target_link_libraries(handeye_test_support PUBLIC handeye::geometry GTest::gtest)
+target_compile_definitions(handeye_test_support PUBLIC
+  HANDEYE_SHARED_DATASETS="${CMAKE_SOURCE_DIR}/../shared/datasets"
+  HANDEYE_BUNDLED_DATASETS="${CMAKE_SOURCE_DIR}/datasets"
+  HANDEYE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+foreach(layer geometry io detection sim solvers evaluation report cli install)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()
