@@ -1,0 +1,73 @@
+// A calibration dataset is a folder. LoadDataset detects its layout (docs/FORMATS.md):
+//   "visp"       ViSP 3.x tutorial: pose_fPe_<i>.yaml, optional pose_cPo_<i>.yaml, image-<i>.png,
+//                camera.xml
+//   "visp-2025"  ViSP 2025 apps: <prefix>pose_rPe_<i>.yaml (or <prefix>pose_fPe_<i>.yaml with a
+//                non-empty prefix), <prefix>image-<i>.png, <prefix>camera.xml, chessboard-data.txt
+//   "rwhe"       RWHE-Calib: RobotPosesVec.txt (row k = sample k, row-major 4x4, metres), <k>.png
+//                with a zero-padded stem ("01"), squaresize.txt ("20mm")
+// plus, in any layout, dataset.yaml (manifest) and truth.yaml (ground truth of simulated data).
+// Samples are paired by id from the file names, never by position in a list.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "handeye/geometry/camera.h"
+#include "handeye/geometry/pose.h"
+#include "handeye/geometry/setup.h"
+#include "handeye/geometry/target.h"
+#include "handeye/io/manifest.h"
+#include "handeye/io/truth.h"
+
+namespace handeye::io {
+
+struct DatasetSample {
+  std::string id;                        // "3" for pose_fPe_3.yaml, "01" for 01.png
+  Pose base_from_flange;                 // robot pose, metres (translation_unit applied)
+  std::optional<Pose> cam_from_target;   // pose_cPo_<id>.yaml when present
+  std::string image_path;                // empty when the sample has no image
+  std::string pose_source;               // "…/pose_fPe_3.yaml" or "…/RobotPosesVec.txt row 10"
+};
+
+struct Dataset {
+  std::string dir;
+  std::string layout;                        // "visp" | "visp-2025" | "rwhe"
+  std::vector<DatasetSample> samples;        // sorted by numeric id
+  std::optional<CameraIntrinsics> camera;
+  std::string camera_path;
+  // Set when any board fact is known. A field nobody gave is 0 (cols/rows) or 0.0 (square_m):
+  // check board->IsValid() before use. RWHE's squaresize.txt gives only the square size.
+  std::optional<BoardSpec> board;
+  std::string board_source;                  // e.g. "chessboard-data.txt"
+  Setup setup = Setup::kEyeInHand;
+  std::vector<std::string> notes;            // facts the user should see, never errors
+  std::optional<Truth> truth;                // truth.yaml when present
+  std::optional<Manifest> manifest;          // dataset.yaml when present
+};
+
+// Command-line facts. They override the files; a conflict with the manifest or a board file is
+// reported in Dataset::notes.
+struct LoadOptions {
+  std::optional<int> board_cols, board_rows;
+  std::optional<double> square_m;
+  std::optional<Setup> setup;
+};
+
+// IoError for a missing folder, a folder matching no layout (the message lists what was looked
+// for), several layouts at once, any unreadable or malformed file, duplicate ids ("1" and "01"),
+// an image or a pose_cPo without a robot pose. A robot pose without an image is kept (with an
+// empty image_path) and noted.
+Dataset LoadDataset(const std::string& dir, const LoadOptions& options = {});
+
+// Robot poses of a RWHE-Calib RobotPosesVec.txt, one per non-empty line (row 1 first). Each row
+// must hold 16 finite numbers, end in 0 0 0 1, and have an orthonormal rotation (1e-5); the
+// rotation is then projected onto SO(3). `translation_scale_to_m` multiplies the translations.
+std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation_scale_to_m = 1.0);
+
+// chessboard-data.txt of the ViSP 2025 apps ("Chessboard\n9 x 6\nsquare size: 0.0236 m") and
+// squaresize.txt of RWHE-Calib ("20mm"; m, mm and cm accepted).
+BoardFacts ReadChessboardDataTxt(const std::string& path);
+double ReadSquareSizeTxt(const std::string& path);
+
+}  // namespace handeye::io

@@ -1,0 +1,19 @@
+// Whole-file reads and crash-safe writes.
+#pragma once
+
+#include <string>
+
+namespace handeye::io {
+
+// Reads a regular file completely. IoError when it is missing, a directory, or unreadable.
+std::string ReadFileToString(const std::string& path, const std::string& sample_id = "");
+
+// Writes `content` to `path.tmp.<pid>` in the same folder, fsyncs it, renames it onto `path`, and
+// fsyncs the folder. On any failure the temporary file is removed, `path` keeps its old content (or
+// stays absent), and IoError says which step failed and why (strerror).
+void WriteFileAtomic(const std::string& path, const std::string& content);
+
+// Shortest decimal text that reads back to exactly the same double ("0.1", "-0", "1e-300").
+std::string FormatDouble(double value);
+
+}  // namespace handeye::io

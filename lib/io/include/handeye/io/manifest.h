@@ -1,0 +1,36 @@
+// dataset.yaml: facts about a dataset that its files do not carry. Every key is optional; an
+// unknown key is an error that names it (a typo must not pass silently). docs/FORMATS.md has the
+// schema and an example.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "handeye/geometry/euler.h"
+#include "handeye/geometry/setup.h"
+#include "handeye/geometry/target.h"
+
+namespace handeye::io {
+
+// A partially known chessboard: either field may be missing (squaresize.txt gives only the square).
+struct BoardFacts {
+  std::optional<int> cols, rows;     // inner corners (OpenCV patternSize width, height)
+  std::optional<double> square_m;
+};
+
+struct Manifest {
+  std::string name, description;
+  // target: {type: chessboard, inner_corners: [cols, rows], square_size_m: 0.0262}
+  // (square_size_mm is accepted instead of square_size_m). board is set when any of it is given;
+  // a field the file does not give is 0 (check board->IsValid() before use).
+  std::optional<BoardSpec> board;
+  std::optional<Setup> setup;                           // setup: eye-in-hand | eye-to-hand
+  std::optional<double> robot_translation_scale_to_m;   // robot_poses: {translation_unit: m | mm}
+  std::optional<EulerConvention> euler;                 // robot_poses: {euler: zyx}
+  std::string camera_file;                              // camera: camera.xml (relative to the folder)
+};
+
+Manifest ReadManifest(const std::string& path);
+std::string FormatManifest(const Manifest& manifest);  // ReadManifest(FormatManifest(m)) == m
+
+}  // namespace handeye::io

@@ -1,0 +1,438 @@
+#include "handeye/io/dataset.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "handeye/io/camera_files.h"
+#include "handeye/io/error.h"
+#include "handeye/io/file_util.h"
+#include "handeye/io/pose_yaml.h"
+#include "io_util.h"
+
+namespace handeye::io {
+namespace {
+
+namespace fs = std::filesystem;
+using internal::JoinPath;
+
+const char* const kImageExtensions = "png|jpg|jpeg|bmp|pgm|ppm|tif|tiff";
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string Trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
+}
+
+// Numeric value of a digit-only id; ids are compared and de-duplicated by it ("01" == "1").
+unsigned long long IdValue(const std::string& id) { return std::stoull(id); }
+
+// id -> file name, with duplicates ("1" and "01", or image-1.png and image-1.jpg) rejected.
+class IdMap {
+ public:
+  IdMap(std::string dir, std::string what) : dir_(std::move(dir)), what_(std::move(what)) {}
+  void Add(const std::string& id, const std::string& file) {
+    if (id.size() > 18) throw IoError(JoinPath(dir_, file), id, "sample id has too many digits");
+    const auto [it, inserted] = by_value_.emplace(IdValue(id), std::make_pair(id, file));
+    if (!inserted) {
+      throw IoError(JoinPath(dir_, file), id,
+                    "duplicate " + what_ + " id: " + file + " and " + it->second.second +
+                        " both give sample " + std::to_string(it->first));
+    }
+  }
+  const std::pair<std::string, std::string>* Find(unsigned long long v) const {
+    const auto it = by_value_.find(v);
+    return it == by_value_.end() ? nullptr : &it->second;
+  }
+  const std::map<unsigned long long, std::pair<std::string, std::string>>& All() const {
+    return by_value_;
+  }
+  bool empty() const { return by_value_.empty(); }
+
+ private:
+  std::string dir_, what_;
+  std::map<unsigned long long, std::pair<std::string, std::string>> by_value_;
+};
+
+struct BoardMerge {
+  std::optional<int> cols, rows;
+  std::optional<double> square_m;
+  std::string cols_source, square_source;
+};
+
+bool SameSquare(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
+
+// Lower-priority facts fill gaps; disagreements become notes.
+void MergeBoard(BoardMerge* m, const BoardFacts& f, const std::string& source,
+                std::vector<std::string>* notes) {
+  if (f.cols && f.rows) {
+    if (!m->cols) {
+      m->cols = f.cols;
+      m->rows = f.rows;
+      m->cols_source = source;
+    } else if (*m->cols != *f.cols || *m->rows != *f.rows) {
+      notes->push_back(source + " says the board has " + std::to_string(*f.cols) + "x" +
+                       std::to_string(*f.rows) + " inner corners; using " +
+                       std::to_string(*m->cols) + "x" + std::to_string(*m->rows) + " from " +
+                       m->cols_source);
+    }
+  }
+  if (f.square_m) {
+    if (!m->square_m) {
+      m->square_m = f.square_m;
+      m->square_source = source;
+    } else if (!SameSquare(*m->square_m, *f.square_m)) {
+      notes->push_back(source + " says the square size is " + FormatDouble(*f.square_m) +
+                       " m; using " + FormatDouble(*m->square_m) + " m from " + m->square_source);
+    }
+  }
+}
+
+double ParseLength(const std::string& text, const std::string& path, const std::string& what) {
+  static const std::regex re(R"(^\s*([-+0-9.eE]+)\s*(m|mm|cm)\s*$)");
+  std::smatch m;
+  double v = 0;
+  if (!std::regex_match(text, m, re) || !internal::ParseDouble(m[1].str(), &v) || !(v > 0) ||
+      !std::isfinite(v)) {
+    throw IoError(path, "", what + " must be a positive length with a unit (m, cm or mm), found '" +
+                                Trim(text) + "'");
+  }
+  const std::string unit = m[2].str();
+  return unit == "m" ? v : unit == "cm" ? 1e-2 * v : 1e-3 * v;
+}
+
+struct VispFiles {
+  std::string prefix;
+  std::string pose_tag;  // "fPe" or "rPe"
+  IdMap poses, cpos, images;
+  std::string camera_file;
+  VispFiles(const std::string& dir)
+      : poses(dir, "robot pose"), cpos(dir, "target pose"), images(dir, "image") {}
+};
+
+}  // namespace
+
+std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation_scale_to_m) {
+  const std::string text = ReadFileToString(path);
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  while (!lines.empty() && Trim(lines.back()).empty()) lines.pop_back();
+  if (lines.empty()) throw IoError(path, "", "no robot poses (file is empty)");
+  std::vector<Pose> poses;
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    const std::string row = std::to_string(k + 1);
+    const std::string where = "row " + row;
+    std::istringstream ls(lines[k]);
+    std::vector<double> v;
+    for (std::string tok; ls >> tok;) {
+      double x = 0;
+      if (!internal::ParseDouble(tok, &x)) {
+        throw IoError(path, row, where + ": '" + tok + "' is not a number");
+      }
+      if (!std::isfinite(x)) {
+        throw IoError(path, row, where + " entry " + std::to_string(v.size() + 1) + " is " +
+                                     (std::isnan(x) ? "NaN" : "infinite"));
+      }
+      v.push_back(x);
+    }
+    if (v.empty()) {
+      throw IoError(path, row, where + " is empty (row k is sample k, so blank lines are not allowed)");
+    }
+    if (v.size() != 16) {
+      throw IoError(path, row, where + ": expected 16 numbers (a row-major 4x4 matrix), found " +
+                                   std::to_string(v.size()));
+    }
+    Eigen::Matrix4d m;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) m(i, j) = v[static_cast<std::size_t>(4 * i + j)];
+    const double last = std::max({std::abs(m(3, 0)), std::abs(m(3, 1)), std::abs(m(3, 2)),
+                                  std::abs(m(3, 3) - 1.0)});
+    if (last > 1e-9) {
+      std::ostringstream os;
+      os << where << ": last matrix row must be 0 0 0 1, found " << m(3, 0) << " " << m(3, 1) << " "
+         << m(3, 2) << " " << m(3, 3);
+      throw IoError(path, row, os.str());
+    }
+    const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+    std::string why;
+    if (!IsRotation(r, 1e-5, &why)) throw IoError(path, row, where + ": " + why);
+    poses.push_back(MakePose(ProjectToSO3(r), translation_scale_to_m * m.topRightCorner<3, 1>()));
+  }
+  return poses;
+}
+
+BoardFacts ReadChessboardDataTxt(const std::string& path) {
+  const std::string text = ReadFileToString(path);
+  std::istringstream in(text);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    if (!Trim(line).empty()) lines.push_back(Trim(line));
+  }
+  if (lines.size() != 3) {
+    throw IoError(path, "", "expected 3 lines ('Chessboard', '<cols> x <rows>', 'square size: <s> m'), found " +
+                                std::to_string(lines.size()));
+  }
+  if (Lower(lines[0]) != "chessboard") {
+    throw IoError(path, "", "line 1: target type '" + lines[0] + "' is not supported (expected Chessboard)");
+  }
+  static const std::regex size_re(R"(^(\d+)\s*[xX]\s*(\d+)$)");
+  std::smatch m;
+  if (!std::regex_match(lines[1], m, size_re)) {
+    throw IoError(path, "", "line 2: expected '<cols> x <rows>' inner corners, found '" + lines[1] + "'");
+  }
+  BoardFacts f;
+  f.cols = std::stoi(m[1].str());
+  f.rows = std::stoi(m[2].str());
+  static const std::regex sq_re(R"(^square\s*size\s*:\s*(.*)$)", std::regex::icase);
+  if (!std::regex_match(lines[2], m, sq_re)) {
+    throw IoError(path, "", "line 3: expected 'square size: <s> m', found '" + lines[2] + "'");
+  }
+  f.square_m = ParseLength(m[1].str(), path, "line 3: square size");
+  return f;
+}
+
+double ReadSquareSizeTxt(const std::string& path) {
+  return ParseLength(ReadFileToString(path), path, "square size");
+}
+
+Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
+  std::string dir = dir_in;
+  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) throw IoError(dir, "", "dataset folder does not exist");
+  if (!fs::is_directory(dir, ec)) throw IoError(dir, "", "is a file, expected a dataset folder");
+
+  std::vector<std::string> files;
+  fs::directory_iterator it(dir, ec);
+  if (ec) throw IoError(dir, "", "cannot list dataset folder: " + ec.message());
+  for (const auto& entry : it) files.push_back(entry.path().filename().string());
+  std::sort(files.begin(), files.end());
+  const std::set<std::string> file_set(files.begin(), files.end());
+
+  Dataset ds;
+  ds.dir = dir;
+  if (file_set.count("dataset.yaml")) ds.manifest = ReadManifest(JoinPath(dir, "dataset.yaml"));
+  const Manifest manifest = ds.manifest.value_or(Manifest{});
+  const double robot_scale = manifest.robot_translation_scale_to_m.value_or(1.0);
+
+  // ---- Layout detection.
+  static const std::regex visp_pose_re(R"(^(.*)pose_(fPe|rPe)_(\d+)\.yaml$)");
+  std::map<std::string, std::string> visp_prefixes;  // prefix + tag -> example file
+  for (const auto& f : files) {
+    std::smatch m;
+    if (std::regex_match(f, m, visp_pose_re)) visp_prefixes.emplace(m[1].str() + "|" + m[2].str(), f);
+  }
+  const bool has_rwhe = file_set.count("RobotPosesVec.txt") > 0;
+  if (visp_prefixes.size() > 1 || (has_rwhe && !visp_prefixes.empty())) {
+    std::string list;
+    for (const auto& [k, f] : visp_prefixes) list += (list.empty() ? "" : ", ") + f;
+    if (has_rwhe) list += (list.empty() ? "" : ", ") + std::string("RobotPosesVec.txt");
+    throw IoError(dir, "", "several robot pose sets in one folder (" + list +
+                               "); keep one dataset per folder");
+  }
+  if (visp_prefixes.empty() && !has_rwhe) {
+    throw IoError(dir, "",
+                  "no dataset layout recognised: looked for pose_fPe_<i>.yaml (ViSP 3.x tutorial), "
+                  "<prefix>pose_rPe_<i>.yaml (ViSP 2025 apps, e.g. franka_pose_rPe_1.yaml) and "
+                  "RobotPosesVec.txt (RWHE-Calib)");
+  }
+
+  const std::string image_ext = kImageExtensions;
+  if (has_rwhe) {
+    ds.layout = "rwhe";
+    const std::string poses_path = JoinPath(dir, "RobotPosesVec.txt");
+    const std::vector<Pose> poses = ReadRwheRobotPoses(poses_path, robot_scale);
+    const std::regex image_re("^(\\d+)\\.(" + image_ext + ")$", std::regex::icase);
+    IdMap images(dir, "image");
+    std::set<std::size_t> stem_widths;
+    for (const auto& f : files) {
+      std::smatch m;
+      if (!std::regex_match(f, m, image_re)) continue;
+      images.Add(m[1].str(), f);
+      stem_widths.insert(m[1].str().size());
+    }
+    for (const auto& [value, id_file] : images.All()) {
+      if (value < 1 || value > poses.size()) {
+        throw IoError(JoinPath(dir, id_file.second), id_file.first,
+                      "image " + id_file.second + " has no robot pose: " + poses_path + " has rows 1.." +
+                          std::to_string(poses.size()));
+      }
+    }
+    const std::size_t width = stem_widths.size() == 1 ? *stem_widths.begin() : 0;
+    for (std::size_t k = 1; k <= poses.size(); ++k) {
+      DatasetSample s;
+      s.base_from_flange = poses[k - 1];
+      s.pose_source = poses_path + " row " + std::to_string(k);
+      if (const auto* img = images.Find(k)) {
+        s.id = img->first;
+        s.image_path = JoinPath(dir, img->second);
+      } else {
+        s.id = std::to_string(k);
+        if (s.id.size() < width) s.id = std::string(width - s.id.size(), '0') + s.id;
+        ds.notes.push_back("RobotPosesVec.txt row " + std::to_string(k) + " has no image " + s.id +
+                           ".png: sample " + s.id + " has no image");
+      }
+      ds.samples.push_back(std::move(s));
+    }
+  } else {
+    const std::string key = visp_prefixes.begin()->first;
+    const std::string prefix = key.substr(0, key.find('|'));
+    const std::string tag = key.substr(key.find('|') + 1);
+    ds.layout = (prefix.empty() && tag == "fPe") ? "visp" : "visp-2025";
+    VispFiles vf(dir);
+    const std::string qprefix = std::regex_replace(prefix, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)");
+    const std::regex pose_re("^" + qprefix + "pose_" + tag + "_(\\d+)\\.yaml$");
+    const std::regex cpo_re("^" + qprefix + "pose_cPo_(\\d+)\\.yaml$");
+    const std::regex image_re("^" + qprefix + "image-(\\d+)\\.(" + image_ext + ")$", std::regex::icase);
+    for (const auto& f : files) {
+      std::smatch m;
+      if (std::regex_match(f, m, pose_re)) vf.poses.Add(m[1].str(), f);
+      else if (std::regex_match(f, m, cpo_re)) vf.cpos.Add(m[1].str(), f);
+      else if (std::regex_match(f, m, image_re)) vf.images.Add(m[1].str(), f);
+    }
+    for (const auto& [value, id_file] : vf.images.All()) {
+      if (!vf.poses.Find(value)) {
+        throw IoError(JoinPath(dir, id_file.second), id_file.first,
+                      "image " + id_file.second + " has no robot pose " + prefix + "pose_" + tag + "_" +
+                          id_file.first + ".yaml");
+      }
+    }
+    for (const auto& [value, id_file] : vf.cpos.All()) {
+      if (!vf.poses.Find(value)) {
+        throw IoError(JoinPath(dir, id_file.second), id_file.first,
+                      "target pose " + id_file.second + " has no robot pose " + prefix + "pose_" + tag +
+                          "_" + id_file.first + ".yaml");
+      }
+    }
+    for (const auto& [value, id_file] : vf.poses.All()) {
+      DatasetSample s;
+      s.id = id_file.first;
+      s.pose_source = JoinPath(dir, id_file.second);
+      s.base_from_flange = ReadVispPoseYaml(s.pose_source, s.id);
+      s.base_from_flange.translation() *= robot_scale;
+      if (const auto* c = vf.cpos.Find(value)) {
+        s.cam_from_target = ReadVispPoseYaml(JoinPath(dir, c->second), s.id);
+      }
+      if (const auto* img = vf.images.Find(value)) {
+        if (img->first != s.id) {
+          throw IoError(JoinPath(dir, img->second), img->first,
+                        "id spelled differently from " + id_file.second + " ('" + img->first + "' vs '" +
+                            s.id + "')");
+        }
+        s.image_path = JoinPath(dir, img->second);
+      } else {
+        ds.notes.push_back(id_file.second + " has no image " + prefix + "image-" + s.id +
+                           ".png: sample " + s.id + " has no image");
+      }
+      ds.samples.push_back(std::move(s));
+    }
+    if (file_set.count(prefix + "camera.xml")) vf.camera_file = prefix + "camera.xml";
+    ds.camera_path = vf.camera_file.empty() ? "" : JoinPath(dir, vf.camera_file);
+  }
+
+  // ---- Camera: the manifest names it; otherwise the layout's camera.xml, then intrinsics.yaml.
+  if (!manifest.camera_file.empty()) {
+    ds.camera_path = JoinPath(dir, manifest.camera_file);
+  } else if (ds.camera_path.empty() && file_set.count("intrinsics.yaml")) {
+    ds.camera_path = JoinPath(dir, "intrinsics.yaml");
+  }
+  if (!ds.camera_path.empty()) {
+    ds.camera = ReadCameraFile(ds.camera_path);
+  } else {
+    ds.notes.push_back("no camera intrinsics in the folder: calibrate them from the images or add "
+                       "'camera:' to dataset.yaml");
+  }
+
+  // ---- Board facts, highest priority first: options, manifest, chessboard-data.txt, squaresize.txt.
+  BoardMerge board;
+  if (options.board_cols || options.board_rows) {
+    if (!options.board_cols || !options.board_rows) {
+      throw IoError(dir, "", "give both board columns and rows (inner corners), not just one");
+    }
+  }
+  BoardFacts from_options{options.board_cols, options.board_rows, options.square_m};
+  MergeBoard(&board, from_options, "the command line", &ds.notes);
+  if (manifest.board) {
+    BoardFacts f;
+    if (manifest.board->cols > 0) {
+      f.cols = manifest.board->cols;
+      f.rows = manifest.board->rows;
+    }
+    if (manifest.board->square_m > 0) f.square_m = manifest.board->square_m;
+    MergeBoard(&board, f, "dataset.yaml", &ds.notes);
+  }
+  if (file_set.count("chessboard-data.txt")) {
+    MergeBoard(&board, ReadChessboardDataTxt(JoinPath(dir, "chessboard-data.txt")), "chessboard-data.txt",
+               &ds.notes);
+  }
+  if (file_set.count("squaresize.txt")) {
+    BoardFacts f;
+    f.square_m = ReadSquareSizeTxt(JoinPath(dir, "squaresize.txt"));
+    MergeBoard(&board, f, "squaresize.txt", &ds.notes);
+  }
+  if (board.cols || board.square_m) {
+    BoardSpec spec;
+    spec.cols = board.cols.value_or(0);
+    spec.rows = board.rows.value_or(0);
+    spec.square_m = board.square_m.value_or(0.0);
+    ds.board = spec;
+    if (board.cols_source == board.square_source) {
+      ds.board_source = board.cols_source;
+    } else {
+      ds.board_source = (board.cols ? "inner corners from " + board.cols_source : "inner corners unknown") +
+                        std::string(", ") +
+                        (board.square_m ? "square size from " + board.square_source : "square size unknown");
+    }
+    if (!board.cols) {
+      ds.notes.push_back("board inner corners unknown: give them on the command line or as "
+                         "target.inner_corners in dataset.yaml");
+    }
+    if (!board.square_m) {
+      ds.notes.push_back("board square size unknown: give it on the command line or as "
+                         "target.square_size_m in dataset.yaml");
+    }
+  } else {
+    ds.notes.push_back("no board geometry in the folder: give it on the command line or in dataset.yaml");
+  }
+
+  // ---- Setup.
+  ds.setup = options.setup.value_or(manifest.setup.value_or(Setup::kEyeInHand));
+  if (options.setup && manifest.setup && *options.setup != *manifest.setup) {
+    ds.notes.push_back(std::string("dataset.yaml says ") + ToString(*manifest.setup) + "; using " +
+                       ToString(*options.setup) + " from the command line");
+  }
+  if (manifest.robot_translation_scale_to_m && *manifest.robot_translation_scale_to_m != 1.0) {
+    ds.notes.push_back("robot pose translations converted from mm to m (dataset.yaml robot_poses.translation_unit)");
+  }
+  if (manifest.euler) {
+    ds.notes.push_back("dataset.yaml robot_poses.euler is not used: " + ds.layout +
+                       " robot poses are " + (ds.layout == "rwhe" ? "4x4 matrices" : "theta-u vectors"));
+  }
+
+  // ---- Ground truth.
+  if (file_set.count("truth.yaml")) {
+    ds.truth = ReadTruthYaml(JoinPath(dir, "truth.yaml"));
+    if (ds.truth->setup != ds.setup) {
+      ds.notes.push_back(std::string("truth.yaml is for ") + ToString(ds.truth->setup) +
+                         " but the dataset is loaded as " + ToString(ds.setup));
+    }
+  }
+
+  std::stable_sort(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& a, const DatasetSample& b) {
+    return IdValue(a.id) < IdValue(b.id);
+  });
+  return ds;
+}
+
+}  // namespace handeye::io

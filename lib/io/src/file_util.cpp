@@ -1,0 +1,91 @@
+#include "handeye/io/file_util.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "handeye/io/error.h"
+
+namespace handeye::io {
+namespace {
+
+std::string ErrnoText(int err) { return std::strerror(err); }
+
+std::string ParentDir(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+}  // namespace
+
+std::string ReadFileToString(const std::string& path, const std::string& sample_id) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int err = errno;
+    if (err == ENOENT) throw IoError(path, sample_id, "file does not exist");
+    throw IoError(path, sample_id, "cannot access file: " + ErrnoText(err));
+  }
+  if (S_ISDIR(st.st_mode)) throw IoError(path, sample_id, "is a directory, expected a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, sample_id, "cannot open file for reading: " + ErrnoText(errno));
+  std::ostringstream content;
+  content << in.rdbuf();
+  if (in.bad()) throw IoError(path, sample_id, "read error: " + ErrnoText(errno));
+  return content.str();
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw IoError(path, "", "cannot create temporary file " + tmp + ": " + ErrnoText(errno));
+  }
+  auto fail = [&](const std::string& step, int err) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw IoError(path, "", step + " " + tmp + " failed: " + ErrnoText(err));
+  };
+  std::size_t written = 0;
+  while (written < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("write to", errno);
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) fail("fsync of", errno);
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError(path, "", "close of " + tmp + " failed: " + ErrnoText(err));
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError(path, "", "rename from " + tmp + " failed: " + ErrnoText(err));
+  }
+  // Make the rename itself durable. Best effort: some file systems refuse fsync on a folder.
+  const int dir_fd = ::open(ParentDir(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd >= 0) {
+    (void)::fsync(dir_fd);
+    ::close(dir_fd);
+  }
+}
+
+std::string FormatDouble(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+}  // namespace handeye::io
