@@ -1,1 +1,4 @@
-# (being written)
+# Synthetic scenes with exact ground truth, noise and outlier models (docs/SIMULATION.md). Eigen only.
+handeye_add_library(NAME sim
+  SOURCES src/random.cpp src/scene.cpp src/noise.cpp
+  PUBLIC_DEPS handeye::geometry)
