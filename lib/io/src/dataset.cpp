@@ -331,9 +331,10 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
                             s.id + "')");
         }
         s.image_path = JoinPath(dir, img->second);
-      } else {
+      } else if (!s.cam_from_target) {
+        // Only worth saying when the sample has no target pose file either.
         ds.notes.push_back(id_file.second + " has no image " + prefix + "image-" + s.id +
-                           ".png: sample " + s.id + " has no image");
+                           ".png and no pose_cPo file: sample " + s.id + " has no target pose");
       }
       ds.samples.push_back(std::move(s));
     }
