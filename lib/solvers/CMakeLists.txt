@@ -1,1 +1,4 @@
-# (being written)
+handeye_add_library(NAME solvers
+  SOURCES src/types.cpp src/validate.cpp src/opencv_baselines.cpp src/visp_baseline.cpp src/registry.cpp
+  PUBLIC_DEPS handeye::geometry
+  PRIVATE_DEPS ${OpenCV_LIBS} ${VISP_LIBRARIES})

@@ -80,6 +80,12 @@ struct SolverOptions {
   // Motion rotation axes must span at least this angle (degrees) of non-parallelism, else the
   // translation along the common axis is unobservable (Tsai-Lenz condition).
   double min_axis_angle_deg = 2.0;
+  // OpenCV 4.6's Tsai, Horaud and Daniilidis return a wrong rotation (off by up to 180 deg, no
+  // error) when the hand-eye rotation is near 180 deg, as for a camera looking down in eye-to-hand
+  // (tests/solvers/baselines_test.cpp, OpenCvConditioning). With this on, the OpenCV adapter first
+  // rotates the camera frame by a Park-Martin estimate R0 (an exact change of frame: cam' = R0 cam),
+  // so OpenCV solves for X' = X R0^T near identity, and returns X = X' R0. Off: OpenCV as it comes.
+  bool opencv_condition_rotation = true;
   bool IsValid(std::string* why) const;
 };
 

@@ -1,0 +1,165 @@
+#include "handeye/solvers/validate.h"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace handeye {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegPerRad = 180.0 / kPi;
+
+// Checks one pose of one sample; on failure fills `message` naming the sample and the pose.
+bool CheckPose(const Pose& pose, const std::string& id, const char* what, double tolerance,
+               std::string* message) {
+  std::string why;
+  if (!IsFinite(pose)) {
+    why = "has a non-finite entry (NaN or inf)";
+  } else if (!IsRotation(pose.linear(), tolerance, &why)) {
+    // why filled by IsRotation
+  } else {
+    return true;
+  }
+  *message = "sample " + id + ": " + what + " " + why;
+  return false;
+}
+
+}  // namespace
+
+Pose WorldFromHand(const PoseSample& sample, Setup setup) {
+  return setup == Setup::kEyeInHand ? sample.base_from_flange : sample.base_from_flange.inverse();
+}
+
+InputCheck CheckSamples(const std::vector<PoseSample>& samples, const SolverOptions& options) {
+  InputCheck check;
+  std::string why;
+  if (!options.IsValid(&why)) {
+    check.status = SolveStatus::kInvalidInput;
+    check.message = "invalid solver options: " + why;
+    return check;
+  }
+  if (static_cast<int>(samples.size()) < options.min_samples) {
+    check.status = SolveStatus::kInvalidInput;
+    check.message = "at least " + std::to_string(options.min_samples) +
+                    " samples are needed (two independent motions), got " +
+                    std::to_string(samples.size());
+    return check;
+  }
+  std::set<std::string> ids;
+  for (const PoseSample& s : samples) {
+    if (s.id.empty()) {
+      check.status = SolveStatus::kInvalidInput;
+      check.message = "a sample has an empty id";
+      return check;
+    }
+    if (!ids.insert(s.id).second) {
+      check.status = SolveStatus::kInvalidInput;
+      check.message = "sample id " + s.id + " appears twice";
+      return check;
+    }
+    if (!CheckPose(s.base_from_flange, s.id, "robot pose base_from_flange", options.rotation_tolerance,
+                   &check.message) ||
+        !CheckPose(s.cam_from_target, s.id, "target pose cam_from_target", options.rotation_tolerance,
+                   &check.message)) {
+      check.status = SolveStatus::kInvalidInput;
+      return check;
+    }
+  }
+
+  // Conditioning, checked on the robot motions (the target motions have the same angles and
+  // conjugate axes). Motions: each sample against the first and against its predecessor, which is
+  // O(n) and covers the spread of the whole set.
+  struct Motion {
+    Eigen::Vector3d axis;
+    double angle_rad;
+  };
+  std::vector<Motion> motions;
+  const double min_angle_rad = options.min_motion_rotation_deg / kDegPerRad;
+  auto add_motion = [&](std::size_t i, std::size_t j) {
+    const Pose a_i = WorldFromHand(samples[i], options.setup);
+    const Pose a_j = WorldFromHand(samples[j], options.setup);
+    const Eigen::Vector3d w = LogSO3(a_i.linear().transpose() * a_j.linear());
+    const double angle = w.norm();
+    if (angle >= min_angle_rad && angle > 0.0) motions.push_back({w / angle, angle});
+  };
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    add_motion(0, i);
+    if (i >= 2) add_motion(i - 1, i);
+  }
+  if (motions.size() < 2) {
+    std::ostringstream os;
+    os << "degenerate motion: fewer than two robot motions rotate by at least "
+       << options.min_motion_rotation_deg
+       << " deg, so the hand-eye rotation is not observable (tiny rotations or pure translations)";
+    check.status = SolveStatus::kDegenerate;
+    check.message = os.str();
+    return check;
+  }
+  std::size_t largest = 0;
+  for (std::size_t k = 1; k < motions.size(); ++k)
+    if (motions[k].angle_rad > motions[largest].angle_rad) largest = k;
+  double max_axis_angle_rad = 0.0;
+  for (const Motion& m : motions) {
+    // Axes are lines: the angle between a and -a is zero.
+    const double c = std::min(1.0, std::abs(m.axis.dot(motions[largest].axis)));
+    max_axis_angle_rad = std::max(max_axis_angle_rad, std::acos(c));
+  }
+  if (max_axis_angle_rad * kDegPerRad < options.min_axis_angle_deg) {
+    std::ostringstream os;
+    os << "degenerate motion: every robot rotation is about the same axis (largest angle between "
+          "motion axes "
+       << max_axis_angle_rad * kDegPerRad << " deg < " << options.min_axis_angle_deg
+       << " deg), so the hand-eye translation along that axis is not observable";
+    check.status = SolveStatus::kDegenerate;
+    check.message = os.str();
+    return check;
+  }
+  return check;
+}
+
+void FinishResult(const std::vector<PoseSample>& samples, const Pose& hand_from_cam,
+                  SolveStatus status, const std::string& message, const SolverOptions& options,
+                  HandEyeResult* result) {
+  result->setup = options.setup;
+  std::string why;
+  if (!IsFinite(hand_from_cam)) {
+    result->status = SolveStatus::kNumericalFailure;
+    result->message = "solver returned a non-finite transform";
+    return;
+  }
+  if (hand_from_cam.matrix() == Eigen::Matrix4d::Identity()) {
+    // A floating-point solver never lands exactly on identity from real or noisy data; this is
+    // the untouched initial value some libraries return when they give up (OpenCV >= 4.10).
+    result->status = SolveStatus::kNumericalFailure;
+    result->message = "solver returned an untouched identity transform";
+    return;
+  }
+  if (!IsRotation(hand_from_cam.linear(), 1e-6, &why)) {
+    result->status = SolveStatus::kNumericalFailure;
+    result->message = "solver returned a transform whose " + why;
+    return;
+  }
+  std::vector<Pose> world_from_target;
+  world_from_target.reserve(samples.size());
+  for (const PoseSample& s : samples)
+    world_from_target.push_back(WorldFromHand(s, options.setup) * hand_from_cam * s.cam_from_target);
+  const Pose target = MeanPose(world_from_target);
+  result->residuals.clear();
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    result->residuals.push_back({samples[i].id,
+                                 RotationDistanceRad(world_from_target[i], target) * kDegPerRad,
+                                 TranslationDistanceM(world_from_target[i], target)});
+  }
+  if (options.setup == Setup::kEyeInHand) {
+    result->flange_from_cam = hand_from_cam;
+    result->base_from_target = target;
+  } else {
+    result->base_from_cam = hand_from_cam;
+    result->flange_from_target = target;
+  }
+  result->status = status;
+  result->message = message;
+}
+
+}  // namespace handeye
