@@ -1,1 +1,3 @@
-# (being written)
+handeye_add_library(NAME evaluation
+  SOURCES src/metrics.cpp src/observations.cpp
+  PUBLIC_DEPS handeye::solvers handeye::io handeye::detection)

@@ -1,0 +1,26 @@
+// result.json: the machine-readable record of one method's run (docs/FORMATS.md#result-json).
+// One source of truth: the summary table and later reports read these same fields.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "handeye/evaluation/metrics.h"
+#include "handeye/solvers/types.h"
+
+namespace handeye::report {
+
+struct RunContext {
+  std::string dataset_dir;
+  std::string tool_version;
+  std::vector<RejectedSample> dropped_before_solving;  // e.g. failed detections, by id
+  std::optional<io::Truth> truth;
+};
+
+// Pose as {"matrix": 4x4 row-major (metres), "translation_m": [...], "quaternion_xyzw": [...],
+// "rotation_vector_rad": [...]}.
+nlohmann::json PoseToJson(const Pose& pose);
+nlohmann::json ResultToJson(const HandEyeResult& result, const RunContext& context);
+
+}  // namespace handeye::report

@@ -1,0 +1,71 @@
+#include "handeye/report/result_json.h"
+
+namespace handeye::report {
+
+nlohmann::json PoseToJson(const Pose& pose) {
+  nlohmann::json matrix = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < 4; ++j) row.push_back(pose.matrix()(i, j));
+    matrix.push_back(row);
+  }
+  Eigen::Quaterniond q(pose.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;  // canonical sign: w >= 0
+  const Eigen::Vector3d w = LogSO3(pose.linear());
+  const Eigen::Vector3d& t = pose.translation();
+  return {{"matrix", matrix},
+          {"translation_m", {t.x(), t.y(), t.z()}},
+          {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}},
+          {"rotation_vector_rad", {w.x(), w.y(), w.z()}}};
+}
+
+nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
+  nlohmann::json j;
+  j["method"] = r.method;
+  j["setup"] = ToString(r.setup);
+  j["status"] = ToString(r.status);
+  j["usable"] = r.usable();
+  j["message"] = r.message;
+  j["dataset"] = context.dataset_dir;
+  j["tool_version"] = context.tool_version;
+  if (r.usable()) {
+    if (r.setup == Setup::kEyeInHand) {
+      j["flange_from_cam"] = PoseToJson(r.flange_from_cam);
+      j["base_from_target"] = PoseToJson(r.base_from_target);
+    } else {
+      j["base_from_cam"] = PoseToJson(r.base_from_cam);
+      j["flange_from_target"] = PoseToJson(r.flange_from_target);
+    }
+    const evaluation::TargetSpread s = evaluation::SpreadOf(r);
+    j["target_spread"] = {{"samples", s.samples},
+                          {"mean_translation_m", s.mean_translation_m},
+                          {"max_translation_m", s.max_translation_m},
+                          {"rms_translation_m", s.rms_translation_m},
+                          {"mean_rotation_deg", s.mean_rotation_deg},
+                          {"max_rotation_deg", s.max_rotation_deg}};
+    if (context.truth) {
+      const evaluation::TruthError e = evaluation::CompareToTruth(r, *context.truth);
+      j["error_vs_truth"] = {{"rotation_deg", e.rotation_deg}, {"translation_m", e.translation_m}};
+    }
+  }
+  j["residual_definition"] =
+      "per sample: world_from_hand * hand_from_cam * cam_from_target against the mean target pose";
+  nlohmann::json residuals = nlohmann::json::array();
+  for (const SampleResidual& s : r.residuals)
+    residuals.push_back({{"id", s.id}, {"rotation_deg", s.rotation_deg},
+                         {"translation_m", s.translation_m}});
+  j["residuals"] = residuals;
+  nlohmann::json rejected = nlohmann::json::array();
+  for (const RejectedSample& s : context.dropped_before_solving)
+    rejected.push_back({{"id", s.id}, {"stage", "input"}, {"reason", s.reason}});
+  for (const RejectedSample& s : r.rejected)
+    rejected.push_back({{"id", s.id}, {"stage", "solver"}, {"reason", s.reason}});
+  j["rejected"] = rejected;
+  j["warnings"] = r.warnings;
+  j["iterations"] = r.iterations;
+  j["elapsed_s"] = r.elapsed_s;
+  return j;
+}
+
+}  // namespace handeye::report

@@ -1,0 +1,63 @@
+#include "handeye/report/summary_table.h"
+
+#include <cstdio>
+#include <sstream>
+
+#include "handeye/evaluation/metrics.h"
+
+namespace handeye::report {
+namespace {
+
+std::string Format(const char* fmt, double a, double b, double c) {
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), fmt, a, b, c);
+  return buf;
+}
+
+std::string Pad(const std::string& s, std::size_t width) {
+  return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' ');
+}
+
+}  // namespace
+
+std::string FormatSummaryTable(const std::vector<HandEyeResult>& results,
+                               const std::optional<io::Truth>& truth) {
+  constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+  std::ostringstream os;
+  const char* mount = results.empty() || results[0].setup == Setup::kEyeInHand
+                          ? "flange_from_cam"
+                          : "base_from_cam";
+  os << Pad("method", 19) << Pad("status", 18) << Pad(std::string(mount) + " t [mm]", 27)
+     << Pad("rotation vector [deg]", 27) << Pad("spread mean/max [mm]", 22);
+  if (truth) os << Pad("error [deg, mm]", 20);
+  os << "time [ms]\n";
+  for (const HandEyeResult& r : results) {
+    os << Pad(r.method, 19) << Pad(ToString(r.status), 18);
+    if (!r.usable()) {
+      os << r.message << "\n";
+      continue;
+    }
+    const Pose& x = r.camera_mount();
+    const Eigen::Vector3d t = x.translation() * 1000.0;
+    const Eigen::Vector3d w = LogSO3(x.linear()) * kDegPerRad;
+    const evaluation::TargetSpread s = evaluation::SpreadOf(r);
+    os << Pad(Format("%8.3f %8.3f %8.3f", t.x(), t.y(), t.z()), 27)
+       << Pad(Format("%8.4f %8.4f %8.4f", w.x(), w.y(), w.z()), 27);
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%7.3f / %7.3f", s.mean_translation_m * 1000.0,
+                  s.max_translation_m * 1000.0);
+    os << Pad(buf, 22);
+    if (truth) {
+      const evaluation::TruthError e = evaluation::CompareToTruth(r, *truth);
+      std::snprintf(buf, sizeof(buf), "%.2e, %.2e", e.rotation_deg, e.translation_m * 1000.0);
+      os << Pad(buf, 20);
+    }
+    std::snprintf(buf, sizeof(buf), "%.2f", r.elapsed_s * 1000.0);
+    os << buf << "\n";
+  }
+  for (const HandEyeResult& r : results)
+    for (const std::string& w : r.warnings) os << "warning (" << r.method << "): " << w << "\n";
+  return os.str();
+}
+
+}  // namespace handeye::report

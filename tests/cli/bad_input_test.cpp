@@ -1,0 +1,153 @@
+// Every bad input of docs/BAD_INPUT.md: a clear message naming the file and sample, exit code 2,
+// and no partial or overwritten output. Datasets are made by `handeye simulate` in scratch folders
+// and then broken one way each.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include <random>
+
+#include "cli_helpers.h"
+#include "handeye/io/pose_yaml.h"
+#include "handeye/sim/scene.h"
+#include "handeye/test/datasets.h"
+#include "handeye/test/seed.h"
+
+namespace handeye {
+namespace {
+
+namespace fs = std::filesystem;
+using test::RunCli;
+
+class BadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = test::ScratchDir(std::string("bad_") + info->name());
+    data_ = root_ + "/data";
+    out_ = root_ + "/out";
+    ASSERT_EQ(RunCli({"simulate", "--out", data_, "--samples", "8", "--seed", "11"}).code, 0);
+    // An earlier, good result in the output folder must survive every failed run.
+    fs::create_directories(out_);
+    test::WriteText(out_ + "/earlier.txt", "earlier result");
+  }
+  // Runs calibrate and checks the common contract: exit 2, message contains every `needles`,
+  // output folder untouched.
+  void ExpectRejected(const std::vector<std::string>& needles, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {"calibrate", "--dataset", data_, "--out", out_};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const test::CliRun r = RunCli(args);
+    EXPECT_EQ(r.code, 2) << r.out << r.err;
+    for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;
+    EXPECT_EQ(test::ListFiles(out_), std::vector<std::string>{"earlier.txt"});
+    EXPECT_EQ(test::ReadText(out_ + "/earlier.txt"), "earlier result");
+    // No staged leftovers beside the output folder either.
+    for (const auto& e : fs::directory_iterator(root_))
+      EXPECT_EQ(e.path().filename().string().find(".out.staged"), std::string::npos) << e.path();
+  }
+  std::string root_, data_, out_;
+};
+
+TEST_F(BadInput, MissingFolder) {
+  data_ = root_ + "/does-not-exist";
+  ExpectRejected({"does-not-exist"});
+}
+
+TEST_F(BadInput, UnreadablePoseFile) {
+  fs::remove(data_ + "/pose_fPe_3.yaml");
+  fs::create_directory(data_ + "/pose_fPe_3.yaml");  // a folder where a file should be
+  ExpectRejected({"pose_fPe_3.yaml"});
+}
+
+TEST_F(BadInput, MalformedYaml) {
+  test::WriteText(data_ + "/pose_fPe_4.yaml", "rows: 6\ncols: 1\ndata: [[0.1], [0.2\n");
+  ExpectRejected({"pose_fPe_4.yaml", "4"});
+}
+
+TEST_F(BadInput, WrongNumberOfValues) {
+  test::WriteText(data_ + "/pose_cPo_2.yaml", "rows: 6\ncols: 1\ndata:\n  - [0.1]\n  - [0.2]\n  - [0.3]\n  - [0.0]\n  - [0.0]\n");
+  ExpectRejected({"pose_cPo_2.yaml"});
+}
+
+TEST_F(BadInput, NaNInAPose) {
+  test::WriteText(data_ + "/pose_fPe_5.yaml", "rows: 6\ncols: 1\ndata:\n  - [0.1]\n  - [.nan]\n  - [0.3]\n  - [0.0]\n  - [0.0]\n  - [0.1]\n");
+  ExpectRejected({"pose_fPe_5.yaml", "5"});
+}
+
+TEST_F(BadInput, MismatchedIds) {
+  fs::rename(data_ + "/pose_fPe_6.yaml", data_ + "/pose_fPe_60.yaml");
+  ExpectRejected({"6"});
+}
+
+TEST_F(BadInput, FewerThanThreeSamples) {
+  for (int i = 3; i <= 8; ++i) {
+    fs::remove(data_ + "/pose_fPe_" + std::to_string(i) + ".yaml");
+    fs::remove(data_ + "/pose_cPo_" + std::to_string(i) + ".yaml");
+  }
+  ExpectRejected({"at least 3"});
+}
+
+TEST_F(BadInput, UnknownMethod) { ExpectRejected({"unknown method 'tsia'", "opencv-tsai"}, {"--method", "tsia"}); }
+
+TEST_F(BadInput, BadBoardFlag) { ExpectRejected({"--board"}, {"--board", "9by6"}); }
+
+TEST_F(BadInput, BadSquareFlag) { ExpectRejected({"--square"}, {"--board", "9x6", "--square", "-3"}); }
+
+TEST_F(BadInput, CameraPoseFileWithoutRobotPose) {
+  test::WriteText(data_ + "/pose_cPo_42.yaml", test::ReadText(data_ + "/pose_cPo_1.yaml"));
+  ExpectRejected({"42"});
+}
+
+TEST_F(BadInput, SimulateRejectsBadArguments) {
+  const test::CliRun r = RunCli({"simulate", "--out", root_ + "/x", "--samples", "2"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(root_ + "/x"));
+  const test::CliRun s = RunCli({"simulate", "--out", root_ + "/y", "--noise-px", "-1"});
+  EXPECT_EQ(s.code, 2);
+  EXPECT_FALSE(fs::exists(root_ + "/y"));
+}
+
+TEST_F(BadInput, NonOrthonormalRotationInAMatrixFile) {
+  // RWHE layout: one row-major 4x4 per line; row 2 has a scaled rotation column.
+  const std::string rwhe = root_ + "/rwhe";
+  fs::create_directories(rwhe);
+  test::WriteText(rwhe + "/RobotPosesVec.txt",
+                  "1 0 0 0.1 0 1 0 0.2 0 0 1 0.3 0 0 0 1\n"
+                  "1.05 0 0 0.1 0 1 0 0.2 0 0 1 0.3 0 0 0 1\n"
+                  "1 0 0 0.2 0 1 0 0.2 0 0 1 0.3 0 0 0 1\n");
+  test::WriteText(rwhe + "/squaresize.txt", "20mm");
+  data_ = rwhe;
+  ExpectRejected({"RobotPosesVec.txt", "row 2", "orthonormal"}, {"--board", "9x6"});
+}
+
+TEST_F(BadInput, RotationsAboutOneAxisOnly) {
+  std::mt19937_64 rng(test::TestSeed());
+  const sim::Scene scene = sim::SynthesizeSingleAxisScene({}, Eigen::Vector3d(0, 0.3, 1), rng);
+  for (const sim::SimSample& s : scene.samples) {
+    io::WriteVispPoseYaml(data_ + "/pose_fPe_" + s.id + ".yaml", s.base_from_flange);
+    io::WriteVispPoseYaml(data_ + "/pose_cPo_" + s.id + ".yaml", s.cam_from_target);
+  }
+  for (std::size_t i = scene.samples.size() + 1; i <= 8; ++i) {
+    fs::remove(data_ + "/pose_fPe_" + std::to_string(i) + ".yaml");
+    fs::remove(data_ + "/pose_cPo_" + std::to_string(i) + ".yaml");
+  }
+  ExpectRejected({"degenerate", "same axis"});
+}
+
+TEST_F(BadInput, PureTranslationsOnly) {
+  std::mt19937_64 rng(test::TestSeed());
+  const sim::Scene scene = sim::SynthesizePureTranslationScene({}, rng);
+  for (const sim::SimSample& s : scene.samples) {
+    io::WriteVispPoseYaml(data_ + "/pose_fPe_" + s.id + ".yaml", s.base_from_flange);
+    io::WriteVispPoseYaml(data_ + "/pose_cPo_" + s.id + ".yaml", s.cam_from_target);
+  }
+  for (std::size_t i = scene.samples.size() + 1; i <= 8; ++i) {
+    fs::remove(data_ + "/pose_fPe_" + std::to_string(i) + ".yaml");
+    fs::remove(data_ + "/pose_cPo_" + std::to_string(i) + ".yaml");
+  }
+  ExpectRejected({"degenerate"});
+}
+
+}  // namespace
+}  // namespace handeye

@@ -1,0 +1,126 @@
+// The handeye command end to end on simulated data: simulate -> calibrate -> result files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_helpers.h"
+#include "handeye/io/pose_yaml.h"
+#include "handeye/io/truth.h"
+#include "handeye/solvers/registry.h"
+#include "handeye/test/datasets.h"
+#include "handeye/test/matchers.h"
+
+namespace handeye {
+namespace {
+
+using test::RunCli;
+
+TEST(Cli, VersionAndHelpExitZero) {
+  test::CliRun v = RunCli({"--version"});
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("handeye 0."), std::string::npos) << v.out;
+  for (const char* sub : {"calibrate", "simulate", "methods", "intrinsics"}) {
+    test::CliRun h = RunCli({sub, "--help"});
+    EXPECT_EQ(h.code, 0) << sub;
+    EXPECT_NE(h.out.find("--"), std::string::npos) << sub << ": " << h.out;
+  }
+}
+
+TEST(Cli, BadUsageExitsTwo) {
+  EXPECT_EQ(RunCli({}).code, 2);
+  EXPECT_EQ(RunCli({"frobnicate"}).code, 2);
+  test::CliRun r = RunCli({"calibrate", "--out", "x"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--dataset"), std::string::npos) << r.err;
+}
+
+TEST(Cli, MethodsListsEveryRegisteredMethodWithItsInput) {
+  test::CliRun r = RunCli({"methods"});
+  ASSERT_EQ(r.code, 0);
+  for (const MethodInfo& m : Methods()) EXPECT_NE(r.out.find(m.name + "\n"), std::string::npos) << m.name;
+  EXPECT_NE(r.out.find("needs:"), std::string::npos);
+}
+
+// Noise-free simulated dataset through the whole command: every method within 1e-9 of truth.yaml,
+// read back from the files a user gets (result.json and the ViSP eMc.yaml).
+void CheckNoiseFreeRoundTrip(const std::string& setup) {
+  const std::string dir = test::ScratchDir("cli_noise_free_" + setup);
+  const std::string data = dir + "/data", out = dir + "/out";
+  test::CliRun sim = RunCli({"simulate", "--out", data, "--seed", "3", "--setup", setup});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  test::CliRun cal = RunCli({"calibrate", "--dataset", data, "--out", out});
+  ASSERT_EQ(cal.code, 0) << cal.err;
+  const io::Truth truth = io::ReadTruthYaml(data + "/truth.yaml");
+  const bool in_hand = setup == "eye-in-hand";
+  for (const MethodInfo& m : Methods()) {
+    SCOPED_TRACE(m.name);
+    const nlohmann::json j = test::ReadJson(out + "/" + m.name + "/result.json");
+    ASSERT_EQ(j.at("status"), "converged");
+    const Pose x = test::PoseFromJson(j.at(in_hand ? "flange_from_cam" : "base_from_cam"));
+    EXPECT_TRUE(test::IsNearPose(x, in_hand ? truth.flange_from_cam : truth.base_from_cam, 1e-9, 1e-9));
+    // The ViSP pose file holds the same transform (written at full precision).
+    const Pose from_yaml = io::ReadVispPoseYaml(out + "/" + m.name + (in_hand ? "/eMc.yaml" : "/rMc.yaml"));
+    EXPECT_TRUE(test::IsNearPose(from_yaml, x, 1e-12, 1e-12));
+    EXPECT_EQ(j.at("residuals").size(), 20u);
+  }
+  EXPECT_NE(cal.out.find("opencv-park"), std::string::npos) << cal.out;
+  EXPECT_NE(cal.out.find("results written to"), std::string::npos);
+}
+
+TEST(Cli, NoiseFreeEyeInHandThroughFiles) { CheckNoiseFreeRoundTrip("eye-in-hand"); }
+TEST(Cli, NoiseFreeEyeToHandThroughFiles) { CheckNoiseFreeRoundTrip("eye-to-hand"); }
+
+TEST(Cli, SimulateIsReproducibleAndRefusesToOverwrite) {
+  const std::string dir = test::ScratchDir("cli_sim_repro");
+  ASSERT_EQ(RunCli({"simulate", "--out", dir + "/a", "--seed", "5", "--noise-px", "0.3"}).code, 0);
+  ASSERT_EQ(RunCli({"simulate", "--out", dir + "/b", "--seed", "5", "--noise-px", "0.3"}).code, 0);
+  for (const char* f : {"pose_cPo_7.yaml", "pose_fPe_7.yaml", "pose_cPo_20.yaml", "camera.xml"})
+    EXPECT_EQ(test::ReadText(dir + "/a/" + f), test::ReadText(dir + "/b/" + f)) << f;
+  const io::Truth ta = io::ReadTruthYaml(dir + "/a/truth.yaml");
+  const io::Truth tb = io::ReadTruthYaml(dir + "/b/truth.yaml");
+  EXPECT_EQ(ta.flange_from_cam.matrix(), tb.flange_from_cam.matrix());
+  EXPECT_EQ(ta.base_from_target.matrix(), tb.base_from_target.matrix());
+  const std::string before = test::ReadText(dir + "/a/truth.yaml");
+  const test::CliRun again = RunCli({"simulate", "--out", dir + "/a", "--seed", "6"});
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
+  EXPECT_EQ(test::ReadText(dir + "/a/truth.yaml"), before);
+}
+
+TEST(Cli, SingleMethodAndListSelection) {
+  const std::string dir = test::ScratchDir("cli_select");
+  ASSERT_EQ(RunCli({"simulate", "--out", dir + "/d"}).code, 0);
+  ASSERT_EQ(RunCli({"calibrate", "--dataset", dir + "/d", "--method", "opencv-park,visp", "--out", dir + "/o"}).code, 0);
+  EXPECT_EQ(test::ListFiles(dir + "/o"),
+            (std::vector<std::string>{"opencv-park/eMc.yaml", "opencv-park/result.json",
+                                      "summary.txt", "visp/eMc.yaml", "visp/result.json"}));
+}
+
+// Golden datasets: datasets/<name>/expected/<method>.json is the result.json of the reference run
+// (scripts/make-bundled-datasets.sh). Same data, same method: the estimate must not move by more
+// than 1e-7 (rad, m), which allows for floating-point differences between builds but catches any
+// change of behaviour. Their error against truth.yaml is what 0.3 px of corner noise on a 9x6 board
+// gives through PnP (about 0.2 deg, 1 mm for 20 stations; docs/RESULTS.md).
+TEST(BundledDatasets, CalibrateReproducesTheGoldenResults) {
+  for (const char* name : {"sim-eye-in-hand", "sim-eye-to-hand"}) {
+    SCOPED_TRACE(name);
+    const std::string data = test::BundledDatasetDir(name);
+    const std::string out = test::ScratchDir(std::string("bundled_") + name);
+    const test::CliRun r = RunCli({"calibrate", "--dataset", data, "--out", out});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const bool in_hand = std::string(name) == "sim-eye-in-hand";
+    const char* key = in_hand ? "flange_from_cam" : "base_from_cam";
+    for (const MethodInfo& m : Methods()) {
+      SCOPED_TRACE(m.name);
+      const nlohmann::json j = test::ReadJson(out + "/" + m.name + "/result.json");
+      const nlohmann::json golden = test::ReadJson(data + "/expected/" + m.name + ".json");
+      ASSERT_TRUE(j.at("usable").get<bool>()) << j.at("message");
+      EXPECT_TRUE(test::IsNearPose(test::PoseFromJson(j.at(key)), test::PoseFromJson(golden.at(key)), 1e-7, 1e-7));
+      EXPECT_NEAR(j.at("error_vs_truth").at("rotation_deg").get<double>(),
+                  golden.at("error_vs_truth").at("rotation_deg").get<double>(), 1e-5);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace handeye

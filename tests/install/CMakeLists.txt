@@ -1,0 +1,10 @@
+# Installs this build into a scratch prefix, then builds and runs a tiny consumer project that
+# uses find_package(handeye): proves the exported targets work from an installed tree.
+add_test(NAME install/find_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DCONSUMER_SOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+set_tests_properties(install/find_package_consumer PROPERTIES LABELS install TIMEOUT 600)

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.21)
+project(handeye_consumer LANGUAGES CXX)
+find_package(handeye 0.1 REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE handeye::solvers handeye::sim)

@@ -1,0 +1,16 @@
+// The `handeye` command. Tools only parse and print: each subcommand is a Run* function over the
+// library, testable without a process (CM exe/colmap.cc). Exit codes: 0 success, 2 bad usage or
+// bad input (the message names the file and sample), 1 an internal error.
+#pragma once
+
+#include <ostream>
+
+namespace handeye::cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+
+int RunMain(int argc, char** argv, std::ostream& out, std::ostream& err);
+
+}  // namespace handeye::cli

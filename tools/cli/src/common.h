@@ -1,0 +1,57 @@
+// Helpers shared by the subcommands: facts from flags, staged output folders, input errors.
+#pragma once
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "handeye/geometry/camera.h"
+#include "handeye/geometry/setup.h"
+#include "handeye/io/dataset.h"
+
+namespace handeye::cli {
+
+// Bad input that is not a file problem (bad flag value, too few usable samples, degenerate
+// motion): the tool exits 2 with this message.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// "9x6" -> (9, 6). Throws InputError.
+void ParseBoardFlag(const std::string& text, int* cols, int* rows);
+// "0.0262", "0.0262m", "26.2mm" -> metres. Throws InputError.
+double ParseLengthFlag(const std::string& text, const std::string& flag);
+Setup ParseSetupFlag(const std::string& text);
+
+// Command-line facts shared by the dataset-reading commands.
+struct DatasetFlags {
+  std::string dataset;
+  std::string board;   // "9x6"
+  std::string square;  // "0.0262" or "26.2mm"
+  std::string setup;   // eye-in-hand | eye-to-hand
+  io::LoadOptions ToLoadOptions() const;
+};
+
+// Writes a whole output folder at once: files go into a hidden sibling folder, and Commit()
+// replaces `final_dir` with it by renames. If the command fails before Commit(), the staged folder
+// is removed and `final_dir` is untouched: no partial or overwritten output.
+class StagedDir {
+ public:
+  explicit StagedDir(const std::string& final_dir);
+  ~StagedDir();
+  StagedDir(const StagedDir&) = delete;
+  StagedDir& operator=(const StagedDir&) = delete;
+  const std::string& path() const { return staged_; }
+  void Commit();
+
+ private:
+  std::string final_;
+  std::string staged_;
+  bool committed_ = false;
+};
+
+// Loads intrinsics from a camera.xml (ViSP) or .yaml/.yml (OpenCV) file.
+CameraIntrinsics LoadIntrinsicsFile(const std::string& path);
+
+}  // namespace handeye::cli
