@@ -25,7 +25,8 @@ class EveryBaseline : public ::testing::TestWithParam<std::string> {
 
 std::vector<std::string> BaselineNames() {
   std::vector<std::string> names;
-  for (const MethodInfo& m : Methods()) names.push_back(m.name);
+  for (const MethodInfo& m : Methods())
+    if (m.input == MethodInput::kTargetPoses) names.push_back(m.name);
   return names;
 }
 

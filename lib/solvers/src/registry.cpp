@@ -10,10 +10,11 @@ constexpr const char* kPoseInput = "robot poses + target poses (cam_from_target:
 
 MethodInfo OpenCv(const char* name, const char* description, OpenCvMethod method,
                   const char* notes = "") {
-  return {name, description, kPoseInput, notes,
+  return {name, description, kPoseInput, notes, MethodInput::kTargetPoses,
           [method](const std::vector<PoseSample>& s, const SolverOptions& o) {
             return SolveOpenCv(s, method, o);
-          }};
+          },
+          nullptr};
 }
 
 }  // namespace
@@ -30,7 +31,7 @@ const std::vector<MethodInfo>& Methods() {
              OpenCvMethod::kDaniilidis),
       {"visp", "ViSP 3.5 vpHandEyeCalibration: Tsai + linear translation, refined by VVS",
        kPoseInput, "uses all n(n-1)/2 pose pairs: slow beyond ~100 samples",
-       [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveVisp(s, o); }},
+       MethodInput::kTargetPoses, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveVisp(s, o); }},
   };
   return methods;
 }

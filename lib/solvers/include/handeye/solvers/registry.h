@@ -6,16 +6,23 @@
 #include <string>
 #include <vector>
 
+#include "handeye/solvers/fixed_point_types.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye {
+
+// What a method consumes: target poses (AX = XB methods) or fixed-point observations.
+enum class MethodInput { kTargetPoses, kFixedPoints };
 
 struct MethodInfo {
   std::string name;         // --method NAME
   std::string description;  // one line: who, what, reference
   std::string needs;        // inputs: e.g. "robot poses + target poses (cam_from_target)"
   std::string notes;        // caveats a user should know
+  MethodInput input = MethodInput::kTargetPoses;
+  // Exactly one of these is set, by `input`.
   std::function<HandEyeResult(const std::vector<PoseSample>&, const SolverOptions&)> solve;
+  std::function<HandEyeResult(const std::vector<FixedPointSample>&, const SolverOptions&)> solve_points;
 };
 
 const std::vector<MethodInfo>& Methods();
