@@ -1,1 +1,4 @@
-# (being written)
+handeye_add_library(NAME detection
+  SOURCES src/chessboard.cpp src/target_pose.cpp src/image.cpp src/targets.cpp
+          src/intrinsics.cpp
+  PUBLIC_DEPS handeye::geometry ${OpenCV_LIBS})
