@@ -108,6 +108,13 @@ TEST_F(BadInput, SimulateRejectsBadArguments) {
   EXPECT_FALSE(fs::exists(root_ + "/y"));
 }
 
+TEST_F(BadInput, IntrinsicsRejectsUnknownOutputFormat) {
+  const test::CliRun r = RunCli({"intrinsics", "--dataset", data_, "--out", root_ + "/cam.txt"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--out must end in .xml"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(root_ + "/cam.txt"));
+}
+
 TEST_F(BadInput, NonOrthonormalRotationInAMatrixFile) {
   // RWHE layout: one row-major 4x4 per line; row 2 has a scaled rotation column.
   const std::string rwhe = root_ + "/rwhe";
