@@ -46,6 +46,18 @@ class BadInput : public ::testing::Test {
     for (const auto& e : fs::directory_iterator(root_))
       EXPECT_EQ(e.path().filename().string().find(".out.staged"), std::string::npos) << e.path();
   }
+  // Replaces the dataset's pose files with those of `scene` (8 samples at most).
+  void ReplaceDataset(const sim::Scene& scene) {
+    for (int i = 1; i <= 8; ++i) {
+      fs::remove(data_ + "/pose_fPe_" + std::to_string(i) + ".yaml");
+      fs::remove(data_ + "/pose_cPo_" + std::to_string(i) + ".yaml");
+    }
+    for (std::size_t k = 0; k < scene.samples.size() && k < 8; ++k) {
+      const sim::SimSample& s = scene.samples[k];
+      io::WriteVispPoseYaml(data_ + "/pose_fPe_" + s.id + ".yaml", s.base_from_flange);
+      io::WriteVispPoseYaml(data_ + "/pose_cPo_" + s.id + ".yaml", s.cam_from_target);
+    }
+  }
   std::string root_, data_, out_;
 };
 
@@ -130,29 +142,13 @@ TEST_F(BadInput, NonOrthonormalRotationInAMatrixFile) {
 
 TEST_F(BadInput, RotationsAboutOneAxisOnly) {
   std::mt19937_64 rng(test::TestSeed());
-  const sim::Scene scene = sim::SynthesizeSingleAxisScene({}, Eigen::Vector3d(0, 0.3, 1), rng);
-  for (const sim::SimSample& s : scene.samples) {
-    io::WriteVispPoseYaml(data_ + "/pose_fPe_" + s.id + ".yaml", s.base_from_flange);
-    io::WriteVispPoseYaml(data_ + "/pose_cPo_" + s.id + ".yaml", s.cam_from_target);
-  }
-  for (std::size_t i = scene.samples.size() + 1; i <= 8; ++i) {
-    fs::remove(data_ + "/pose_fPe_" + std::to_string(i) + ".yaml");
-    fs::remove(data_ + "/pose_cPo_" + std::to_string(i) + ".yaml");
-  }
+  ReplaceDataset(sim::SynthesizeSingleAxisScene({}, Eigen::Vector3d(0, 0.3, 1), rng));
   ExpectRejected({"degenerate", "same axis"});
 }
 
 TEST_F(BadInput, PureTranslationsOnly) {
   std::mt19937_64 rng(test::TestSeed());
-  const sim::Scene scene = sim::SynthesizePureTranslationScene({}, rng);
-  for (const sim::SimSample& s : scene.samples) {
-    io::WriteVispPoseYaml(data_ + "/pose_fPe_" + s.id + ".yaml", s.base_from_flange);
-    io::WriteVispPoseYaml(data_ + "/pose_cPo_" + s.id + ".yaml", s.cam_from_target);
-  }
-  for (std::size_t i = scene.samples.size() + 1; i <= 8; ++i) {
-    fs::remove(data_ + "/pose_fPe_" + std::to_string(i) + ".yaml");
-    fs::remove(data_ + "/pose_cPo_" + std::to_string(i) + ".yaml");
-  }
+  ReplaceDataset(sim::SynthesizePureTranslationScene({}, rng));
   ExpectRejected({"degenerate"});
 }
 
