@@ -2,3 +2,10 @@ handeye_add_test(NAME solvers/baselines SOURCES baselines_test.cpp
                  DEPS handeye::solvers handeye::sim)
 handeye_add_test(NAME solvers/validate SOURCES validate_test.cpp
                  DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/fixed_point_noise_free SOURCES fixed_point_noise_free_test.cpp
+                 DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/fixed_point_errata SOURCES fixed_point_errata_test.cpp
+                 DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/fixed_point_monte_carlo SOURCES fixed_point_monte_carlo_test.cpp
+                 DEPS handeye::solvers handeye::sim handeye::evaluation)
+handeye_add_test(NAME solvers/tcp SOURCES tcp_test.cpp DEPS handeye::solvers handeye::sim)

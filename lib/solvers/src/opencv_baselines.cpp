@@ -60,15 +60,20 @@ HandEyeResult SolveOpenCv(const std::vector<PoseSample>& samples, OpenCvMethod m
   }
   cv::Mat r_x, t_x;
   Pose cam_prime_from_cam = Pose::Identity();
+  bool conditioned = false;
   try {
     if (options.opencv_condition_rotation && method != OpenCvMethod::kPark) {
       // Park-Martin's log-map rotation fit has no singularity at 180 deg: use it to move X' near
       // identity, away from Tsai's tan(theta/2) and the quaternion-sign traps (CV #24871).
       cv::calibrateHandEye(r_hand, t_hand, r_target, t_target, r_x, t_x, cv::CALIB_HAND_EYE_PARK);
       if (r_x.empty()) throw cv::Exception(0, "Park pre-estimate failed", "SolveOpenCv", __FILE__, __LINE__);
-      cam_prime_from_cam.linear() = ProjectToSO3(FromOpenCv(r_x, t_x).linear());
-      for (std::size_t i = 0; i < samples.size(); ++i)
-        ToOpenCv(cam_prime_from_cam * samples[i].cam_from_target, &r_target[i], &t_target[i]);
+      const Eigen::Matrix3d r0 = ProjectToSO3(FromOpenCv(r_x, t_x).linear());
+      if (LogSO3(r0).norm() > options.opencv_condition_min_angle_deg * 3.14159265358979323846 / 180.0) {
+        conditioned = true;
+        cam_prime_from_cam.linear() = r0;
+        for (std::size_t i = 0; i < samples.size(); ++i)
+          ToOpenCv(cam_prime_from_cam * samples[i].cam_from_target, &r_target[i], &t_target[i]);
+      }
     }
     cv::calibrateHandEye(r_hand, t_hand, r_target, t_target, r_x, t_x, ToOpenCvEnum(method));
   } catch (const cv::Exception& e) {
@@ -82,7 +87,7 @@ HandEyeResult SolveOpenCv(const std::vector<PoseSample>& samples, OpenCvMethod m
     return result;
   }
   FinishResult(samples, FromOpenCv(r_x, t_x) * cam_prime_from_cam, SolveStatus::kConverged,
-               options.opencv_condition_rotation && method != OpenCvMethod::kPark
+               conditioned
                    ? "closed-form solution (camera frame conditioned by a Park-Martin estimate)"
                    : "closed-form solution",
                options, &result);

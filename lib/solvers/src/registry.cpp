@@ -1,9 +1,24 @@
 #include "handeye/solvers/registry.h"
 
 #include "handeye/solvers/baselines.h"
+#include "handeye/solvers/fixed_point.h"
+#include "handeye/solvers/method_a.h"
 
 namespace handeye {
 namespace {
+
+constexpr const char* kPointInput =
+    "robot poses + fixed-point observations (3D points in the camera frame, with point ids)";
+
+MethodInfo FixedPoint(const char* name, const char* description, const char* needs,
+                      const char* notes,
+                      HandEyeResult (*solve)(const std::vector<FixedPointSample>&,
+                                             const SolverOptions&)) {
+  return {name, description, needs, notes, MethodInput::kFixedPoints, nullptr,
+          [solve](const std::vector<FixedPointSample>& s, const SolverOptions& o) {
+            return solve(s, o);
+          }};
+}
 
 constexpr const char* kPoseInput = "robot poses + target poses (cam_from_target: pose_cPo files or "
                                    "chessboard images with intrinsics)";
@@ -31,7 +46,31 @@ const std::vector<MethodInfo>& Methods() {
              OpenCvMethod::kDaniilidis),
       {"visp", "ViSP 3.5 vpHandEyeCalibration: Tsai + linear translation, refined by VVS",
        kPoseInput, "uses all n(n-1)/2 pose pairs: slow beyond ~100 samples",
-       MethodInput::kTargetPoses, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveVisp(s, o); }},
+       MethodInput::kTargetPoses, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveVisp(s, o); },
+       nullptr},
+      FixedPoint("yang2025",
+                 "Yang et al. 2025 fixed point as printed: eq. (10) + SVD + Gram-Schmidt, Z-score "
+                 "screening (|Z|>3, 2 mm range), LM over (q, t)",
+                 kPointInput,
+                 "order-dependent with noise; the Z-score rule cannot remove two equal outliers "
+                 "among 20 (docs/METHOD_YANG2025.md)",
+                 &SolveYang2025),
+      FixedPoint("method-b", "Yang et al. 2025 Method B: eq. (10) + SVD + LM, no screening",
+                 kPointInput, "no outlier screening; order-dependent with noise", &SolveMethodB),
+      FixedPoint("method-a",
+                 "Yang et al. 2025 Method A (after Xu et al. 2019): Kronecker least squares of "
+                 "AX = XB + LM",
+                 "robot poses + fixed-point observations + target poses (cam_from_target in every "
+                 "sample)",
+                 "no outlier screening; the points are used only for the common residual",
+                 &SolveMethodA),
+      FixedPoint("closed-loop",
+                 "fixed point, order-free: joint linear solve, SO(3) projection, noise-weighted LM "
+                 "on SO(3), leave-one-out chi-square screening; every point id at once",
+                 kPointInput,
+                 "weights from SolverOptions::fixed_point (depth_sigma_at_1m_m, pixel_sigma_px, "
+                 "focal_px); needs 5 samples for one point",
+                 &SolveClosedLoop),
   };
   return methods;
 }

@@ -38,6 +38,37 @@ bool SolverOptions::IsValid(std::string* why) const {
     os << "min_motion_rotation_deg must be in [0, 90), got " << min_motion_rotation_deg;
   } else if (!(min_axis_angle_deg >= 0.0 && min_axis_angle_deg < 90.0)) {
     os << "min_axis_angle_deg must be in [0, 90), got " << min_axis_angle_deg;
+  } else if (!(opencv_condition_min_angle_deg >= 0.0 && opencv_condition_min_angle_deg <= 180.0)) {
+    os << "opencv_condition_min_angle_deg must be in [0, 180], got " << opencv_condition_min_angle_deg;
+  } else {
+    return true;
+  }
+  if (why) *why = os.str();
+  return false;
+}
+
+bool FixedPointOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  if (!(depth_sigma_at_1m_m >= 0.0) || !std::isfinite(depth_sigma_at_1m_m)) {
+    os << "depth_sigma_at_1m_m must be finite and >= 0, got " << depth_sigma_at_1m_m;
+  } else if (!(pixel_sigma_px >= 0.0) || !std::isfinite(pixel_sigma_px)) {
+    os << "pixel_sigma_px must be finite and >= 0, got " << pixel_sigma_px;
+  } else if (!(focal_px > 0.0) || !std::isfinite(focal_px)) {
+    os << "focal_px must be finite and > 0, got " << focal_px;
+  } else if (!(sigma_floor_m > 0.0) || !std::isfinite(sigma_floor_m)) {
+    os << "sigma_floor_m must be finite and > 0, got " << sigma_floor_m;
+  } else if (!(zscore_threshold > 0.0)) {
+    os << "zscore_threshold must be > 0, got " << zscore_threshold;
+  } else if (!(z_range_m >= 0.0)) {
+    os << "z_range_m must be >= 0, got " << z_range_m;
+  } else if (!(outlier_false_alarm > 0.0 && outlier_false_alarm < 0.5)) {
+    os << "outlier_false_alarm must be in (0, 0.5), got " << outlier_false_alarm;
+  } else if (max_screening_iterations < 1) {
+    os << "max_screening_iterations must be at least 1, got " << max_screening_iterations;
+  } else if (max_lm_iterations < 1) {
+    os << "max_lm_iterations must be at least 1, got " << max_lm_iterations;
+  } else if (!(lm_step_tolerance > 0.0)) {
+    os << "lm_step_tolerance must be > 0, got " << lm_step_tolerance;
   } else {
     return true;
   }

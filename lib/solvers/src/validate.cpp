@@ -1,6 +1,7 @@
 #include "handeye/solvers/validate.h"
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -23,6 +24,83 @@ bool CheckPose(const Pose& pose, const std::string& id, const char* what, double
   }
   *message = "sample " + id + ": " + what + " " + why;
   return false;
+}
+
+// The conditioning part of CheckSamples, on the robot poses as the solvers see them.
+InputCheck CheckMotions(const std::vector<Pose>& world_from_hand, const SolverOptions& options) {
+  InputCheck check;
+  // Motions: each sample against the first and against its predecessor, which is O(n) and covers
+  // the spread of the whole set.
+  struct Motion {
+    Eigen::Vector3d axis;
+    double angle_rad;
+  };
+  std::vector<Motion> motions;
+  const double min_angle_rad = options.min_motion_rotation_deg / kDegPerRad;
+  auto add_motion = [&](std::size_t i, std::size_t j) {
+    const Pose& a_i = world_from_hand[i];
+    const Pose& a_j = world_from_hand[j];
+    const Eigen::Vector3d w = LogSO3(a_i.linear().transpose() * a_j.linear());
+    const double angle = w.norm();
+    if (angle >= min_angle_rad && angle > 0.0) motions.push_back({w / angle, angle});
+  };
+  for (std::size_t i = 1; i < world_from_hand.size(); ++i) {
+    add_motion(0, i);
+    if (i >= 2) add_motion(i - 1, i);
+  }
+  if (motions.size() < 2) {
+    std::ostringstream os;
+    os << "degenerate motion: fewer than two robot motions rotate by at least "
+       << options.min_motion_rotation_deg
+       << " deg, so the hand-eye rotation is not observable (tiny rotations or pure translations)";
+    check.status = SolveStatus::kDegenerate;
+    check.message = os.str();
+    return check;
+  }
+  std::size_t largest = 0;
+  for (std::size_t k = 1; k < motions.size(); ++k)
+    if (motions[k].angle_rad > motions[largest].angle_rad) largest = k;
+  double max_axis_angle_rad = 0.0;
+  for (const Motion& m : motions) {
+    // Axes are lines: the angle between a and -a is zero.
+    const double c = std::min(1.0, std::abs(m.axis.dot(motions[largest].axis)));
+    max_axis_angle_rad = std::max(max_axis_angle_rad, std::acos(c));
+  }
+  if (max_axis_angle_rad * kDegPerRad < options.min_axis_angle_deg) {
+    std::ostringstream os;
+    os << "degenerate motion: every robot rotation is about the same axis (largest angle between "
+          "motion axes "
+       << max_axis_angle_rad * kDegPerRad << " deg < " << options.min_axis_angle_deg
+       << " deg), so the hand-eye translation along that axis is not observable";
+    check.status = SolveStatus::kDegenerate;
+    check.message = os.str();
+    return check;
+  }
+  return check;
+}
+
+// The result guard shared by FinishResult and FinishFixedPointResult: false (and the result set to
+// kNumericalFailure with a message) for a non-finite, untouched identity or non-rotation estimate.
+bool GuardHandFromCam(const Pose& hand_from_cam, HandEyeResult* result) {
+  std::string why;
+  if (!IsFinite(hand_from_cam)) {
+    result->status = SolveStatus::kNumericalFailure;
+    result->message = "solver returned a non-finite transform";
+    return false;
+  }
+  if (hand_from_cam.matrix() == Eigen::Matrix4d::Identity()) {
+    // A floating-point solver never lands exactly on identity from real or noisy data; this is
+    // the untouched initial value some libraries return when they give up (OpenCV >= 4.10).
+    result->status = SolveStatus::kNumericalFailure;
+    result->message = "solver returned an untouched identity transform";
+    return false;
+  }
+  if (!IsRotation(hand_from_cam.linear(), 1e-6, &why)) {
+    result->status = SolveStatus::kNumericalFailure;
+    result->message = "solver returned a transform whose " + why;
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -68,78 +146,18 @@ InputCheck CheckSamples(const std::vector<PoseSample>& samples, const SolverOpti
   }
 
   // Conditioning, checked on the robot motions (the target motions have the same angles and
-  // conjugate axes). Motions: each sample against the first and against its predecessor, which is
-  // O(n) and covers the spread of the whole set.
-  struct Motion {
-    Eigen::Vector3d axis;
-    double angle_rad;
-  };
-  std::vector<Motion> motions;
-  const double min_angle_rad = options.min_motion_rotation_deg / kDegPerRad;
-  auto add_motion = [&](std::size_t i, std::size_t j) {
-    const Pose a_i = WorldFromHand(samples[i], options.setup);
-    const Pose a_j = WorldFromHand(samples[j], options.setup);
-    const Eigen::Vector3d w = LogSO3(a_i.linear().transpose() * a_j.linear());
-    const double angle = w.norm();
-    if (angle >= min_angle_rad && angle > 0.0) motions.push_back({w / angle, angle});
-  };
-  for (std::size_t i = 1; i < samples.size(); ++i) {
-    add_motion(0, i);
-    if (i >= 2) add_motion(i - 1, i);
-  }
-  if (motions.size() < 2) {
-    std::ostringstream os;
-    os << "degenerate motion: fewer than two robot motions rotate by at least "
-       << options.min_motion_rotation_deg
-       << " deg, so the hand-eye rotation is not observable (tiny rotations or pure translations)";
-    check.status = SolveStatus::kDegenerate;
-    check.message = os.str();
-    return check;
-  }
-  std::size_t largest = 0;
-  for (std::size_t k = 1; k < motions.size(); ++k)
-    if (motions[k].angle_rad > motions[largest].angle_rad) largest = k;
-  double max_axis_angle_rad = 0.0;
-  for (const Motion& m : motions) {
-    // Axes are lines: the angle between a and -a is zero.
-    const double c = std::min(1.0, std::abs(m.axis.dot(motions[largest].axis)));
-    max_axis_angle_rad = std::max(max_axis_angle_rad, std::acos(c));
-  }
-  if (max_axis_angle_rad * kDegPerRad < options.min_axis_angle_deg) {
-    std::ostringstream os;
-    os << "degenerate motion: every robot rotation is about the same axis (largest angle between "
-          "motion axes "
-       << max_axis_angle_rad * kDegPerRad << " deg < " << options.min_axis_angle_deg
-       << " deg), so the hand-eye translation along that axis is not observable";
-    check.status = SolveStatus::kDegenerate;
-    check.message = os.str();
-    return check;
-  }
-  return check;
+  // conjugate axes).
+  std::vector<Pose> world_from_hand;
+  world_from_hand.reserve(samples.size());
+  for (const PoseSample& s : samples) world_from_hand.push_back(WorldFromHand(s, options.setup));
+  return CheckMotions(world_from_hand, options);
 }
 
 void FinishResult(const std::vector<PoseSample>& samples, const Pose& hand_from_cam,
                   SolveStatus status, const std::string& message, const SolverOptions& options,
                   HandEyeResult* result) {
   result->setup = options.setup;
-  std::string why;
-  if (!IsFinite(hand_from_cam)) {
-    result->status = SolveStatus::kNumericalFailure;
-    result->message = "solver returned a non-finite transform";
-    return;
-  }
-  if (hand_from_cam.matrix() == Eigen::Matrix4d::Identity()) {
-    // A floating-point solver never lands exactly on identity from real or noisy data; this is
-    // the untouched initial value some libraries return when they give up (OpenCV >= 4.10).
-    result->status = SolveStatus::kNumericalFailure;
-    result->message = "solver returned an untouched identity transform";
-    return;
-  }
-  if (!IsRotation(hand_from_cam.linear(), 1e-6, &why)) {
-    result->status = SolveStatus::kNumericalFailure;
-    result->message = "solver returned a transform whose " + why;
-    return;
-  }
+  if (!GuardHandFromCam(hand_from_cam, result)) return;
   std::vector<Pose> world_from_target;
   world_from_target.reserve(samples.size());
   for (const PoseSample& s : samples)
@@ -151,6 +169,123 @@ void FinishResult(const std::vector<PoseSample>& samples, const Pose& hand_from_
                                  RotationDistanceRad(world_from_target[i], target) * kDegPerRad,
                                  TranslationDistanceM(world_from_target[i], target)});
   }
+  if (options.setup == Setup::kEyeInHand) {
+    result->flange_from_cam = hand_from_cam;
+    result->base_from_target = target;
+  } else {
+    result->base_from_cam = hand_from_cam;
+    result->flange_from_target = target;
+  }
+  result->status = status;
+  result->message = message;
+}
+
+Pose WorldFromHand(const FixedPointSample& sample, Setup setup) {
+  return setup == Setup::kEyeInHand ? sample.base_from_flange : sample.base_from_flange.inverse();
+}
+
+InputCheck CheckPointSamples(const std::vector<FixedPointSample>& samples,
+                             const SolverOptions& options) {
+  InputCheck check;
+  std::string why;
+  if (!options.IsValid(&why) || !options.fixed_point.IsValid(&why)) {
+    check.status = SolveStatus::kInvalidInput;
+    check.message = "invalid solver options: " + why;
+    return check;
+  }
+  if (static_cast<int>(samples.size()) < options.min_samples) {
+    check.status = SolveStatus::kInvalidInput;
+    check.message = "at least " + std::to_string(options.min_samples) +
+                    " samples are needed (two independent motions), got " +
+                    std::to_string(samples.size());
+    return check;
+  }
+  std::set<std::string> ids;
+  for (const FixedPointSample& s : samples) {
+    if (s.id.empty()) {
+      check.status = SolveStatus::kInvalidInput;
+      check.message = "a sample has an empty id";
+      return check;
+    }
+    if (!ids.insert(s.id).second) {
+      check.status = SolveStatus::kInvalidInput;
+      check.message = "sample id " + s.id + " appears twice";
+      return check;
+    }
+    if (!CheckPose(s.base_from_flange, s.id, "robot pose base_from_flange",
+                   options.rotation_tolerance, &check.message) ||
+        (s.cam_from_target && !CheckPose(*s.cam_from_target, s.id, "target pose cam_from_target",
+                                         options.rotation_tolerance, &check.message))) {
+      check.status = SolveStatus::kInvalidInput;
+      return check;
+    }
+    if (s.points.empty()) {
+      check.status = SolveStatus::kInvalidInput;
+      check.message = "sample " + s.id + ": has no point observation";
+      return check;
+    }
+    std::set<int> point_ids;
+    for (const PointObservation& p : s.points) {
+      if (!point_ids.insert(p.point_id).second) {
+        check.status = SolveStatus::kInvalidInput;
+        check.message = "sample " + s.id + ": point id " + std::to_string(p.point_id) +
+                        " appears twice";
+        return check;
+      }
+      if (!p.p_in_cam.allFinite()) {
+        check.status = SolveStatus::kInvalidInput;
+        check.message = "sample " + s.id + ": point " + std::to_string(p.point_id) +
+                        " has a non-finite coordinate (NaN or inf)";
+        return check;
+      }
+      if (!(p.p_in_cam.z() > 0.0)) {
+        check.status = SolveStatus::kInvalidInput;
+        check.message = "sample " + s.id + ": point " + std::to_string(p.point_id) +
+                        " has depth z <= 0 (a camera measures points in front of it only)";
+        return check;
+      }
+    }
+  }
+  std::vector<Pose> world_from_hand;
+  world_from_hand.reserve(samples.size());
+  for (const FixedPointSample& s : samples) world_from_hand.push_back(WorldFromHand(s, options.setup));
+  return CheckMotions(world_from_hand, options);
+}
+
+void FinishFixedPointResult(const std::vector<FixedPointSample>& samples,
+                            const std::vector<std::size_t>& accepted, const Pose& hand_from_cam,
+                            SolveStatus status, const std::string& message,
+                            const SolverOptions& options, HandEyeResult* result) {
+  result->setup = options.setup;
+  if (!GuardHandFromCam(hand_from_cam, result)) return;
+  // Mean of each point id over the accepted samples, in the world frame.
+  std::map<int, std::pair<Eigen::Vector3d, int>> sums;
+  for (std::size_t i : accepted) {
+    const Pose world_from_cam = WorldFromHand(samples[i], options.setup) * hand_from_cam;
+    for (const PointObservation& p : samples[i].points) {
+      auto& entry = sums.try_emplace(p.point_id, Eigen::Vector3d::Zero(), 0).first->second;
+      entry.first += world_from_cam * p.p_in_cam;
+      ++entry.second;
+    }
+  }
+  if (sums.empty()) {
+    result->status = SolveStatus::kNumericalFailure;
+    result->message = "no accepted sample left to evaluate the estimate on";
+    return;
+  }
+  std::map<int, Eigen::Vector3d> mean;
+  for (const auto& [id, entry] : sums) mean[id] = entry.first / entry.second;
+  result->residuals.clear();
+  for (std::size_t i : accepted) {
+    const Pose world_from_cam = WorldFromHand(samples[i], options.setup) * hand_from_cam;
+    double sum_sq = 0.0;
+    for (const PointObservation& p : samples[i].points)
+      sum_sq += (world_from_cam * p.p_in_cam - mean[p.point_id]).squaredNorm();
+    result->residuals.push_back(
+        {samples[i].id, 0.0, std::sqrt(sum_sq / static_cast<double>(samples[i].points.size()))});
+  }
+  // The lowest point id stands for the target: for a chessboard, corner 0 is the target origin.
+  const Pose target = MakePose(Eigen::Matrix3d::Identity(), mean.begin()->second);
   if (options.setup == Setup::kEyeInHand) {
     result->flange_from_cam = hand_from_cam;
     result->base_from_target = target;

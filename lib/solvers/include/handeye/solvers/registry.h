@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "handeye/solvers/fixed_point_types.h"
+#include "handeye/geometry/fixed_point_types.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye {

@@ -40,6 +40,36 @@ struct RejectedSample {
   std::string reason;
 };
 
+// One sample as an outlier screening saw it in one iteration (fixed-point methods, seed 000
+// section 3 / Fig. 6, docs/METHOD_YANG2025.md).
+struct ScreeningSample {
+  std::string id;
+  // P_B: the sample's first observed point predicted in the world frame (eye-in-hand: base) by the
+  // hand-eye estimate this iteration tested, metres.
+  Eigen::Vector3d p_in_base = Eigen::Vector3d::Zero();
+  // Per-axis Z-scores of P_B (rule "z-score"); zero for other rules.
+  Eigen::Vector3d z_score = Eigen::Vector3d::Zero();
+  // The rule's test statistic: max |Z| over axes and points ("z-score"), or the noise-weighted
+  // predictive chi-square of the sample ("chi-square").
+  double statistic = 0.0;
+  // Degrees of freedom of the chi-square (3 per point); 0 for "z-score".
+  int dof = 0;
+  // Threshold the statistic is compared with (3 for the paper's rule; the chi-square quantile).
+  double threshold = 0.0;
+  bool accepted = true;  // in the fit this iteration tested
+};
+
+// One iteration of an outlier screening: every sample's statistic, and what changed.
+struct ScreeningIteration {
+  std::string rule;  // "z-score" (seed 000 eq. 16-20) or "chi-square" (closed-loop)
+  std::vector<ScreeningSample> samples;
+  // "z-score": max - min of the z coordinate of P_B over the accepted samples (the paper's 2 mm
+  // criterion, largest over point ids), metres. 0 for other rules.
+  double z_range_m = 0.0;
+  std::vector<RejectedSample> removed;   // removed at this iteration, with why
+  std::vector<std::string> readmitted;   // earlier removals accepted again at this iteration
+};
+
 // What every solver returns. For eye-in-hand, flange_from_cam and base_from_target are the
 // answer; for eye-to-hand, base_from_cam and flange_from_target. The pair that does not belong to
 // `setup` is left at identity and is never written out.
@@ -57,6 +87,8 @@ struct HandEyeResult {
   std::vector<std::string> warnings;      // e.g. "Andreff is weak with few poses"
   int iterations = 0;                     // 0 for closed-form methods
   double elapsed_s = 0.0;
+  // Fixed-point methods with an outlier screening: every iteration, in order (empty otherwise).
+  std::vector<ScreeningIteration> screening;
 
   // True when status is kConverged or kMaxIterations; then the transforms are finite rotations.
   bool usable() const;
@@ -64,6 +96,39 @@ struct HandEyeResult {
   const Pose& camera_mount() const;
   // The target mount for this setup: base_from_target (eye-in-hand) or flange_from_target.
   const Pose& target_mount() const;
+};
+
+// Options of the fixed-point methods (seed 000; docs/METHOD_YANG2025.md). The noise model of one
+// measured point p_in_cam = (x, y, z), deprojected from a pixel (u, v) with a measured depth z
+// (seed 000 eq. 2), is, to first order,
+//   Sigma = sigma_z^2 d d^T + sigma_l^2 (e_x e_x^T + e_y e_y^T) + floor^2 I,
+//   sigma_z = depth_sigma_at_1m_m * z^2 (z in metres), d = p_in_cam / z,
+//   sigma_l = pixel_sigma_px * z / focal_px,
+// in the camera frame. The closed-loop method weights by Sigma^-1 and tests each sample with it.
+struct FixedPointOptions {
+  // Depth noise (1 sigma) at 1 m; stereo depth error grows with the range squared. 0.01 m is
+  // 2.5 mm at 0.5 m, a D405 after averaging 5 frames (sim::Yang2025Options::depth_noise_fraction).
+  double depth_sigma_at_1m_m = 0.01;
+  // Corner detection noise (1 sigma per pixel coordinate) and the focal length that turns it into
+  // metres at depth z (fx; the D405 colour stream at 1280x720 has about 650 px).
+  double pixel_sigma_px = 0.3;
+  double focal_px = 650.0;
+  // Added isotropically so Sigma stays invertible when a sigma above is zero, metres.
+  double sigma_floor_m = 1e-6;
+
+  // Paper's screening (yang2025): |Z| above this is an outlier (seed 000 section 3, step 2).
+  double zscore_threshold = 3.0;
+  // Paper's stop criterion (step 4): iterate while max - min of z of P_B exceeds this, metres.
+  double z_range_m = 0.002;
+  // Closed-loop screening: a good sample is removed with this probability (chi-square false alarm
+  // rate per sample). 1e-3 over 20 samples removes 0.02 good samples per calibration.
+  double outlier_false_alarm = 1e-3;
+  // Upper bound on screening iterations (each removes at most one sample in closed-loop).
+  int max_screening_iterations = 20;
+  // Levenberg-Marquardt refinement: iteration limit and relative step tolerance.
+  int max_lm_iterations = 100;
+  double lm_step_tolerance = 1e-13;
+  bool IsValid(std::string* why) const;
 };
 
 // Options shared by every solver: input validation and degeneracy checks (done before solving).
@@ -83,9 +148,16 @@ struct SolverOptions {
   // OpenCV 4.6's Tsai, Horaud and Daniilidis return a wrong rotation (off by up to 180 deg, no
   // error) when the hand-eye rotation is near 180 deg, as for a camera looking down in eye-to-hand
   // (tests/solvers/baselines_test.cpp, OpenCvConditioning). With this on, the OpenCV adapter first
-  // rotates the camera frame by a Park-Martin estimate R0 (an exact change of frame: cam' = R0 cam),
-  // so OpenCV solves for X' = X R0^T near identity, and returns X = X' R0. Off: OpenCV as it comes.
+  // estimates the rotation with Park-Martin (log map, no singularity there); if that rotation
+  // exceeds opencv_condition_min_angle_deg it rotates the camera frame by it (an exact change of
+  // frame: cam' = R0 cam), lets OpenCV solve for X' = X R0^T near identity, and returns X = X' R0.
+  // Below the threshold OpenCV runs as it comes, so each baseline keeps its own weighting (near
+  // identity, Tsai's tan(theta/2) equations weigh like Horaud's quaternion fit).
   bool opencv_condition_rotation = true;
+  // Tsai's parameters tan(theta/2) grow past 1.7 above 120 deg: the conditioning starts there.
+  double opencv_condition_min_angle_deg = 120.0;
+  // Used by the fixed-point methods only (MethodInput::kFixedPoints).
+  FixedPointOptions fixed_point;
   bool IsValid(std::string* why) const;
 };
 

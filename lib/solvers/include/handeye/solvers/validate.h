@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "handeye/geometry/fixed_point_types.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye {
@@ -31,5 +32,27 @@ Pose WorldFromHand(const PoseSample& sample, Setup setup);
 void FinishResult(const std::vector<PoseSample>& samples, const Pose& hand_from_cam,
                   SolveStatus status, const std::string& message, const SolverOptions& options,
                   HandEyeResult* result);
+
+// The same checks for fixed-point samples (seed 000). kInvalidInput, naming the sample: invalid
+// options (SolverOptions or its fixed_point part), fewer than min_samples, empty or duplicate ids,
+// a non-finite or non-orthonormal robot pose (or cam_from_target when given), a sample with no
+// point, a point id twice in one sample, a non-finite point or one with depth z <= 0.
+// kDegenerate: the robot motions, as in CheckSamples.
+InputCheck CheckPointSamples(const std::vector<FixedPointSample>& samples,
+                             const SolverOptions& options);
+
+Pose WorldFromHand(const FixedPointSample& sample, Setup setup);
+
+// FinishResult for the fixed-point methods. The common residual of a fixed-point sample
+// (docs/METHODS.md): each of its points predicted in the world frame (eye-in-hand: base),
+// world_from_hand_i * hand_from_cam * p_in_cam, against the mean of that point id over the accepted
+// samples; translation_m is the RMS of these distances over the sample's points, rotation_deg = 0.
+// One residual per accepted sample, in the order of `accepted` (indices into `samples`). The target
+// mount is the mean of the lowest point id with an identity rotation (the rotation of the target is
+// not estimated; for a chessboard, corner 0 is the target origin). Same guard as FinishResult.
+void FinishFixedPointResult(const std::vector<FixedPointSample>& samples,
+                            const std::vector<std::size_t>& accepted, const Pose& hand_from_cam,
+                            SolveStatus status, const std::string& message,
+                            const SolverOptions& options, HandEyeResult* result);
 
 }  // namespace handeye

@@ -1,7 +1,8 @@
 // Input of the fixed-point methods (seed 000, Yang et al. 2025): per sample, the robot pose and the
 // 3D position in the camera frame of one or more target points, each point id fixed in the base
 // frame: p_in_base(id) = base_from_flange_i * flange_from_cam * p_in_cam_i(id) for every sample i.
-// Frames and units: docs/FRAMES.md (metres).
+// Frames and units: docs/FRAMES.md (metres). A plain data type in geometry so that sim (its
+// yang2025 scenario) and io can produce it without depending on the solvers.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,0 +1,36 @@
+// Cramer-Rao bound of the hand-eye transform under the fixed-point noise model (seed 000;
+// docs/METHOD_YANG2025.md, "Cramer-Rao bound"). Measurement model of one point of one sample:
+//   p_in_cam = hand_from_cam^-1 * world_from_hand_i^-1 * p_in_world(k) + n,  n ~ N(0, Sigma),
+// Sigma = PointCovarianceInCam (lib/solvers fixed_point.h) at the true point. Unknowns: the 6 pose
+// parameters of X (rotation R Exp(w), translation t + dt) and the 3 of every point id seen by at
+// least two samples. Fisher information F = sum J^T Sigma^-1 J; the bound on X is the X block of
+// F^-1 (a Schur complement), which no unbiased estimator beats.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "handeye/geometry/fixed_point_types.h"
+#include "handeye/solvers/types.h"
+
+namespace handeye::evaluation {
+
+struct FixedPointCrb {
+  bool ok = false;
+  std::string message;
+  // Covariance bound of (w [rad], dt [m]), w the rotation error vector in the camera frame of X.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  // Expected RMS errors: sqrt(trace) of the rotation block (in degrees) and of the translation
+  // block.
+  double rotation_rms_deg = 0.0;
+  double translation_rms_m = 0.0;
+};
+
+// `samples` should carry the true points (noise-free p_in_cam): the bound is evaluated at the
+// truth. Uses options.setup and options.fixed_point (noise model). ok = false with a message when
+// the information matrix is singular (too few samples, too little rotation).
+FixedPointCrb FixedPointCramerRao(const std::vector<FixedPointSample>& samples,
+                                  const Pose& hand_from_cam, const SolverOptions& options);
+
+}  // namespace handeye::evaluation

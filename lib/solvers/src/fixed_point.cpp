@@ -1,0 +1,890 @@
+#include "handeye/solvers/fixed_point.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <unsupported/Eigen/NonLinearOptimization>
+#include <unsupported/Eigen/NumericalDiff>
+
+#include "handeye/solvers/validate.h"
+
+namespace handeye {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d s;
+  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return s;
+}
+
+std::vector<std::size_t> AllIndices(std::size_t n) {
+  std::vector<std::size_t> indices(n);
+  for (std::size_t i = 0; i < n; ++i) indices[i] = i;
+  return indices;
+}
+
+// Point ids observed by at least two of the samples `indices`, each mapped to a parameter slot.
+std::map<int, int> SharedPointSlots(const std::vector<FixedPointSample>& samples,
+                                    const std::vector<std::size_t>& indices) {
+  std::map<int, int> count;
+  for (std::size_t i : indices)
+    for (const PointObservation& p : samples[i].points) ++count[p.point_id];
+  std::map<int, int> slots;
+  for (const auto& [id, n] : count)
+    if (n >= 2) slots.emplace(id, static_cast<int>(slots.size()));
+  return slots;
+}
+
+// Solves the least-squares system a x = b by SVD (seed 000 eq. 11-15: x = V Sigma^-1 U^T b), with
+// the rank reported through the inverse condition number.
+Eigen::VectorXd SvdSolve(const Eigen::MatrixXd& a, const Eigen::VectorXd& b,
+                         double* inverse_condition) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  *inverse_condition = s(0) > 0.0 ? s(s.size() - 1) / s(0) : 0.0;
+  Eigen::VectorXd y = svd.matrixU().transpose() * b;  // eq. (14): Y_i = u_i^T b / sigma_i
+  for (Eigen::Index i = 0; i < y.size(); ++i) y(i) = s(i) > 0.0 ? y(i) / s(i) : 0.0;
+  return svd.matrixV() * y;  // eq. (15)
+}
+
+// Below this inverse condition number a linear design matrix is treated as rank deficient.
+constexpr double kMinInverseCondition = 1e-10;
+
+LinearFixedPointEstimate FromUnknowns(const Eigen::VectorXd& x, double inverse_condition,
+                                      std::size_t rows, std::size_t unknowns) {
+  LinearFixedPointEstimate e;
+  e.inverse_condition = inverse_condition;
+  if (rows < unknowns || !(inverse_condition > kMinInverseCondition) || !x.allFinite()) {
+    std::ostringstream os;
+    os << "the linear fixed-point system is rank deficient (" << rows << " equations, " << unknowns
+       << " unknowns, inverse condition " << inverse_condition
+       << "): too few samples (one point needs at least 5) or too little rotation";
+    e.status = SolveStatus::kDegenerate;
+    e.message = os.str();
+    return e;
+  }
+  e.rotation_raw.col(0) = x.segment<3>(0);
+  e.rotation_raw.col(1) = x.segment<3>(3);
+  e.rotation_raw.col(2) = x.segment<3>(6);
+  e.translation_m = x.segment<3>(9);
+  e.status = SolveStatus::kConverged;
+  return e;
+}
+
+// ---- The weighted problem of closed-loop: parameters X = (R, t) and P_B(k) for every slot k. ----
+
+struct Observation {
+  std::size_t sample = 0;
+  int slot = 0;
+  Eigen::Vector3d p_in_cam = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d whiten = Eigen::Matrix3d::Identity();  // L^-1 with Sigma = L L^T
+  Eigen::Matrix3d world_from_hand_rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d world_from_hand_translation = Eigen::Vector3d::Zero();
+};
+
+struct State {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> points;  // per slot, world frame
+};
+
+Observation MakeObservation(const FixedPointSample& s, std::size_t sample, int slot,
+                            const Eigen::Vector3d& p_in_cam, const SolverOptions& options) {
+  Observation o;
+  o.sample = sample;
+  o.slot = slot;
+  o.p_in_cam = p_in_cam;
+  const Eigen::Matrix3d sigma = PointCovarianceInCam(p_in_cam, options.fixed_point);
+  const Eigen::LLT<Eigen::Matrix3d> llt(sigma);
+  o.whiten = llt.matrixL().solve(Eigen::Matrix3d::Identity());
+  const Pose w = WorldFromHand(s, options.setup);
+  o.world_from_hand_rotation = w.linear();
+  o.world_from_hand_translation = w.translation();
+  return o;
+}
+
+// Predicted point in the camera frame and the whitened residual e = L^-1 (pred - p).
+Eigen::Vector3d Predict(const Observation& o, const State& x) {
+  const Eigen::Vector3d in_hand =
+      o.world_from_hand_rotation.transpose() * (x.points[o.slot] - o.world_from_hand_translation);
+  return x.rotation.transpose() * (in_hand - x.translation);
+}
+
+struct Problem {
+  std::vector<Observation> obs;
+  std::map<int, int> slots;  // point id -> slot
+  int num_slots() const { return static_cast<int>(slots.size()); }
+};
+
+Problem BuildProblem(const std::vector<FixedPointSample>& samples,
+                     const std::vector<std::size_t>& indices, const SolverOptions& options) {
+  Problem problem;
+  problem.slots = SharedPointSlots(samples, indices);
+  for (std::size_t i : indices)
+    for (const PointObservation& p : samples[i].points) {
+      const auto it = problem.slots.find(p.point_id);
+      if (it != problem.slots.end())
+        problem.obs.push_back(MakeObservation(samples[i], i, it->second, p.p_in_cam, options));
+    }
+  return problem;
+}
+
+// Normal equations in the block form of the problem (X block 6x6, P blocks 3x3, coupling 6x3).
+struct Normal {
+  Eigen::Matrix<double, 6, 6> hxx = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> gx = Eigen::Matrix<double, 6, 1>::Zero();
+  std::vector<Eigen::Matrix<double, 6, 3>> hxp;
+  std::vector<Eigen::Matrix3d> hpp;
+  std::vector<Eigen::Vector3d> gp;
+  double cost = 0.0;
+};
+
+// Jacobian of the whitened residual of one observation: d/d(omega, dt) (with R <- R Exp(omega),
+// t <- t + dt) and d/dP.
+void ObservationJacobian(const Observation& o, const State& x, const Eigen::Vector3d& pred,
+                         Eigen::Matrix<double, 3, 6>* j_x, Eigen::Matrix3d* j_p) {
+  j_x->leftCols<3>() = o.whiten * Skew(pred);
+  j_x->rightCols<3>() = -o.whiten * x.rotation.transpose();
+  *j_p = o.whiten * x.rotation.transpose() * o.world_from_hand_rotation.transpose();
+}
+
+Normal BuildNormal(const Problem& problem, const State& x) {
+  Normal n;
+  n.hxp.assign(problem.num_slots(), Eigen::Matrix<double, 6, 3>::Zero());
+  n.hpp.assign(problem.num_slots(), Eigen::Matrix3d::Zero());
+  n.gp.assign(problem.num_slots(), Eigen::Vector3d::Zero());
+  Eigen::Matrix<double, 3, 6> j_x;
+  Eigen::Matrix3d j_p;
+  for (const Observation& o : problem.obs) {
+    const Eigen::Vector3d pred = Predict(o, x);
+    const Eigen::Vector3d e = o.whiten * (pred - o.p_in_cam);
+    ObservationJacobian(o, x, pred, &j_x, &j_p);
+    n.hxx += j_x.transpose() * j_x;
+    n.gx += j_x.transpose() * e;
+    n.hxp[o.slot] += j_x.transpose() * j_p;
+    n.hpp[o.slot] += j_p.transpose() * j_p;
+    n.gp[o.slot] += j_p.transpose() * e;
+    n.cost += e.squaredNorm();
+  }
+  return n;
+}
+
+double Cost(const Problem& problem, const State& x) {
+  double cost = 0.0;
+  for (const Observation& o : problem.obs)
+    cost += (o.whiten * (Predict(o, x) - o.p_in_cam)).squaredNorm();
+  return cost;
+}
+
+// Schur complement of the P blocks: S = Hxx - sum Hxp Hpp^-1 Hxp^T (with damping lambda).
+Eigen::Matrix<double, 6, 6> Schur(const Normal& n, double lambda,
+                                  std::vector<Eigen::Matrix3d>* hpp_inv) {
+  Eigen::Matrix<double, 6, 6> s = n.hxx;
+  s.diagonal() *= (1.0 + lambda);
+  hpp_inv->resize(n.hpp.size());
+  for (std::size_t k = 0; k < n.hpp.size(); ++k) {
+    Eigen::Matrix3d h = n.hpp[k];
+    h.diagonal() *= (1.0 + lambda);
+    (*hpp_inv)[k] = h.inverse();
+    s -= n.hxp[k] * (*hpp_inv)[k] * n.hxp[k].transpose();
+  }
+  return s;
+}
+
+struct FitResult {
+  State state;
+  SolveStatus status = SolveStatus::kConverged;
+  std::string message;
+  int iterations = 0;
+  double cost = 0.0;
+  Eigen::Matrix<double, 6, 6> cov_xx = Eigen::Matrix<double, 6, 6>::Zero();  // S^-1 at the end
+  std::vector<Eigen::Matrix3d> hpp_inv;
+  std::vector<Eigen::Matrix<double, 6, 3>> hxp;
+};
+
+// Levenberg-Marquardt on SO(3) x R^3 x R^(3K) with the P blocks eliminated by the Schur complement.
+FitResult Fit(const Problem& problem, State x, const FixedPointOptions& options) {
+  FitResult fit;
+  double lambda = 1e-6;
+  Normal n = BuildNormal(problem, x);
+  for (int it = 0; it < options.max_lm_iterations; ++it) {
+    fit.iterations = it + 1;
+    std::vector<Eigen::Matrix3d> hpp_inv;
+    bool accepted = false;
+    bool converged = false;
+    for (int tries = 0; tries < 30 && !accepted; ++tries) {
+      const Eigen::Matrix<double, 6, 6> s = Schur(n, lambda, &hpp_inv);
+      Eigen::Matrix<double, 6, 1> rhs = -n.gx;
+      for (std::size_t k = 0; k < hpp_inv.size(); ++k) rhs += n.hxp[k] * hpp_inv[k] * n.gp[k];
+      const Eigen::Matrix<double, 6, 1> dx = s.ldlt().solve(rhs);
+      State trial = x;
+      trial.rotation = x.rotation * ExpSO3(dx.head<3>());
+      trial.translation = x.translation + dx.tail<3>();
+      double step_sq = dx.squaredNorm();
+      for (std::size_t k = 0; k < hpp_inv.size(); ++k) {
+        const Eigen::Vector3d dp = hpp_inv[k] * (-n.gp[k] - n.hxp[k].transpose() * dx);
+        trial.points[k] += dp;
+        step_sq += dp.squaredNorm();
+      }
+      double scale_sq = x.translation.squaredNorm() + 1.0;
+      const double trial_cost =
+          dx.allFinite() ? Cost(problem, trial) : std::numeric_limits<double>::infinity();
+      if (trial_cost <= n.cost) {
+        accepted = true;
+        converged = std::sqrt(step_sq) <= options.lm_step_tolerance * std::sqrt(scale_sq) ||
+                    n.cost - trial_cost <= 1e-15 * n.cost;
+        x = trial;
+        lambda = std::max(lambda / 10.0, 1e-12);
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    n = BuildNormal(problem, x);
+    if (!accepted || converged) break;
+    if (it + 1 == options.max_lm_iterations) fit.status = SolveStatus::kMaxIterations;
+  }
+  fit.state = x;
+  fit.cost = n.cost;
+  const Eigen::Matrix<double, 6, 6> s = Schur(n, 0.0, &fit.hpp_inv);
+  fit.hxp = n.hxp;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(s);
+  const double min_eig = eig.eigenvalues()(0), max_eig = eig.eigenvalues()(5);
+  if (!(min_eig > 1e-14 * max_eig)) {
+    fit.status = SolveStatus::kDegenerate;
+    fit.message =
+        "the fixed-point problem does not determine the hand-eye transform (information "
+        "matrix singular): too few samples or too little rotation";
+    return fit;
+  }
+  fit.cov_xx = s.inverse();
+  return fit;
+}
+
+// Initial state for a problem from a hand-eye estimate: P_B(k) as the mean of the predictions.
+State InitialState(const Problem& problem, const Pose& hand_from_cam) {
+  State x;
+  x.rotation = hand_from_cam.linear();
+  x.translation = hand_from_cam.translation();
+  x.points.assign(problem.num_slots(), Eigen::Vector3d::Zero());
+  std::vector<int> count(problem.num_slots(), 0);
+  for (const Observation& o : problem.obs) {
+    x.points[o.slot] +=
+        o.world_from_hand_rotation * (hand_from_cam * o.p_in_cam) + o.world_from_hand_translation;
+    ++count[o.slot];
+  }
+  for (int k = 0; k < problem.num_slots(); ++k) x.points[k] /= std::max(1, count[k]);
+  return x;
+}
+
+Pose HandFromCam(const State& x) { return MakePose(x.rotation, x.translation); }
+
+// Predictive chi-square of sample i against a fit that did not use it: whitened residuals with the
+// covariance I + J C J^T (measurement noise + estimation uncertainty). dof = 3 per point used.
+double PredictiveChiSquare(const std::vector<FixedPointSample>& samples, std::size_t i,
+                           const Problem& fit_problem, const FitResult& fit,
+                           const SolverOptions& options, int* dof) {
+  std::vector<Observation> obs;
+  for (const PointObservation& p : samples[i].points) {
+    const auto it = fit_problem.slots.find(p.point_id);
+    if (it != fit_problem.slots.end())
+      obs.push_back(MakeObservation(samples[i], i, it->second, p.p_in_cam, options));
+  }
+  *dof = 3 * static_cast<int>(obs.size());
+  if (obs.empty()) return 0.0;
+  const int m = static_cast<int>(obs.size());
+  Eigen::VectorXd e(3 * m);
+  Eigen::MatrixXd a(3 * m, 6);  // J_x - J_p B^T
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Identity(3 * m, 3 * m);
+  std::vector<Eigen::Matrix3d> j_p(m);
+  Eigen::Matrix<double, 3, 6> j_x;
+  for (int r = 0; r < m; ++r) {
+    const Eigen::Vector3d pred = Predict(obs[r], fit.state);
+    e.segment<3>(3 * r) = obs[r].whiten * (pred - obs[r].p_in_cam);
+    ObservationJacobian(obs[r], fit.state, pred, &j_x, &j_p[r]);
+    const int k = obs[r].slot;
+    a.middleRows<3>(3 * r) = j_x - j_p[r] * fit.hpp_inv[k] * fit.hxp[k].transpose();
+  }
+  for (int r = 0; r < m; ++r)
+    for (int c = 0; c < m; ++c)
+      if (obs[r].slot == obs[c].slot)
+        cov.block<3, 3>(3 * r, 3 * c) += j_p[r] * fit.hpp_inv[obs[r].slot] * j_p[c].transpose();
+  cov += a * fit.cov_xx * a.transpose();
+  return e.dot(cov.ldlt().solve(e));
+}
+
+// P_B of the first point of each sample under hand_from_cam.
+Eigen::Vector3d FirstPointInWorld(const FixedPointSample& s, const Pose& hand_from_cam,
+                                  Setup setup) {
+  return WorldFromHand(s, setup) * (hand_from_cam * s.points.front().p_in_cam);
+}
+
+std::string FormatMm(double m) {
+  std::ostringstream os;
+  os.precision(3);
+  os << m * 1e3 << " mm";
+  return os.str();
+}
+
+// ---- The paper's LM (eq. 21-25) through Eigen's unsupported LevenbergMarquardt. ----
+
+struct QuaternionFunctor {
+  using Scalar = double;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+
+  struct Term {
+    int slot;
+    Eigen::Matrix3d r_i;
+    Eigen::Vector3d t_i;
+    Eigen::Vector3d p_in_cam;
+  };
+  std::vector<Term> terms;
+  int num_slots = 0;
+  bool normalise = true;
+
+  int inputs() const { return 7; }
+  int values() const { return 3 * static_cast<int>(terms.size()); }
+
+  Eigen::Matrix3d Model(const Eigen::VectorXd& h) const {
+    Eigen::Vector4d q = h.head<4>();
+    if (normalise) q /= q.norm();
+    return RotationFromQuaternionHamilton(q);
+  }
+
+  int operator()(const Eigen::VectorXd& h, Eigen::VectorXd& f) const {
+    const Eigen::Matrix3d r = Model(h);
+    const Eigen::Vector3d t = h.tail<3>();
+    std::vector<Eigen::Vector3d> mean(num_slots, Eigen::Vector3d::Zero());
+    std::vector<int> count(num_slots, 0);
+    std::vector<Eigen::Vector3d> in_base(terms.size());
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+      in_base[k] = terms[k].r_i * (r * terms[k].p_in_cam + t) + terms[k].t_i;
+      mean[terms[k].slot] += in_base[k];
+      ++count[terms[k].slot];
+    }
+    for (int s = 0; s < num_slots; ++s) mean[s] /= std::max(1, count[s]);  // eq. (23)
+    for (std::size_t k = 0; k < terms.size(); ++k)
+      f.segment<3>(3 * k) = in_base[k] - mean[terms[k].slot];  // eq. (24)
+    return 0;
+  }
+};
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> PopulationZScores(const std::vector<Eigen::Vector3d>& values) {
+  const double n = static_cast<double>(values.size());
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : values) mean += v;
+  mean /= n;  // eq. (18)
+  Eigen::Vector3d var = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : values) var += (v - mean).cwiseAbs2();
+  const Eigen::Vector3d sigma = (var / n).cwiseSqrt();  // eq. (19): 1/n, the population sigma
+  std::vector<Eigen::Vector3d> z;
+  for (const Eigen::Vector3d& v : values) {
+    Eigen::Vector3d zi;
+    for (int a = 0; a < 3; ++a)
+      zi(a) = sigma(a) > 0.0 ? (v(a) - mean(a)) / sigma(a) : 0.0;  // eq. (20)
+    z.push_back(zi);
+  }
+  return z;
+}
+
+namespace {
+
+// The printed initial value: eq. (10) in the given order, SVD, Gram-Schmidt, t0 as solved.
+bool PaperInitial(const std::vector<FixedPointSample>& samples,
+                  const std::vector<std::size_t>& indices, const SolverOptions& options,
+                  Pose* hand_from_cam, HandEyeResult* result) {
+  const LinearFixedPointEstimate lin = SolveConsecutiveLinear(samples, indices, options.setup);
+  if (lin.status != SolveStatus::kConverged) {
+    result->status = lin.status;
+    result->message = lin.message;
+    return false;
+  }
+  const Eigen::Matrix3d r = GramSchmidt(lin.rotation_raw);
+  if (!(r.determinant() > 0.0)) {
+    result->status = SolveStatus::kNumericalFailure;
+    result->message =
+        "Gram-Schmidt on the linear solution returned a left-handed frame (det = -1); "
+        "the printed method cannot continue (closed-loop projects to SO(3) instead)";
+    return false;
+  }
+  *hand_from_cam = MakePose(r, lin.translation_m);
+  return true;
+}
+
+constexpr const char* kAxisName[3] = {"x", "y", "z"};
+
+// yang2025 (screen = true) and method-b (screen = false).
+HandEyeResult SolvePaper(const std::vector<FixedPointSample>& samples, const SolverOptions& options,
+                         bool screen, const char* name) {
+  const auto start = Clock::now();
+  HandEyeResult result;
+  result.method = name;
+  result.setup = options.setup;
+  const InputCheck check = CheckPointSamples(samples, options);
+  if (!check.ok()) {
+    result.status = check.status;
+    result.message = check.message;
+    return result;
+  }
+  const FixedPointOptions& fp = options.fixed_point;
+  std::vector<std::size_t> accepted = AllIndices(samples.size());
+  Pose x0;
+  if (!PaperInitial(samples, accepted, options, &x0, &result)) return result;
+  if (screen) {
+    // Seed 000 section 3, steps 1-4. Reading of step 4 (docs/METHOD_YANG2025.md): after each
+    // removal and re-solve, stop when the z range of P_B is at most z_range_m; otherwise screen
+    // again with the same |Z| > 3 rule; stop when that rule removes nothing (the criterion is then
+    // reported unmet).
+    constexpr std::size_t kMinAccepted = 5;  // the linear system of eq. (10) needs 5 samples
+    for (int it = 0; it <= fp.max_screening_iterations; ++it) {
+      ScreeningIteration record;
+      record.rule = "z-score";
+      std::map<int, std::vector<Eigen::Vector3d>> per_id;
+      std::map<int, std::vector<std::size_t>> owner;  // position in `accepted`
+      for (std::size_t a = 0; a < accepted.size(); ++a) {
+        const FixedPointSample& s = samples[accepted[a]];
+        const Pose world_from_cam = WorldFromHand(s, options.setup) * x0;
+        for (const PointObservation& p : s.points) {
+          per_id[p.point_id].push_back(world_from_cam * p.p_in_cam);
+          owner[p.point_id].push_back(a);
+        }
+      }
+      std::vector<double> max_abs_z(accepted.size(), 0.0);
+      std::vector<Eigen::Vector3d> z_first(accepted.size(), Eigen::Vector3d::Zero());
+      std::vector<int> worst_axis(accepted.size(), 0);
+      std::vector<bool> have_first(accepted.size(), false);
+      double z_range = 0.0;
+      for (const auto& [id, values] : per_id) {
+        const std::vector<Eigen::Vector3d> z = PopulationZScores(values);
+        double lo = values.front().z(), hi = lo;
+        for (std::size_t v = 0; v < values.size(); ++v) {
+          const std::size_t a = owner[id][v];
+          lo = std::min(lo, values[v].z());
+          hi = std::max(hi, values[v].z());
+          Eigen::Index axis = 0;
+          const double m = z[v].cwiseAbs().maxCoeff(&axis);
+          if (m > max_abs_z[a]) {
+            max_abs_z[a] = m;
+            worst_axis[a] = static_cast<int>(axis);
+          }
+          if (!have_first[a] && samples[accepted[a]].points.front().point_id == id) {
+            z_first[a] = z[v];
+            have_first[a] = true;
+          }
+        }
+        z_range = std::max(z_range, hi - lo);
+      }
+      record.z_range_m = z_range;
+      for (std::size_t a = 0; a < accepted.size(); ++a) {
+        ScreeningSample ss;
+        ss.id = samples[accepted[a]].id;
+        ss.p_in_base = FirstPointInWorld(samples[accepted[a]], x0, options.setup);
+        ss.z_score = z_first[a];
+        ss.statistic = max_abs_z[a];
+        ss.threshold = fp.zscore_threshold;
+        record.samples.push_back(ss);
+      }
+      const bool criterion_met = it > 0 && z_range <= fp.z_range_m;
+      std::vector<std::size_t> keep;
+      if (!criterion_met && it < fp.max_screening_iterations) {
+        for (std::size_t a = 0; a < accepted.size(); ++a) {
+          if (max_abs_z[a] > fp.zscore_threshold) {
+            std::ostringstream why;
+            why << "z-score screening iteration " << it + 1 << ": |Z| = " << max_abs_z[a] << " > "
+                << fp.zscore_threshold << " on " << kAxisName[worst_axis[a]];
+            record.removed.push_back({samples[accepted[a]].id, why.str()});
+          } else {
+            keep.push_back(accepted[a]);
+          }
+        }
+        if (!record.removed.empty() && keep.size() < kMinAccepted) {
+          result.warnings.push_back("z-score screening stopped: removing " +
+                                    std::to_string(record.removed.size()) +
+                                    " more samples would leave fewer than 5");
+          record.removed.clear();
+        }
+      }
+      result.screening.push_back(record);
+      if (record.removed.empty()) {
+        if (!criterion_met)
+          result.warnings.push_back("z-score screening: the z range of P_B is " +
+                                    FormatMm(z_range) + " > " + FormatMm(fp.z_range_m) +
+                                    (it == fp.max_screening_iterations
+                                         ? " at max_screening_iterations"
+                                         : " but no sample has |Z| above the threshold"));
+        break;
+      }
+      for (const RejectedSample& r : record.removed) result.rejected.push_back(r);
+      accepted = keep;
+      if (!PaperInitial(samples, accepted, options, &x0, &result)) return result;
+    }
+  }
+  const QuaternionLmResult lm = RefineQuaternionLm(samples, accepted, x0, true, options);
+  result.iterations = lm.iterations;
+  result.elapsed_s = SecondsSince(start);
+  FinishFixedPointResult(samples, accepted, lm.hand_from_cam, lm.status,
+                         std::string(name) + ": " + std::to_string(accepted.size()) + " of " +
+                             std::to_string(samples.size()) + " samples, LM " +
+                             (lm.status == SolveStatus::kConverged ? "converged" : "at its limit"),
+                         options, &result);
+  return result;
+}
+
+}  // namespace
+
+Eigen::Matrix3d PointCovarianceInCam(const Eigen::Vector3d& p_in_cam,
+                                     const FixedPointOptions& options) {
+  const double z = p_in_cam.z();
+  const double sigma_z = options.depth_sigma_at_1m_m * z * z;
+  const double sigma_l = options.pixel_sigma_px * z / options.focal_px;
+  const Eigen::Vector3d d = p_in_cam / z;
+  Eigen::Matrix3d sigma = sigma_z * sigma_z * d * d.transpose();
+  sigma(0, 0) += sigma_l * sigma_l;
+  sigma(1, 1) += sigma_l * sigma_l;
+  sigma.diagonal().array() += options.sigma_floor_m * options.sigma_floor_m;
+  return sigma;
+}
+
+double ChiSquareQuantile(int dof, double tail_probability) {
+  // Regularised lower incomplete gamma P(a, x) by its series (converges for every x > 0).
+  const double a = 0.5 * dof;
+  auto cdf = [a](double x) {
+    const double half = 0.5 * x;
+    if (half <= 0.0) return 0.0;
+    double term = 1.0 / a, sum = term;
+    for (int n = 1; n < 100000; ++n) {
+      term *= half / (a + n);
+      sum += term;
+      if (term < sum * 1e-16) break;
+    }
+    return std::exp(a * std::log(half) - half - std::lgamma(a)) * sum;
+  };
+  double lo = 0.0, hi = std::max(10.0, 4.0 * dof);
+  while (1.0 - cdf(hi) > tail_probability) hi *= 2.0;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (1.0 - cdf(mid) > tail_probability ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+LinearFixedPointEstimate SolveConsecutiveLinear(const std::vector<FixedPointSample>& samples,
+                                                const std::vector<std::size_t>& indices,
+                                                Setup setup) {
+  // For each point id, the samples (in the given order) that observe it.
+  std::map<int, std::vector<std::pair<std::size_t, Eigen::Vector3d>>> by_id;
+  for (std::size_t i : indices)
+    for (const PointObservation& p : samples[i].points)
+      by_id[p.point_id].push_back({i, p.p_in_cam});
+  std::size_t rows = 0;
+  for (const auto& entry : by_id)
+    rows += 3 * (entry.second.size() > 0 ? entry.second.size() - 1 : 0);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows), 12);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(rows));
+  Eigen::Index row = 0;
+  for (const auto& entry : by_id) {
+    const auto& obs = entry.second;
+    for (std::size_t k = 1; k < obs.size(); ++k) {
+      const Pose prev = WorldFromHand(samples[obs[k - 1].first], setup);
+      const Pose cur = WorldFromHand(samples[obs[k].first], setup);
+      const Eigen::Vector3d& p0 = obs[k - 1].second;
+      const Eigen::Vector3d& p1 = obs[k].second;
+      // Eq. (9): sum_c (R_{i-1} p_{i-1,c} - R_i p_{i,c}) r_c + (R_{i-1} - R_i) t0 = t_i - t_{i-1}.
+      for (int c = 0; c < 3; ++c)
+        a.block<3, 3>(row, 3 * c) = prev.linear() * p0(c) - cur.linear() * p1(c);
+      a.block<3, 3>(row, 9) = prev.linear() - cur.linear();
+      b.segment<3>(row) = cur.translation() - prev.translation();
+      row += 3;
+    }
+  }
+  if (rows < 12) return FromUnknowns(Eigen::VectorXd::Zero(12), 0.0, rows, 12);
+  double inv_cond = 0.0;
+  const Eigen::VectorXd x = SvdSolve(a, b, &inv_cond);
+  return FromUnknowns(x, inv_cond, rows, 12);
+}
+
+LinearFixedPointEstimate SolveJointLinear(const std::vector<FixedPointSample>& samples,
+                                          const std::vector<std::size_t>& indices,
+                                          const SolverOptions& options) {
+  const std::map<int, int> slots = SharedPointSlots(samples, indices);
+  std::size_t rows = 0;
+  for (std::size_t i : indices)
+    for (const PointObservation& p : samples[i].points) rows += slots.count(p.point_id) ? 3 : 0;
+  const std::size_t unknowns = 12 + 3 * slots.size();
+  if (rows < unknowns) return FromUnknowns(Eigen::VectorXd::Zero(12), 0.0, rows, unknowns);
+  // Each block row w (R_i (sum_c p_c r_c + t) - P_B(k)) = -w t_i. P_B(k) is eliminated exactly
+  // (variable projection of the linear least squares): for fixed (R, t) its optimum is the weighted
+  // mean sum_j w_j (a_j x - b_j) / sum_j w_j^2 over the rows j of point k, so every row of point k
+  // becomes a_j - w_j / W sum_l w_l a_l (and the same for b), W = sum_l w_l^2. The reduced system
+  // has the 12 unknowns of X only and the same solution for them as the joint one.
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows), 12);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(rows));
+  std::vector<double> weight(rows / 3);
+  std::vector<int> slot_of(rows / 3);
+  std::vector<Eigen::Matrix<double, 3, 12>> sum_a(slots.size(),
+                                                  Eigen::Matrix<double, 3, 12>::Zero());
+  std::vector<Eigen::Vector3d> sum_b(slots.size(), Eigen::Vector3d::Zero());
+  std::vector<double> sum_w2(slots.size(), 0.0);
+  Eigen::Index row = 0;
+  for (std::size_t i : indices) {
+    const Pose w = WorldFromHand(samples[i], options.setup);
+    for (const PointObservation& p : samples[i].points) {
+      const auto it = slots.find(p.point_id);
+      if (it == slots.end()) continue;
+      // Scaled by 1 / RMS sigma of the point.
+      const double wt =
+          1.0 / std::sqrt(PointCovarianceInCam(p.p_in_cam, options.fixed_point).trace() / 3.0);
+      for (int c = 0; c < 3; ++c) a.block<3, 3>(row, 3 * c) = wt * w.linear() * p.p_in_cam(c);
+      a.block<3, 3>(row, 9) = wt * w.linear();
+      b.segment<3>(row) = -wt * w.translation();
+      const int k = it->second;
+      weight[row / 3] = wt;
+      slot_of[row / 3] = k;
+      sum_a[k] += wt * a.block<3, 12>(row, 0);
+      sum_b[k] += wt * b.segment<3>(row);
+      sum_w2[k] += wt * wt;
+      row += 3;
+    }
+  }
+  for (Eigen::Index r = 0; r < static_cast<Eigen::Index>(rows); r += 3) {
+    const int k = slot_of[r / 3];
+    const double f = weight[r / 3] / sum_w2[k];
+    a.block<3, 12>(r, 0) -= f * sum_a[k];
+    b.segment<3>(r) -= f * sum_b[k];
+  }
+  double inv_cond = 0.0;
+  const Eigen::VectorXd x = SvdSolve(a, b, &inv_cond);
+  return FromUnknowns(x, inv_cond, rows, unknowns);
+}
+
+Eigen::Matrix3d GramSchmidt(const Eigen::Matrix3d& m) {
+  Eigen::Matrix3d q;
+  for (int c = 0; c < 3; ++c) {
+    Eigen::Vector3d v = m.col(c);
+    for (int k = 0; k < c; ++k) v -= q.col(k).dot(m.col(c)) * q.col(k);
+    q.col(c) = v.normalized();
+  }
+  return q;
+}
+
+Eigen::Matrix3d RotationFromQuaternionHamilton(const Eigen::Vector4d& q) {
+  const double a = q(0), b = q(1), c = q(2), d = q(3);
+  Eigen::Matrix3d r;
+  r << a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c), 2 * (b * c + a * d),
+      a * a - b * b + c * c - d * d, 2 * (c * d - a * b), 2 * (b * d - a * c), 2 * (c * d + a * b),
+      a * a - b * b - c * c + d * d;
+  return r;
+}
+
+Eigen::Matrix3d RotationFromQuaternionEq22(const Eigen::Vector4d& q) {
+  const double a = q(0), b = q(1), c = q(2), d = q(3);
+  Eigen::Matrix3d r;  // seed 000 eq. (22), row by row as printed
+  r << a * a + b * b - c * c - d * d, 2 * (b * c + a * d), 2 * (b * d - a * c), 2 * (b * c - a * d),
+      a * a - b * b + c * c - d * d, 2 * (c * d + a * b), 2 * (a * c + b * d), 2 * (c * d - a * b),
+      a * a - b * b - c * c + d * d;
+  return r;
+}
+
+QuaternionLmResult RefineQuaternionLm(const std::vector<FixedPointSample>& samples,
+                                      const std::vector<std::size_t>& indices, const Pose& initial,
+                                      bool normalise_in_model, const SolverOptions& options) {
+  QuaternionFunctor f;
+  f.normalise = normalise_in_model;
+  const std::map<int, int> slots = SharedPointSlots(samples, indices);
+  f.num_slots = static_cast<int>(slots.size());
+  for (std::size_t i : indices) {
+    const Pose w = WorldFromHand(samples[i], options.setup);
+    for (const PointObservation& p : samples[i].points) {
+      const auto it = slots.find(p.point_id);
+      if (it != slots.end())
+        f.terms.push_back({it->second, w.linear(), w.translation(), p.p_in_cam});
+    }
+  }
+  // The initial value in the convention of the model (Hamilton; Eigen's (w, x, y, z) = (a, b, c,
+  // d)).
+  const Eigen::Quaterniond q0(initial.linear());
+  Eigen::VectorXd h(7);
+  h << q0.w(), q0.x(), q0.y(), q0.z(), initial.translation();
+  Eigen::NumericalDiff<QuaternionFunctor> numeric(f);
+  Eigen::LevenbergMarquardt<Eigen::NumericalDiff<QuaternionFunctor>> lm(numeric);
+  lm.parameters.maxfev = 200 * options.fixed_point.max_lm_iterations;
+  lm.parameters.xtol = options.fixed_point.lm_step_tolerance;
+  lm.parameters.ftol = 1e-16;
+  const Eigen::LevenbergMarquardtSpace::Status status = lm.minimize(h);
+  QuaternionLmResult r;
+  r.iterations = static_cast<int>(lm.iter);
+  r.status = status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation
+                 ? SolveStatus::kMaxIterations
+                 : SolveStatus::kConverged;
+  r.q_norm_before_reset = h.head<4>().norm();
+  r.rotation_model = f.Model(h);
+  Eigen::VectorXd fvec(f.values());
+  f(h, fvec);
+  r.cost = fvec.squaredNorm();
+  Eigen::Vector4d q = h.head<4>();
+  if (normalise_in_model) q /= q.norm();
+  r.q_abcd = q;
+  const Eigen::Vector4d unit = q / q.norm();
+  r.hand_from_cam = MakePose(RotationFromQuaternionHamilton(unit), h.tail<3>());
+  return r;
+}
+
+HandEyeResult SolveYang2025(const std::vector<FixedPointSample>& samples,
+                            const SolverOptions& options) {
+  return SolvePaper(samples, options, true, "yang2025");
+}
+
+HandEyeResult SolveMethodB(const std::vector<FixedPointSample>& samples,
+                           const SolverOptions& options) {
+  return SolvePaper(samples, options, false, "method-b");
+}
+
+HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
+                              const SolverOptions& options) {
+  const auto start = Clock::now();
+  HandEyeResult result;
+  result.method = "closed-loop";
+  result.setup = options.setup;
+  const InputCheck check = CheckPointSamples(samples, options);
+  if (!check.ok()) {
+    result.status = check.status;
+    result.message = check.message;
+    return result;
+  }
+  const FixedPointOptions& fp = options.fixed_point;
+  const std::vector<std::size_t> all = AllIndices(samples.size());
+  const LinearFixedPointEstimate lin = SolveJointLinear(samples, all, options);
+  if (lin.status != SolveStatus::kConverged) {
+    result.status = lin.status;
+    result.message = lin.message;
+    return result;
+  }
+  Pose x = MakePose(ProjectToSO3(lin.rotation_raw), lin.translation_m);
+  std::vector<bool> in(samples.size(), true);
+  auto accepted_indices = [&]() {
+    std::vector<std::size_t> a;
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      if (in[i]) a.push_back(i);
+    return a;
+  };
+  auto fit_on = [&](const std::vector<std::size_t>& indices, const Pose& start_x,
+                    Problem* problem) {
+    *problem = BuildProblem(samples, indices, options);
+    return Fit(*problem, InitialState(*problem, start_x), fp);
+  };
+  constexpr std::size_t kMinAccepted = 5;
+  int total_iterations = 0;
+  Problem problem;
+  FitResult fit = fit_on(all, x, &problem);
+  total_iterations += fit.iterations;
+  if (fit.status == SolveStatus::kDegenerate) {
+    result.status = fit.status;
+    result.message = fit.message;
+    return result;
+  }
+  x = HandFromCam(fit.state);
+  for (int it = 0; it < fp.max_screening_iterations; ++it) {
+    ScreeningIteration record;
+    record.rule = "chi-square";
+    const std::vector<std::size_t> accepted = accepted_indices();
+    double worst_excess = 0.0;
+    std::size_t worst = samples.size();
+    double worst_stat = 0.0, worst_threshold = 0.0;
+    std::vector<std::size_t> readmit;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      int dof = 0;
+      double stat = 0.0;
+      if (in[i]) {
+        // Leave-one-out: the sample against a fit that did not use it.
+        std::vector<std::size_t> others;
+        for (std::size_t j : accepted)
+          if (j != i) others.push_back(j);
+        Problem loo_problem;
+        const FitResult loo = fit_on(others, x, &loo_problem);
+        // A set that does not determine X without this sample cannot test it (dof stays 0).
+        if (loo.status != SolveStatus::kDegenerate)
+          stat = PredictiveChiSquare(samples, i, loo_problem, loo, options, &dof);
+      } else {
+        stat = PredictiveChiSquare(samples, i, problem, fit, options, &dof);
+      }
+      const double threshold = dof > 0 ? ChiSquareQuantile(dof, fp.outlier_false_alarm) : 0.0;
+      ScreeningSample ss;
+      ss.id = samples[i].id;
+      ss.p_in_base = FirstPointInWorld(samples[i], x, options.setup);
+      ss.statistic = stat;
+      ss.dof = dof;
+      ss.threshold = threshold;
+      ss.accepted = in[i];
+      record.samples.push_back(ss);
+      if (dof == 0) continue;
+      if (in[i] && stat > threshold && stat / threshold > worst_excess) {
+        worst_excess = stat / threshold;
+        worst = i;
+        worst_stat = stat;
+        worst_threshold = threshold;
+      }
+      if (!in[i] && stat <= threshold) readmit.push_back(i);
+    }
+    if (worst < samples.size() && accepted.size() <= kMinAccepted) {
+      result.warnings.push_back("chi-square screening stopped: removing sample " +
+                                samples[worst].id + " would leave fewer than 5 samples");
+      worst = samples.size();
+    }
+    if (worst < samples.size()) {
+      std::ostringstream why;
+      why << "chi-square screening iteration " << it + 1 << ": leave-one-out chi2 = " << worst_stat
+          << " > " << worst_threshold << " (" << 3 * samples[worst].points.size()
+          << " dof, false-alarm rate " << fp.outlier_false_alarm << ")";
+      record.removed.push_back({samples[worst].id, why.str()});
+      in[worst] = false;
+    }
+    for (std::size_t i : readmit) {
+      record.readmitted.push_back(samples[i].id);
+      in[i] = true;
+    }
+    result.screening.push_back(record);
+    if (record.removed.empty() && record.readmitted.empty()) break;
+    fit = fit_on(accepted_indices(), x, &problem);
+    total_iterations += fit.iterations;
+    if (fit.status == SolveStatus::kDegenerate) {
+      result.status = fit.status;
+      result.message = fit.message;
+      return result;
+    }
+    x = HandFromCam(fit.state);
+  }
+  const std::vector<std::size_t> accepted = accepted_indices();
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (in[i]) continue;
+    std::string reason = "chi-square screening";
+    for (const ScreeningIteration& r : result.screening)
+      for (const RejectedSample& rej : r.removed)
+        if (rej.id == samples[i].id) reason = rej.reason;
+    result.rejected.push_back({samples[i].id, reason});
+  }
+  result.iterations = total_iterations;
+  result.elapsed_s = SecondsSince(start);
+  FinishFixedPointResult(samples, accepted, x, fit.status,
+                         "closed-loop: " + std::to_string(accepted.size()) + " of " +
+                             std::to_string(samples.size()) + " samples, weighted LM on SO(3)",
+                         options, &result);
+  return result;
+}
+
+}  // namespace handeye

@@ -1,0 +1,191 @@
+// Monte Carlo on the seed 000 scenario (sim::SynthesizeYang2025 defaults: 20 samples from five
+// directions, depth noise 0.5 % of the range at 0.5 m growing with the range squared, 0.3 px, two
+// outliers of 5-15 mm), 200 seeded trials: every fixed-point method and OpenCV's Park-Martin on the
+// board's target poses, against the Cramer-Rao bound of the inliers. The table is printed and
+// recorded (RecordProperty); docs/METHOD_YANG2025.md quotes it with this command:
+//   build/tests/solvers/test_solvers_fixed_point_monte_carlo
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "handeye/evaluation/crb.h"
+#include "handeye/sim/yang2025.h"
+#include "handeye/solvers/baselines.h"
+#include "handeye/solvers/registry.h"
+#include "handeye/test/seed.h"
+
+namespace handeye {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr int kTrials = 200;
+
+struct Errors {
+  std::vector<double> rot_deg, trans_m;
+  int caught = 0, outliers = 0, good_removed = 0, failures = 0;
+  double Rms(const std::vector<double>& v) const {
+    double s = 0.0;
+    for (double x : v) s += x * x;
+    return std::sqrt(s / static_cast<double>(v.size()));
+  }
+  double Quantile(std::vector<double> v, double q) const {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+  }
+};
+
+TEST(FixedPointMonteCarlo, ClosedLoopReachesTheBoundAndCatchesTheOutliers) {
+  std::mt19937_64 rng(test::TestSeed());
+  const std::vector<std::string> methods = {"closed-loop", "yang2025", "method-b", "method-a",
+                                            "opencv-park"};
+  std::map<std::string, Errors> errors;
+  std::vector<double> crb_rot_sq, crb_trans_sq;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const sim::Yang2025Scene scene = sim::SynthesizeYang2025({}, rng);
+    const std::set<std::string> outliers(scene.outlier_ids.begin(), scene.outlier_ids.end());
+    std::vector<FixedPointSample> inliers_true;
+    for (const FixedPointSample& s : scene.train_true)
+      if (!outliers.count(s.id)) inliers_true.push_back(s);
+    const evaluation::FixedPointCrb crb =
+        evaluation::FixedPointCramerRao(inliers_true, scene.flange_from_cam, {});
+    ASSERT_TRUE(crb.ok) << crb.message;
+    crb_rot_sq.push_back(crb.rotation_rms_deg * crb.rotation_rms_deg);
+    crb_trans_sq.push_back(crb.translation_rms_m * crb.translation_rms_m);
+    for (const std::string& name : methods) {
+      SCOPED_TRACE("method=" + name + " trial=" + std::to_string(trial));
+      HandEyeResult r;
+      if (name == "opencv-park") {
+        std::vector<PoseSample> poses;
+        for (const FixedPointSample& s : scene.train)
+          poses.push_back({s.id, s.base_from_flange, *s.cam_from_target});
+        r = SolveOpenCv(poses, OpenCvMethod::kPark, {});
+      } else {
+        r = FindMethod(name)->solve_points(scene.train, {});
+      }
+      Errors& e = errors[name];
+      if (!r.usable()) {
+        ++e.failures;
+        continue;
+      }
+      e.rot_deg.push_back(RotationDistanceRad(r.flange_from_cam, scene.flange_from_cam) *
+                          kRadToDeg);
+      e.trans_m.push_back(TranslationDistanceM(r.flange_from_cam, scene.flange_from_cam));
+      e.outliers += static_cast<int>(outliers.size());
+      for (const RejectedSample& rej : r.rejected) {
+        if (outliers.count(rej.id))
+          ++e.caught;
+        else
+          ++e.good_removed;
+      }
+    }
+  }
+  double bound_rot = 0.0, bound_trans = 0.0;
+  for (double v : crb_rot_sq) bound_rot += v;
+  for (double v : crb_trans_sq) bound_trans += v;
+  bound_rot = std::sqrt(bound_rot / kTrials);
+  bound_trans = std::sqrt(bound_trans / kTrials);
+
+  std::ostringstream table;
+  table << std::fixed << std::setprecision(3);
+  table << "| method | RMS rot (deg) | median rot (deg) | RMS trans (mm) | median trans (mm) | "
+           "95% trans (mm) | outliers caught | good removed / trial | failures |\n"
+        << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  table << "| CRB (inliers) | " << bound_rot << " | | " << bound_trans * 1e3 << " | | | | | |\n";
+  for (const std::string& name : methods) {
+    const Errors& e = errors[name];
+    if (e.rot_deg.empty()) {
+      table << "| " << name << " | | | | | | | | " << e.failures << " |\n";
+      continue;
+    }
+    table << "| " << name << " | " << e.Rms(e.rot_deg) << " | " << e.Quantile(e.rot_deg, 0.5)
+          << " | " << e.Rms(e.trans_m) * 1e3 << " | " << e.Quantile(e.trans_m, 0.5) * 1e3 << " | "
+          << e.Quantile(e.trans_m, 0.95) * 1e3 << " | "
+          << (e.outliers ? 100.0 * e.caught / e.outliers : 0.0) << " % | "
+          << static_cast<double>(e.good_removed) / static_cast<double>(e.rot_deg.size()) << " | "
+          << e.failures << " |\n";
+  }
+  std::cout << "\n" << kTrials << " trials, seed " << test::TestSeed() << "\n" << table.str();
+  RecordProperty("table", table.str());
+
+  const Errors& cl = errors["closed-loop"];
+  ASSERT_EQ(cl.failures, 0);
+  EXPECT_LE(cl.Rms(cl.rot_deg), 1.25 * bound_rot);
+  EXPECT_LE(cl.Rms(cl.trans_m), 1.25 * bound_trans);
+  EXPECT_GE(static_cast<double>(cl.caught), 0.95 * cl.outliers);
+  EXPECT_LE(static_cast<double>(cl.good_removed), 0.05 * kTrials);
+  // The paper's rule as printed catches far fewer (independent simulation: 9-57 %).
+  const Errors& paper = errors["yang2025"];
+  EXPECT_LT(paper.caught, cl.caught);
+}
+
+// The multi-point extension (DESIGN.md section 2, last item of seed 000): every inner corner is a
+// fixed point. 20 trials of the same scenario with all 88 corners (about 0.5 s per closed-loop
+// solve, most of it in the leave-one-out screening).
+TEST(FixedPointMonteCarlo, EveryCornerAtOnceReachesItsBound) {
+  std::mt19937_64 rng(test::TestSeed());
+  sim::Yang2025Options o;
+  o.point_ids = sim::AllCornerIds(o.board);
+  const int trials = 20;
+  Errors cl, park;
+  double crb_rot_sq = 0.0, crb_trans_sq = 0.0;
+  for (int trial = 0; trial < trials; ++trial) {
+    SCOPED_TRACE("trial=" + std::to_string(trial));
+    const sim::Yang2025Scene scene = sim::SynthesizeYang2025(o, rng);
+    const std::set<std::string> outliers(scene.outlier_ids.begin(), scene.outlier_ids.end());
+    std::vector<FixedPointSample> inliers_true;
+    for (const FixedPointSample& s : scene.train_true)
+      if (!outliers.count(s.id)) inliers_true.push_back(s);
+    const evaluation::FixedPointCrb crb =
+        evaluation::FixedPointCramerRao(inliers_true, scene.flange_from_cam, {});
+    ASSERT_TRUE(crb.ok) << crb.message;
+    crb_rot_sq += crb.rotation_rms_deg * crb.rotation_rms_deg;
+    crb_trans_sq += crb.translation_rms_m * crb.translation_rms_m;
+    const HandEyeResult r = FindMethod("closed-loop")->solve_points(scene.train, {});
+    ASSERT_TRUE(r.usable()) << r.message;
+    cl.rot_deg.push_back(RotationDistanceRad(r.flange_from_cam, scene.flange_from_cam) * kRadToDeg);
+    cl.trans_m.push_back(TranslationDistanceM(r.flange_from_cam, scene.flange_from_cam));
+    cl.outliers += static_cast<int>(outliers.size());
+    for (const RejectedSample& rej : r.rejected)
+      (outliers.count(rej.id) ? cl.caught : cl.good_removed)++;
+    std::vector<PoseSample> poses;
+    for (const FixedPointSample& s : scene.train)
+      poses.push_back({s.id, s.base_from_flange, *s.cam_from_target});
+    const HandEyeResult p = SolveOpenCv(poses, OpenCvMethod::kPark, {});
+    ASSERT_TRUE(p.usable()) << p.message;
+    park.rot_deg.push_back(RotationDistanceRad(p.flange_from_cam, scene.flange_from_cam) *
+                           kRadToDeg);
+    park.trans_m.push_back(TranslationDistanceM(p.flange_from_cam, scene.flange_from_cam));
+  }
+  const double bound_rot = std::sqrt(crb_rot_sq / trials),
+               bound_trans = std::sqrt(crb_trans_sq / trials);
+  std::ostringstream table;
+  table << std::fixed << std::setprecision(4);
+  table << "| every corner, " << trials
+        << " trials | RMS rot (deg) | RMS trans (mm) | outliers caught | "
+           "good removed / trial |\n| --- | --- | --- | --- | --- |\n"
+        << "| CRB (inliers) | " << bound_rot << " | " << bound_trans * 1e3 << " | | |\n"
+        << "| closed-loop | " << cl.Rms(cl.rot_deg) << " | " << cl.Rms(cl.trans_m) * 1e3 << " | "
+        << 100.0 * cl.caught / cl.outliers << " % | "
+        << static_cast<double>(cl.good_removed) / trials << " |\n"
+        << "| opencv-park | " << park.Rms(park.rot_deg) << " | " << park.Rms(park.trans_m) * 1e3
+        << " | | |\n";
+  std::cout << "\n" << table.str();
+  RecordProperty("table", table.str());
+  // 20 trials: the RMS scatters by about +-30 % at 2 sigma.
+  EXPECT_LE(cl.Rms(cl.rot_deg), 1.4 * bound_rot);
+  EXPECT_LE(cl.Rms(cl.trans_m), 1.4 * bound_trans);
+  EXPECT_EQ(cl.caught, cl.outliers);
+  EXPECT_LE(cl.good_removed, 1);
+  // Depth on 88 corners carries more than the board's pixels alone.
+  EXPECT_LT(cl.Rms(cl.rot_deg), park.Rms(park.rot_deg));
+}
+
+}  // namespace
+}  // namespace handeye
