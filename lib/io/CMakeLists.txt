@@ -1,7 +1,7 @@
-# io: datasets (manifest, ViSP and RWHE-Calib layouts), camera intrinsics (ViSP camera.xml, OpenCV
-# YAML), ground truth, atomic writes. Depends on geometry only (DESIGN.md section 4).
+# io: datasets (manifest, ViSP, RWHE-Calib and jin3d layouts, fixed-point files), camera
+# intrinsics (ViSP camera.xml, OpenCV YAML), ground truth, atomic writes. Depends on geometry only (DESIGN.md section 4).
 handeye_add_library(NAME io
   SOURCES src/error.cpp src/file_util.cpp src/io_util.cpp src/pose_yaml.cpp src/camera_files.cpp
-          src/truth.cpp src/manifest.cpp src/dataset.cpp
+          src/truth.cpp src/manifest.cpp src/points.cpp src/dataset.cpp
   PUBLIC_DEPS handeye::geometry
   PRIVATE_DEPS yaml-cpp ${VISP_LIBRARIES} ${OpenCV_LIBS})

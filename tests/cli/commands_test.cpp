@@ -19,7 +19,7 @@ TEST(Cli, VersionAndHelpExitZero) {
   test::CliRun v = RunCli({"--version"});
   EXPECT_EQ(v.code, 0);
   EXPECT_NE(v.out.find("handeye 0."), std::string::npos) << v.out;
-  for (const char* sub : {"calibrate", "simulate", "methods", "intrinsics"}) {
+  for (const char* sub : {"calibrate", "simulate", "methods", "intrinsics", "tcp", "evaluate"}) {
     test::CliRun h = RunCli({sub, "--help"});
     EXPECT_EQ(h.code, 0) << sub;
     EXPECT_NE(h.out.find("--"), std::string::npos) << sub << ": " << h.out;
@@ -52,10 +52,18 @@ void CheckNoiseFreeRoundTrip(const std::string& setup) {
   ASSERT_EQ(cal.code, 0) << cal.err;
   const io::Truth truth = io::ReadTruthYaml(data + "/truth.yaml");
   const bool in_hand = setup == "eye-in-hand";
+  // Fixed-point methods run too: on the board corners p_in_cam = cam_from_target * corner.
+  int point_methods = 0;
   for (const MethodInfo& m : Methods()) {
     SCOPED_TRACE(m.name);
     const nlohmann::json j = test::ReadJson(out + "/" + m.name + "/result.json");
-    ASSERT_EQ(j.at("status"), "converged");
+    ASSERT_EQ(j.at("status"), "converged") << j.at("message");
+    const bool points = m.input == MethodInput::kFixedPoints;
+    point_methods += points ? 1 : 0;
+    EXPECT_EQ(j.at("input"), points ? "fixed points" : "target poses");
+    if (points) {
+      EXPECT_LT(j.at("point_spread").at("max_distance_m").get<double>(), 1e-9);
+    }
     const Pose x = test::PoseFromJson(j.at(in_hand ? "flange_from_cam" : "base_from_cam"));
     EXPECT_TRUE(test::IsNearPose(x, in_hand ? truth.flange_from_cam : truth.base_from_cam, 1e-9, 1e-9));
     // The ViSP pose file holds the same transform (written at full precision).
@@ -63,6 +71,7 @@ void CheckNoiseFreeRoundTrip(const std::string& setup) {
     EXPECT_TRUE(test::IsNearPose(from_yaml, x, 1e-12, 1e-12));
     EXPECT_EQ(j.at("residuals").size(), 20u);
   }
+  EXPECT_GT(point_methods, 0);
   EXPECT_NE(cal.out.find("opencv-park"), std::string::npos) << cal.out;
   EXPECT_NE(cal.out.find("results written to"), std::string::npos);
 }

@@ -72,4 +72,57 @@ Observations BuildObservations(const io::Dataset& dataset, const ObservationOpti
   return obs;
 }
 
+FixedPointObservations FixedPointsFromFiles(const io::Dataset& dataset) {
+  FixedPointObservations fp;
+  fp.point_source = "point files";
+  fp.all_have_target_pose = true;
+  for (const io::DatasetSample& s : dataset.samples) {
+    if (s.points.empty()) {
+      fp.dropped.push_back({s.id, "no points: the sample has no point file"});
+      continue;
+    }
+    FixedPointSample sample;
+    sample.id = s.id;
+    sample.base_from_flange = s.base_from_flange;
+    for (const io::PointRecord& p : s.points) sample.points.push_back({p.point_id, p.p_in_cam_m});
+    sample.cam_from_target = s.cam_from_target;
+    fp.all_have_target_pose = fp.all_have_target_pose && s.cam_from_target.has_value();
+    fp.samples.push_back(std::move(sample));
+  }
+  fp.all_have_target_pose = fp.all_have_target_pose && !fp.samples.empty();
+  return fp;
+}
+
+FixedPointObservations FixedPointsFromTargetPoses(const Observations& target,
+                                                  const std::optional<BoardSpec>& board) {
+  std::string why;
+  if (!board || !board->IsValid(&why)) {
+    throw ObservationError(
+        "the board geometry is needed to turn target poses into corner points: pass --board "
+        "COLSxROWS --square LENGTH or add target: to dataset.yaml" +
+        (board ? " (" + why + ")" : std::string()));
+  }
+  const std::vector<Eigen::Vector3d> corners = board->CornersInTarget();
+  FixedPointObservations fp;
+  fp.point_source = "board corners from target poses (" + target.target_source + ")";
+  fp.dropped = target.dropped;
+  for (const PoseSample& s : target.samples) {
+    FixedPointSample sample;
+    sample.id = s.id;
+    sample.base_from_flange = s.base_from_flange;
+    sample.cam_from_target = s.cam_from_target;
+    for (std::size_t k = 0; k < corners.size(); ++k)
+      sample.points.push_back({static_cast<int>(k), s.cam_from_target * corners[k]});
+    fp.samples.push_back(std::move(sample));
+  }
+  fp.all_have_target_pose = !fp.samples.empty();
+  return fp;
+}
+
+FixedPointObservations BuildFixedPointObservations(const io::Dataset& dataset,
+                                                   const ObservationOptions& options) {
+  if (dataset.samples_with_points > 0) return FixedPointsFromFiles(dataset);
+  return FixedPointsFromTargetPoses(BuildObservations(dataset, options), dataset.board);
+}
+
 }  // namespace handeye::evaluation

@@ -234,6 +234,13 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     if (std::regex_match(f, m, visp_pose_re)) visp_prefixes.emplace(m[1].str() + "|" + m[2].str(), f);
   }
   const bool has_rwhe = file_set.count("RobotPosesVec.txt") > 0;
+  const bool has_jin3d = fs::is_regular_file(JoinPath(dir, "robot/tcp.txt"), ec) &&
+                         fs::is_directory(JoinPath(dir, "pointUndistort"), ec);
+  if (has_jin3d && (has_rwhe || !visp_prefixes.empty())) {
+    throw IoError(dir, "", "several robot pose sets in one folder (robot/tcp.txt and " +
+                               (has_rwhe ? std::string("RobotPosesVec.txt") : visp_prefixes.begin()->second) +
+                               "); keep one dataset per folder");
+  }
   if (visp_prefixes.size() > 1 || (has_rwhe && !visp_prefixes.empty())) {
     std::string list;
     for (const auto& [k, f] : visp_prefixes) list += (list.empty() ? "" : ", ") + f;
@@ -241,15 +248,69 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     throw IoError(dir, "", "several robot pose sets in one folder (" + list +
                                "); keep one dataset per folder");
   }
-  if (visp_prefixes.empty() && !has_rwhe) {
+  if (visp_prefixes.empty() && !has_rwhe && !has_jin3d) {
     throw IoError(dir, "",
                   "no dataset layout recognised: looked for pose_fPe_<i>.yaml (ViSP 3.x tutorial), "
-                  "<prefix>pose_rPe_<i>.yaml (ViSP 2025 apps, e.g. franka_pose_rPe_1.yaml) and "
-                  "RobotPosesVec.txt (RWHE-Calib)");
+                  "<prefix>pose_rPe_<i>.yaml (ViSP 2025 apps, e.g. franka_pose_rPe_1.yaml), "
+                  "RobotPosesVec.txt (RWHE-Calib) and robot/tcp.txt + pointUndistort/ (jin3d)");
   }
 
   const std::string image_ext = kImageExtensions;
-  if (has_rwhe) {
+  const double points_scale = manifest.points_scale_to_m.value_or(1.0);
+  const std::string points_unit = points_scale == 1.0 ? "m" : "mm";
+  if (has_jin3d) {
+    ds.layout = "jin3d";
+    const std::string poses_path = JoinPath(dir, "robot/tcp.txt");
+    // PROVENANCE of the data: mm and R = Rz(yaw) Ry(pitch) Rx(roll); the manifest may say otherwise.
+    const EulerConvention euler = manifest.euler.value_or(*ParseEulerConvention("zyx"));
+    const double jin_robot_scale = manifest.robot_translation_scale_to_m.value_or(1e-3);
+    const double jin_points_scale = manifest.points_scale_to_m.value_or(1e-3);
+    const std::string jin_points_unit = jin_points_scale == 1.0 ? "m" : "mm";
+    const std::vector<Pose> poses = ReadEulerPoseRows(poses_path, euler, jin_robot_scale);
+    const std::string points_dir = JoinPath(dir, "pointUndistort");
+    static const std::regex point_re(R"(^(\d+)_undistort\.txt$)");
+    IdMap point_files(points_dir, "point file");
+    std::vector<std::string> point_names;
+    for (const auto& entry : fs::directory_iterator(points_dir, ec)) point_names.push_back(entry.path().filename().string());
+    std::sort(point_names.begin(), point_names.end());
+    for (const auto& f : point_names) {
+      std::smatch m;
+      if (std::regex_match(f, m, point_re)) point_files.Add(m[1].str(), f);
+    }
+    for (const auto& [value, id_file] : point_files.All()) {
+      if (value < 1 || value > poses.size()) {
+        throw IoError(JoinPath(points_dir, id_file.second), id_file.first,
+                      "point file " + id_file.second + " has no robot pose: " + poses_path +
+                          " has rows 1.." + std::to_string(poses.size()));
+      }
+    }
+    std::vector<std::string> without;
+    for (std::size_t k = 1; k <= poses.size(); ++k) {
+      DatasetSample s;
+      s.id = std::to_string(k);
+      s.base_from_flange = poses[k - 1];
+      s.pose_source = poses_path + " row " + s.id;
+      if (const auto* pf = point_files.Find(k)) {
+        s.points_path = JoinPath(points_dir, pf->second);
+        s.points = ReadJin3dPointFile(s.points_path, s.id, jin_points_scale, jin_points_unit);
+      } else {
+        without.push_back(s.id);
+      }
+      ds.samples.push_back(std::move(s));
+    }
+    ds.notes.push_back("jin3d layout: robot/tcp.txt read as x y z in " +
+                       std::string(jin_robot_scale == 1.0 ? "m" : "mm") + " and Euler angles " +
+                       euler.Name() + " (rad), pointUndistort in " + jin_points_unit);
+    if (!without.empty()) {
+      std::string list;
+      for (const std::string& id : without) list += " " + id;
+      ds.notes.push_back(std::to_string(without.size()) + " of " + std::to_string(poses.size()) +
+                         " robot rows have no pointUndistort file (samples without points):" + list);
+    }
+    if (fs::is_directory(JoinPath(dir, "pointCode"), ec)) {
+      ds.notes.push_back("pointCode/ (ArUco marker centres) is not read: only the corners of pointUndistort are used");
+    }
+  } else if (has_rwhe) {
     ds.layout = "rwhe";
     const std::string poses_path = JoinPath(dir, "RobotPosesVec.txt");
     const std::vector<Pose> poses = ReadRwheRobotPoses(poses_path, robot_scale);
@@ -295,11 +356,21 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     const std::regex pose_re("^" + qprefix + "pose_" + tag + "_(\\d+)\\.yaml$");
     const std::regex cpo_re("^" + qprefix + "pose_cPo_(\\d+)\\.yaml$");
     const std::regex image_re("^" + qprefix + "image-(\\d+)\\.(" + image_ext + ")$", std::regex::icase);
+    const std::regex points_re("^" + qprefix + "points_(\\d+)\\.txt$");
+    IdMap point_files(dir, "point file");
     for (const auto& f : files) {
       std::smatch m;
       if (std::regex_match(f, m, pose_re)) vf.poses.Add(m[1].str(), f);
       else if (std::regex_match(f, m, cpo_re)) vf.cpos.Add(m[1].str(), f);
       else if (std::regex_match(f, m, image_re)) vf.images.Add(m[1].str(), f);
+      else if (std::regex_match(f, m, points_re)) point_files.Add(m[1].str(), f);
+    }
+    for (const auto& [value, id_file] : point_files.All()) {
+      if (!vf.poses.Find(value)) {
+        throw IoError(JoinPath(dir, id_file.second), id_file.first,
+                      "point file " + id_file.second + " has no robot pose " + prefix + "pose_" + tag +
+                          "_" + id_file.first + ".yaml");
+      }
     }
     for (const auto& [value, id_file] : vf.images.All()) {
       if (!vf.poses.Find(value)) {
@@ -324,6 +395,10 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
       if (const auto* c = vf.cpos.Find(value)) {
         s.cam_from_target = ReadVispPoseYaml(JoinPath(dir, c->second), s.id);
       }
+      if (const auto* pf = point_files.Find(value)) {
+        s.points_path = JoinPath(dir, pf->second);
+        s.points = ReadPointsTxt(s.points_path, s.id, points_scale, points_unit);
+      }
       if (const auto* img = vf.images.Find(value)) {
         if (img->first != s.id) {
           throw IoError(JoinPath(dir, img->second), img->first,
@@ -331,7 +406,7 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
                             s.id + "')");
         }
         s.image_path = JoinPath(dir, img->second);
-      } else if (!s.cam_from_target) {
+      } else if (!s.cam_from_target && s.points.empty()) {
         // Only worth saying when the sample has no target pose file either.
         ds.notes.push_back(id_file.second + " has no image " + prefix + "image-" + s.id +
                            ".png and no pose_cPo file: sample " + s.id + " has no target pose");
@@ -342,6 +417,12 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     ds.camera_path = vf.camera_file.empty() ? "" : JoinPath(dir, vf.camera_file);
   }
 
+  // Every sample has points and none an image: intrinsics and board are not needed, so their
+  // absence is not worth a note.
+  const bool point_only = std::all_of(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& s) {
+    return s.image_path.empty() && !s.cam_from_target;
+  }) && std::any_of(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& s) { return !s.points.empty(); });
+
   // ---- Camera: the manifest names it; otherwise the layout's camera.xml, then intrinsics.yaml.
   if (!manifest.camera_file.empty()) {
     ds.camera_path = JoinPath(dir, manifest.camera_file);
@@ -350,7 +431,7 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
   }
   if (!ds.camera_path.empty()) {
     ds.camera = ReadCameraFile(ds.camera_path);
-  } else {
+  } else if (!point_only) {
     ds.notes.push_back("no camera intrinsics in the folder: calibrate them from the images or add "
                        "'camera:' to dataset.yaml");
   }
@@ -403,7 +484,7 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
       ds.notes.push_back("board square size unknown: give it on the command line or as "
                          "target.square_size_m in dataset.yaml");
     }
-  } else {
+  } else if (!point_only) {
     ds.notes.push_back("no board geometry in the folder: give it on the command line or in dataset.yaml");
   }
 
@@ -413,10 +494,11 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     ds.notes.push_back(std::string("dataset.yaml says ") + ToString(*manifest.setup) + "; using " +
                        ToString(*options.setup) + " from the command line");
   }
-  if (manifest.robot_translation_scale_to_m && *manifest.robot_translation_scale_to_m != 1.0) {
+  if (manifest.robot_translation_scale_to_m && *manifest.robot_translation_scale_to_m != 1.0 &&
+      ds.layout != "jin3d") {
     ds.notes.push_back("robot pose translations converted from mm to m (dataset.yaml robot_poses.translation_unit)");
   }
-  if (manifest.euler) {
+  if (manifest.euler && ds.layout != "jin3d") {
     ds.notes.push_back("dataset.yaml robot_poses.euler is not used: " + ds.layout +
                        " robot poses are " + (ds.layout == "rwhe" ? "4x4 matrices" : "theta-u vectors"));
   }
@@ -430,6 +512,7 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     }
   }
 
+  for (const DatasetSample& s : ds.samples) ds.samples_with_points += s.points.empty() ? 0 : 1;
   std::stable_sort(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& a, const DatasetSample& b) {
     return IdValue(a.id) < IdValue(b.id);
   });

@@ -29,7 +29,7 @@ Manifest ReadManifest(const std::string& path) {
   const YAML::Node root = internal::LoadYamlFile(path);
   Manifest m;
   if (root.IsNull()) return m;  // an empty manifest states nothing
-  internal::RejectUnknownKeys(root, {"name", "description", "target", "setup", "robot_poses", "camera"},
+  internal::RejectUnknownKeys(root, {"name", "description", "target", "setup", "robot_poses", "points", "camera"},
                               path, "dataset.yaml");
   if (root["name"]) m.name = Str(root["name"], path, "'name'");
   if (root["description"]) m.description = Str(root["description"], path, "'description'");
@@ -89,6 +89,19 @@ Manifest ReadManifest(const std::string& path) {
       }
     }
   }
+  if (const YAML::Node p = root["points"]) {
+    internal::RejectUnknownKeys(p, {"unit"}, path, "'points'");
+    if (p["unit"]) {
+      const std::string u = Str(p["unit"], path, "'points.unit'");
+      if (u == "m") {
+        m.points_scale_to_m = 1.0;
+      } else if (u == "mm") {
+        m.points_scale_to_m = 1e-3;
+      } else {
+        throw IoError(path, "", "'points.unit' must be m or mm, found '" + u + "'");
+      }
+    }
+  }
   return m;
 }
 
@@ -115,6 +128,13 @@ std::string FormatManifest(const Manifest& m) {
       os << "  translation_unit: " << (s == 1.0 ? "m" : "mm") << "\n";
     }
     if (m.euler) os << "  euler: " << m.euler->Name() << "\n";
+  }
+  if (m.points_scale_to_m) {
+    const double s = *m.points_scale_to_m;
+    if (s != 1.0 && s != 1e-3) {
+      throw IoError("dataset.yaml", "", "point scale " + FormatDouble(s) + " is neither m nor mm");
+    }
+    os << "points:\n  unit: " << (s == 1.0 ? "m" : "mm") << "\n";
   }
   if (!m.camera_file.empty()) os << "camera: " << internal::QuotedYaml(m.camera_file) << "\n";
   return os.str();

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "handeye/io/error.h"
@@ -73,7 +74,7 @@ Truth ReadTruthYaml(const std::string& path) {
   const YAML::Node root = internal::LoadYamlFile(path);
   if (!root.IsMap()) throw IoError(path, "", "expected a map with 'setup' and poses");
   internal::RejectUnknownKeys(root, {"setup", "description", "flange_from_cam", "base_from_target",
-                                     "base_from_cam", "flange_from_target"},
+                                     "base_from_cam", "flange_from_target", "points_in_base"},
                               path, "truth.yaml");
   Truth truth;
   if (root["setup"]) {
@@ -90,6 +91,29 @@ Truth ReadTruthYaml(const std::string& path) {
     truth.base_from_cam = ReadPose(root, "base_from_cam", path);
     truth.flange_from_target = ReadPose(root, "flange_from_target", path);
   }
+  if (const YAML::Node points = root["points_in_base"]) {
+    if (!points.IsSequence()) throw IoError(path, "", "'points_in_base' must be a list of {id, position_m}");
+    std::set<int> ids;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const std::string where = "'points_in_base' entry " + std::to_string(i + 1);
+      const YAML::Node n = points[i];
+      if (!n.IsMap()) throw IoError(path, "", where + " must be a map {id, position_m}");
+      internal::RejectUnknownKeys(n, {"id", "position_m"}, path, where);
+      if (!n["id"]) throw IoError(path, "", where + " has no 'id'");
+      const double id = internal::FiniteNumber(n["id"], path, "", where + " id");
+      if (id < 0 || std::floor(id) != id || id > 1e9) {
+        throw IoError(path, "", where + " id must be a non-negative integer");
+      }
+      const auto p = internal::FiniteNumbers(n["position_m"], 3, path, "", where + " position_m");
+      Truth::FixedPoint point;
+      point.id = static_cast<int>(id);
+      point.position_m = Eigen::Vector3d(p[0], p[1], p[2]);
+      if (!ids.insert(point.id).second) {
+        throw IoError(path, "", where + ": point id " + std::to_string(point.id) + " given twice");
+      }
+      truth.points_in_base.push_back(point);
+    }
+  }
   return truth;
 }
 
@@ -104,6 +128,13 @@ std::string FormatTruthYaml(const Truth& truth) {
   } else {
     WritePose(os, "base_from_cam", truth.base_from_cam);
     WritePose(os, "flange_from_target", truth.flange_from_target);
+  }
+  if (!truth.points_in_base.empty()) {
+    os << "points_in_base:\n";
+    for (const Truth::FixedPoint& p : truth.points_in_base) {
+      os << "  - {id: " << p.id << ", position_m: "
+         << List({p.position_m.x(), p.position_m.y(), p.position_m.z()}) << "}\n";
+    }
   }
   return os.str();
 }

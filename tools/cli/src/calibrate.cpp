@@ -1,11 +1,15 @@
 // handeye calibrate: dataset in, one result folder per method out, a summary table on stdout.
+#include <algorithm>
 #include <filesystem>
+#include <iomanip>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "commands.h"
 #include "common.h"
 #include "handeye/cli/cli.h"
+#include "handeye/evaluation/crossval.h"
 #include "handeye/evaluation/observations.h"
 #include "handeye/io/file_util.h"
 #include "handeye/io/pose_yaml.h"
@@ -24,6 +28,7 @@ struct CalibrateArgs {
   bool calibrate_intrinsics = false;
   bool from_images = false;
   std::string detector = "auto";
+  PointNoiseFlags noise;
 };
 
 std::vector<const MethodInfo*> SelectMethods(const std::string& list) {
@@ -75,42 +80,117 @@ nlohmann::json DetectionsJson(const evaluation::Observations& obs) {
   return j;
 }
 
+// A method that cannot run on this dataset, and why (reported, not an error, unless no method runs).
+struct NotRun {
+  const MethodInfo* method;
+  std::string reason;
+};
+
+// Summary only: per-point positions are what `handeye evaluate` reports.
+nlohmann::json PointSpreadJson(const evaluation::SpreadSummary& s) {
+  return {{"points", s.points.size()}, {"predictions", s.predictions},
+          {"mean_distance_m", s.mean_distance_m}, {"max_distance_m", s.max_distance_m},
+          {"rms_distance_m", s.rms_distance_m}};
+}
+
 int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   const std::vector<const MethodInfo*> methods = SelectMethods(args.method);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
+  bool need_poses = false, need_points = false;
+  for (const MethodInfo* m : methods) (m->input == MethodInput::kTargetPoses ? need_poses : need_points) = true;
+  const bool point_files = dataset.samples_with_points > 0;
+  const bool any_target = std::any_of(dataset.samples.begin(), dataset.samples.end(), [](const io::DatasetSample& s) {
+    return s.cam_from_target || !s.image_path.empty();
+  });
 
   evaluation::ObservationOptions obs_options;
   obs_options.from_images = args.from_images;
   obs_options.calibrate_intrinsics = args.calibrate_intrinsics;
   obs_options.detector.detector = ParseDetector(args.detector);
   if (!args.intrinsics.empty()) obs_options.camera = LoadIntrinsicsFile(args.intrinsics);
-  evaluation::Observations obs;
-  try {
-    obs = evaluation::BuildObservations(dataset, obs_options);
-  } catch (const evaluation::ObservationError& e) {
-    throw InputError(e.what());
-  }
 
-  std::ostringstream head;
-  head << "dataset " << dataset.dir << " (" << dataset.layout << ", " << ToString(dataset.setup)
-       << "): " << dataset.samples.size() << " samples, " << obs.samples.size()
-       << " with a target pose (" << obs.target_source << ")\n";
-  if (obs.camera) head << "intrinsics: " << obs.camera_source << "\n";
-  for (const std::string& note : dataset.notes) head << "note: " << note << "\n";
-  for (const RejectedSample& d : obs.dropped) head << "dropped sample " << d.id << ": " << d.reason << "\n";
+  // Target poses: for the AX = XB methods, and as the source of corner points when the dataset
+  // has no point files. A point dataset without pose_cPo files or images has none (not an error).
+  std::optional<evaluation::Observations> obs;
+  std::string no_poses;
+  if (need_poses || (need_points && !point_files)) {
+    if (!any_target) {
+      no_poses = "the dataset has no target poses (no pose_cPo files, no images)";
+    } else {
+      try {
+        obs = evaluation::BuildObservations(dataset, obs_options);
+      } catch (const evaluation::ObservationError& e) {
+        if (!point_files) throw InputError(e.what());
+        no_poses = e.what();
+      }
+    }
+  }
+  std::optional<evaluation::FixedPointObservations> fp;
+  std::string no_points;
+  if (need_points) {
+    if (point_files) {
+      fp = evaluation::FixedPointsFromFiles(dataset);
+    } else if (obs) {
+      try {
+        fp = evaluation::FixedPointsFromTargetPoses(*obs, dataset.board);
+      } catch (const evaluation::ObservationError& e) {
+        no_points = e.what();
+      }
+    } else {
+      no_points = "no points: " + no_poses;
+    }
+  }
 
   SolverOptions solver_options;
   solver_options.setup = dataset.setup;
-  if (static_cast<int>(obs.samples.size()) < solver_options.min_samples) {
-    throw InputError(head.str() + "only " + std::to_string(obs.samples.size()) +
-                     " samples have a target pose; at least " +
-                     std::to_string(solver_options.min_samples) + " are needed");
-  }
+  args.noise.Apply(obs && obs->camera ? obs->camera : dataset.camera, &solver_options);
+  const std::string min_text = std::to_string(solver_options.min_samples);
+
+  std::ostringstream head;
+  head << "dataset " << dataset.dir << " (" << dataset.layout << ", " << ToString(dataset.setup)
+       << "): " << dataset.samples.size() << " samples";
+  if (obs) head << ", " << obs->samples.size() << " with a target pose (" << obs->target_source << ")";
+  if (fp) head << ", " << fp->samples.size() << " with fixed points (" << fp->point_source << ")";
+  head << "\n";
+  if (obs && obs->camera) head << "intrinsics: " << obs->camera_source << "\n";
+  for (const std::string& note : dataset.notes) head << "note: " << note << "\n";
+  const std::vector<RejectedSample>& dropped = obs ? obs->dropped : fp ? fp->dropped : std::vector<RejectedSample>{};
+  for (const RejectedSample& d : dropped) head << "dropped sample " << d.id << ": " << d.reason << "\n";
+  if (obs && fp && point_files)
+    for (const RejectedSample& d : fp->dropped) head << "dropped sample " << d.id << " (point methods): " << d.reason << "\n";
 
   std::vector<HandEyeResult> results;
+  std::vector<const MethodInfo*> ran;
+  std::vector<NotRun> not_run;
   for (const MethodInfo* m : methods) {
-    results.push_back(m->solve(obs.samples, solver_options));
+    std::string why;
+    if (m->input == MethodInput::kTargetPoses) {
+      if (!obs) why = "needs target poses (cam_from_target): " + no_poses;
+      else if (static_cast<int>(obs->samples.size()) < solver_options.min_samples)
+        why = "only " + std::to_string(obs->samples.size()) + " samples have a target pose; at least " + min_text + " are needed";
+    } else {
+      if (!fp) why = "needs fixed-point observations: " + no_points;
+      else if (NeedsTargetPose(*m) && !fp->all_have_target_pose)
+        why = "needs target poses (cam_from_target) in every sample besides the points: " +
+              (no_poses.empty() ? std::string("some samples have none") : no_poses);
+      else if (static_cast<int>(fp->samples.size()) < solver_options.min_samples)
+        why = "only " + std::to_string(fp->samples.size()) + " samples have fixed points; at least " + min_text + " are needed";
+    }
+    if (!why.empty()) {
+      not_run.push_back({m, why});
+      continue;
+    }
+    results.push_back(m->input == MethodInput::kTargetPoses ? m->solve(obs->samples, solver_options)
+                                                            : m->solve_points(fp->samples, solver_options));
     results.back().method = m->name;
+    ran.push_back(m);
+  }
+  if (results.empty()) {
+    std::string reasons;
+    for (const NotRun& n : not_run) reasons += "\n  " + n.method->name + ": " + n.reason;
+    if (not_run.size() == 1 || std::all_of(not_run.begin(), not_run.end(), [&](const NotRun& n) { return n.reason == not_run.front().reason; }))
+      reasons = not_run.front().reason;
+    throw InputError(head.str() + "no method can run on this dataset: " + reasons);
   }
   bool any_usable = false;
   for (const HandEyeResult& r : results) any_usable = any_usable || r.usable();
@@ -122,27 +202,60 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   report::RunContext context;
   context.dataset_dir = dataset.dir;
   context.tool_version = Version();
-  context.dropped_before_solving = obs.dropped;
   context.truth = dataset.truth;
-  const std::string table = report::FormatSummaryTable(results, dataset.truth);
+  std::ostringstream table;
+  table << report::FormatSummaryTable(results, dataset.truth);
+  // The spread of the fixed points in the world frame, for every method that ran on points.
+  std::vector<std::optional<evaluation::SpreadSummary>> spreads(results.size());
+  bool any_spread = false;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (!fp || !results[i].usable()) continue;
+    spreads[i] = evaluation::FixedPointSpread(fp->samples, results[i].camera_mount(), dataset.setup);
+    any_spread = true;
+  }
+  if (any_spread) {
+    table << "fixed-point spread in the " << (dataset.setup == Setup::kEyeInHand ? "base" : "flange")
+          << " frame (" << fp->samples.size() << " samples, every point id; distance to each point's mean):\n";
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      if (!spreads[i]) continue;
+      std::ostringstream row;
+      row << std::fixed << std::setprecision(3) << "  " << results[i].method << ": mean "
+          << 1000.0 * spreads[i]->mean_distance_m << " mm, max " << 1000.0 * spreads[i]->max_distance_m << " mm\n";
+      table << row.str();
+    }
+  }
+  for (const NotRun& n : not_run) table << "not run: " << n.method->name << ": " << n.reason << "\n";
 
   StagedDir staged(args.out);
   namespace fs = std::filesystem;
   const char* pose_file = dataset.setup == Setup::kEyeInHand ? "eMc.yaml" : "rMc.yaml";
-  for (const HandEyeResult& r : results) {
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const HandEyeResult& r = results[i];
     const fs::path dir = fs::path(staged.path()) / r.method;
     fs::create_directories(dir);
-    io::WriteFileAtomic((dir / "result.json").string(),
-                        report::ResultToJson(r, context).dump(2) + "\n");
+    context.dropped_before_solving = ran[i]->input == MethodInput::kTargetPoses ? obs->dropped : fp->dropped;
+    nlohmann::json j = report::ResultToJson(r, context);
+    j["input"] = ran[i]->input == MethodInput::kTargetPoses ? "target poses" : "fixed points";
+    if (spreads[i]) j["point_spread"] = PointSpreadJson(*spreads[i]);
+    io::WriteFileAtomic((dir / "result.json").string(), j.dump(2) + "\n");
     if (r.usable()) io::WriteFileAtomic((dir / pose_file).string(), io::FormatVispPoseYaml(r.camera_mount()));
   }
-  if (!obs.images.empty())
+  for (const NotRun& n : not_run) {
+    const fs::path dir = fs::path(staged.path()) / n.method->name;
+    fs::create_directories(dir);
+    const nlohmann::json j = {{"method", n.method->name}, {"setup", ToString(dataset.setup)},
+                              {"status", "not-run"}, {"usable", false},
+                              {"message", "not run: " + n.reason}, {"dataset", dataset.dir},
+                              {"tool_version", Version()}};
+    io::WriteFileAtomic((dir / "result.json").string(), j.dump(2) + "\n");
+  }
+  if (obs && !obs->images.empty())
     io::WriteFileAtomic((fs::path(staged.path()) / "detections.json").string(),
-                        DetectionsJson(obs).dump(2) + "\n");
-  io::WriteFileAtomic((fs::path(staged.path()) / "summary.txt").string(), head.str() + table);
+                        DetectionsJson(*obs).dump(2) + "\n");
+  io::WriteFileAtomic((fs::path(staged.path()) / "summary.txt").string(), head.str() + table.str());
   staged.Commit();
 
-  out << head.str() << table;
+  out << head.str() << table.str();
   out << "results written to " << fs::absolute(args.out).lexically_normal().string() << "\n";
   return kExitOk;
 }
@@ -152,7 +265,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
 Runner AddCalibrate(CLI::App& app) {
   auto args = std::make_shared<CalibrateArgs>();
   CLI::App* sub = app.add_subcommand("calibrate", "Estimate the hand-eye transform with one or all methods");
-  sub->add_option("--dataset", args->data.dataset, "Dataset folder (ViSP, ViSP 2025 or RWHE layout)")->required();
+  sub->add_option("--dataset", args->data.dataset, "Dataset folder (ViSP, ViSP 2025, RWHE, point files or jin3d layout)")->required();
   sub->add_option("--out", args->out, "Output folder: OUT/<method>/result.json and eMc.yaml")->required();
   sub->add_option("--method", args->method, "Method name, comma-separated list, or 'all' (see 'handeye methods')");
   sub->add_option("--setup", args->data.setup, "eye-in-hand | eye-to-hand (default: dataset.yaml, else eye-in-hand)");
@@ -162,6 +275,7 @@ Runner AddCalibrate(CLI::App& app) {
   sub->add_flag("--calibrate-intrinsics", args->calibrate_intrinsics, "Calibrate the intrinsics from the dataset's images first");
   sub->add_flag("--from-images", args->from_images, "Detect the target in the images even where pose_cPo files exist");
   sub->add_option("--detector", args->detector, "Chessboard detector: auto (classic, then SB) | classic | sb");
+  args->noise.Register(sub);
   return [args](std::ostream& out, std::ostream& err) { return Run(*args, out, err); };
 }
 

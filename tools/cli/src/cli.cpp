@@ -25,6 +25,8 @@ int RunMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   add(&AddSimulate);
   add(&AddMethods);
   add(&AddIntrinsics);
+  add(&AddEvaluate);
+  add(&AddTcp);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

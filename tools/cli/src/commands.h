@@ -13,6 +13,8 @@ Runner AddCalibrate(CLI::App& app);
 Runner AddSimulate(CLI::App& app);
 Runner AddMethods(CLI::App& app);
 Runner AddIntrinsics(CLI::App& app);
+Runner AddEvaluate(CLI::App& app);
+Runner AddTcp(CLI::App& app);
 
 const char* Version();
 

@@ -1,5 +1,7 @@
 #include "common.h"
 
+#include <CLI/CLI.hpp>
+
 #include <cmath>
 #include <filesystem>
 #include <regex>
@@ -91,6 +93,34 @@ void StagedDir::Commit() {
   }
   fs::remove_all(old, ec);
   committed_ = true;
+}
+
+void PointNoiseFlags::Register(CLI::App* sub) {
+  sub->add_option("--depth-sigma-1m", depth_sigma_at_1m_m,
+                  "Fixed-point methods: depth noise sigma at 1 m [m], grows with range squared (default 0.01)");
+  sub->add_option("--pixel-sigma", pixel_sigma_px, "Fixed-point methods: corner pixel noise sigma [px] (default 0.3)");
+  sub->add_option("--focal-px", focal_px,
+                  "Fixed-point methods: focal length [px] of the depth deprojection (default: the dataset's fx, else 650)");
+}
+
+void PointNoiseFlags::Apply(const std::optional<CameraIntrinsics>& camera, SolverOptions* options) const {
+  auto check = [](double v, const char* flag) {
+    if (!(std::isfinite(v) && v >= 0.0) && v != -1.0)
+      throw InputError(std::string(flag) + " must be a non-negative number");
+  };
+  check(depth_sigma_at_1m_m, "--depth-sigma-1m");
+  check(pixel_sigma_px, "--pixel-sigma");
+  check(focal_px, "--focal-px");
+  if (focal_px == 0.0) throw InputError("--focal-px must be positive");
+  if (depth_sigma_at_1m_m >= 0.0) options->fixed_point.depth_sigma_at_1m_m = depth_sigma_at_1m_m;
+  if (pixel_sigma_px >= 0.0) options->fixed_point.pixel_sigma_px = pixel_sigma_px;
+  if (focal_px > 0.0) options->fixed_point.focal_px = focal_px;
+  else if (camera && camera->fx_px > 0.0) options->fixed_point.focal_px = camera->fx_px;
+}
+
+bool NeedsTargetPose(const MethodInfo& method) {
+  return method.input == MethodInput::kFixedPoints &&
+         method.needs.find("cam_from_target") != std::string::npos;
 }
 
 CameraIntrinsics LoadIntrinsicsFile(const std::string& path) { return io::ReadCameraFile(path); }

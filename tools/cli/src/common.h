@@ -8,6 +8,11 @@
 #include "handeye/geometry/camera.h"
 #include "handeye/geometry/setup.h"
 #include "handeye/io/dataset.h"
+#include "handeye/solvers/registry.h"
+
+namespace CLI {
+class App;
+}
 
 namespace handeye::cli {
 
@@ -50,6 +55,22 @@ class StagedDir {
   std::string staged_;
   bool committed_ = false;
 };
+
+// Noise model of the fixed-point methods (SolverOptions::fixed_point) from the command line;
+// a flag not given keeps the solver default, except the focal length, which comes from the
+// dataset's intrinsics when it has some.
+struct PointNoiseFlags {
+  double depth_sigma_at_1m_m = -1.0;
+  double pixel_sigma_px = -1.0;
+  double focal_px = -1.0;
+  void Register(CLI::App* sub);
+  // Throws InputError for a negative or non-finite value given on the command line.
+  void Apply(const std::optional<CameraIntrinsics>& camera, SolverOptions* options) const;
+};
+
+// True for a fixed-point method that also needs cam_from_target in every sample (Method A): its
+// registry entry says so in `needs`.
+bool NeedsTargetPose(const MethodInfo& method);
 
 // Loads intrinsics from a camera.xml (ViSP) or .yaml/.yml (OpenCV) file.
 CameraIntrinsics LoadIntrinsicsFile(const std::string& path);

@@ -14,6 +14,7 @@
 #include "handeye/io/pose_yaml.h"
 #include "handeye/io/truth.h"
 #include "handeye/sim/scene.h"
+#include "handeye/sim/yang2025.h"
 
 namespace handeye::cli {
 namespace {
@@ -30,6 +31,12 @@ struct SimulateArgs {
   double target_noise_mm = 0.0;
   int outliers = 0;
   bool force = false;
+  // --scenario yang2025 (seed 000's fixed-point experiment) and its own options.
+  std::string scenario;
+  int test_samples = 20;
+  std::string points = "all";
+  double depth_noise = 0.005;
+  bool noise_px_given = false, outliers_given = false, samples_given = false;
 };
 
 // The canonical command that reproduces this dataset (recorded in dataset.yaml and truth.yaml).
@@ -46,10 +53,95 @@ std::string CommandLine(const SimulateArgs& a) {
   return os.str();
 }
 
+std::string PointsText(const FixedPointSample& s) {
+  std::string text = "# id X Y Z [m], camera frame (handeye simulate --scenario yang2025)\n";
+  for (const PointObservation& p : s.points)
+    text += std::to_string(p.point_id) + " " + io::FormatDouble(p.p_in_cam.x()) + " " +
+            io::FormatDouble(p.p_in_cam.y()) + " " + io::FormatDouble(p.p_in_cam.z()) + "\n";
+  return text;
+}
+
+// One point dataset: pose_fPe_<i>.yaml, pose_cPo_<i>.yaml, points_<i>.txt (ids "t3" -> "3").
+void WritePointSamples(const std::filesystem::path& dir, const std::vector<FixedPointSample>& samples,
+                       const io::Manifest& manifest, const CameraIntrinsics& camera) {
+  std::filesystem::create_directories(dir);
+  for (const FixedPointSample& s : samples) {
+    const std::string id = s.id.front() == 't' ? s.id.substr(1) : s.id;
+    io::WriteVispPoseYaml((dir / ("pose_fPe_" + id + ".yaml")).string(), s.base_from_flange);
+    if (s.cam_from_target) io::WriteVispPoseYaml((dir / ("pose_cPo_" + id + ".yaml")).string(), *s.cam_from_target);
+    io::WriteFileAtomic((dir / ("points_" + id + ".txt")).string(), PointsText(s));
+  }
+  io::WriteVispCameraXml((dir / "camera.xml").string(), camera);
+  io::WriteFileAtomic((dir / "dataset.yaml").string(), io::FormatManifest(manifest));
+}
+
+int RunYang2025(const SimulateArgs& args, std::ostream& out) {
+  namespace fs = std::filesystem;
+  if (!args.setup.empty() && args.setup != "eye-in-hand")
+    throw InputError("--scenario yang2025 is eye-in-hand only; got --setup " + args.setup);
+  sim::Yang2025Options o;
+  if (args.samples_given) o.train_samples = args.samples;
+  o.test_samples = args.test_samples;
+  if (args.points == "all") o.point_ids = sim::AllCornerIds(o.board);
+  else if (args.points == "0" || args.points == "single") o.point_ids = {0};
+  else throw InputError("--points must be 'all' (every inner corner) or 'single' (corner 0); got '" + args.points + "'");
+  if (args.noise_px_given) o.pixel_sigma_px = args.noise_px;
+  if (args.outliers_given) o.outlier_count = args.outliers;
+  o.depth_noise_fraction = args.depth_noise;
+  sim::Yang2025Scene scene;
+  try {
+    std::mt19937_64 rng(args.seed);
+    scene = sim::SynthesizeYang2025(o, rng);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  std::ostringstream cmd;
+  cmd << "handeye simulate --scenario yang2025 --out " << fs::path(args.out).filename().string() << " --seed "
+      << args.seed << " --samples " << o.train_samples << " --test-samples " << o.test_samples << " --points "
+      << args.points << " --noise-px " << o.pixel_sigma_px << " --depth-noise " << o.depth_noise_fraction
+      << " --outliers " << o.outlier_count;
+  io::Manifest manifest;
+  manifest.name = fs::path(args.out).filename().string();
+  manifest.description = "made by: " + cmd.str();
+  manifest.board = o.board;
+  manifest.setup = Setup::kEyeInHand;
+  manifest.points_scale_to_m = 1.0;
+  manifest.camera_file = "camera.xml";
+  io::Truth truth;
+  truth.setup = Setup::kEyeInHand;
+  truth.flange_from_cam = scene.flange_from_cam;
+  truth.base_from_target = scene.base_from_target;
+  truth.description = manifest.description;
+  for (const auto& [id, p] : scene.points_in_base) truth.points_in_base.push_back({id, p});
+
+  StagedDir staged(args.out);
+  const fs::path dir(staged.path());
+  WritePointSamples(dir, scene.train, manifest, o.camera);
+  io::WriteTruthYaml((dir / "truth.yaml").string(), truth);
+  if (!scene.test.empty()) {
+    io::Manifest test_manifest = manifest;
+    test_manifest.name += "/test";
+    test_manifest.description = "test samples (never outliers) of: " + cmd.str();
+    WritePointSamples(dir / "test", scene.test, test_manifest, o.camera);
+    io::WriteTruthYaml((dir / "test" / "truth.yaml").string(), truth);
+  }
+  std::string outliers;
+  for (const std::string& id : scene.outlier_ids) outliers += (outliers.empty() ? "" : ", ") + id;
+  staged.Commit();
+  out << "wrote " << scene.train.size() << " training samples and " << scene.test.size()
+      << " test samples (yang2025, " << o.point_ids.size() << " points each, seed " << args.seed << ") to "
+      << args.out << "\n";
+  if (!outliers.empty()) out << "outlier samples: " << outliers << "\n";
+  return kExitOk;
+}
+
 int Run(const SimulateArgs& args, std::ostream& out) {
   namespace fs = std::filesystem;
   if (fs::exists(args.out) && !fs::is_empty(args.out) && !args.force)
     throw InputError("output " + args.out + " exists and is not empty; pass --force to replace it");
+  if (args.scenario == "yang2025") return RunYang2025(args, out);
+  if (!args.scenario.empty())
+    throw InputError("--scenario must be yang2025 (or absent for the chessboard scene); got '" + args.scenario + "'");
   if (args.samples < 3) throw InputError("--samples must be at least 3; got " + std::to_string(args.samples));
   for (double v : {args.noise_px, args.robot_noise_deg, args.robot_noise_mm, args.target_noise_deg,
                    args.target_noise_mm})
@@ -131,7 +223,16 @@ Runner AddSimulate(CLI::App& app) {
   sub->add_option("--target-noise-mm", args->target_noise_mm, "Pose-level target translation noise sigma [mm]");
   sub->add_option("--outliers", args->outliers, "Number of samples with a gross target-pose error");
   sub->add_flag("--force", args->force, "Replace a non-empty output folder");
-  return [args](std::ostream& out, std::ostream&) { return Run(*args, out); };
+  sub->add_option("--scenario", args->scenario, "yang2025: seed 000's fixed-point experiment (point files + test/ folder)");
+  sub->add_option("--test-samples", args->test_samples, "yang2025: test samples written to OUT/test (default 20)")->check(CLI::Range(0, 100000));
+  sub->add_option("--points", args->points, "yang2025: 'all' inner corners (default) or 'single' (corner 0)");
+  sub->add_option("--depth-noise", args->depth_noise, "yang2025: depth noise sigma as a fraction of the range at 0.5 m (default 0.005)");
+  return [args, sub](std::ostream& out, std::ostream&) {
+    args->noise_px_given = sub->count("--noise-px") > 0;
+    args->outliers_given = sub->count("--outliers") > 0;
+    args->samples_given = sub->count("--samples") > 0;
+    return Run(*args, out);
+  };
 }
 
 }  // namespace handeye::cli

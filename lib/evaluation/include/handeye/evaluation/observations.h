@@ -10,6 +10,7 @@
 #include "handeye/detection/intrinsics.h"
 #include "handeye/detection/targets.h"
 #include "handeye/io/dataset.h"
+#include "handeye/geometry/fixed_point_types.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye::evaluation {
@@ -42,5 +43,33 @@ struct Observations {
 };
 
 Observations BuildObservations(const io::Dataset& dataset, const ObservationOptions& options = {});
+
+// Input of the fixed-point methods: per sample, the robot pose and 3D points in the camera frame.
+struct FixedPointObservations {
+  std::vector<FixedPointSample> samples;       // usable samples, in dataset (id) order
+  std::vector<RejectedSample> dropped;         // samples without points, and why
+  // "point files" (points_<i>.txt, jin3d pointUndistort) or "board corners from target poses
+  // (<target_source>)".
+  std::string point_source;
+  // True when every sample carries cam_from_target (what Method A needs besides the points).
+  bool all_have_target_pose = false;
+};
+
+// Samples of a dataset with point files (Dataset::samples_with_points > 0): their points, and
+// cam_from_target from pose_cPo files where there are some. Samples without points are dropped
+// by id.
+FixedPointObservations FixedPointsFromFiles(const io::Dataset& dataset);
+
+// Chessboard datasets: the inner corners in the camera frame, p_in_cam = cam_from_target *
+// corner_in_target, point_id = corner index (BoardSpec::CornersInTarget order), for every sample
+// of `target` (its dropped samples are carried over). The methods choose which ids they use (the
+// paper's single point P is corner 0). ObservationError when the board geometry is incomplete.
+FixedPointObservations FixedPointsFromTargetPoses(const Observations& target,
+                                                  const std::optional<BoardSpec>& board);
+
+// Either of the two above: point files when the dataset has them, else the board corners of
+// BuildObservations(dataset, options).
+FixedPointObservations BuildFixedPointObservations(const io::Dataset& dataset,
+                                                   const ObservationOptions& options = {});
 
 }  // namespace handeye::evaluation

@@ -5,6 +5,10 @@
 //                non-empty prefix), <prefix>image-<i>.png, <prefix>camera.xml, chessboard-data.txt
 //   "rwhe"       RWHE-Calib: RobotPosesVec.txt (row k = sample k, row-major 4x4, metres), <k>.png
 //                with a zero-padded stem ("01"), squaresize.txt ("20mm")
+//   "jin3d"      Jin et al. 3D data: robot/tcp.txt (row k = sample k, x y z roll pitch yaw in mm and
+//                rad, Euler zyx), pointUndistort/<k>_undistort.txt (corner points, mm); points.h
+// In the ViSP layouts, <prefix>points_<i>.txt beside pose_fPe_<i>.yaml gives fixed-point
+// observations of sample i (points.h; unit from dataset.yaml points.unit, default m).
 // plus, in any layout, dataset.yaml (manifest) and truth.yaml (ground truth of simulated data).
 // Samples are paired by id from the file names, never by position in a list.
 #pragma once
@@ -18,6 +22,7 @@
 #include "handeye/geometry/setup.h"
 #include "handeye/geometry/target.h"
 #include "handeye/io/manifest.h"
+#include "handeye/io/points.h"
 #include "handeye/io/truth.h"
 
 namespace handeye::io {
@@ -28,11 +33,13 @@ struct DatasetSample {
   std::optional<Pose> cam_from_target;   // pose_cPo_<id>.yaml when present
   std::string image_path;                // empty when the sample has no image
   std::string pose_source;               // "…/pose_fPe_3.yaml" or "…/RobotPosesVec.txt row 10"
+  std::vector<PointRecord> points;       // fixed points seen by the camera (metres); may be empty
+  std::string points_path;               // file of `points`, empty when there are none
 };
 
 struct Dataset {
   std::string dir;
-  std::string layout;                        // "visp" | "visp-2025" | "rwhe"
+  std::string layout;                        // "visp" | "visp-2025" | "rwhe" | "jin3d"
   std::vector<DatasetSample> samples;        // sorted by numeric id
   std::optional<CameraIntrinsics> camera;
   std::string camera_path;
@@ -44,6 +51,7 @@ struct Dataset {
   std::vector<std::string> notes;            // facts the user should see, never errors
   std::optional<Truth> truth;                // truth.yaml when present
   std::optional<Manifest> manifest;          // dataset.yaml when present
+  int samples_with_points = 0;               // samples with fixed-point observations
 };
 
 // Command-line facts. They override the files; a conflict with the manifest or a board file is
@@ -56,8 +64,8 @@ struct LoadOptions {
 
 // IoError for a missing folder, a folder matching no layout (the message lists what was looked
 // for), several layouts at once, any unreadable or malformed file, duplicate ids ("1" and "01"),
-// an image or a pose_cPo without a robot pose. A robot pose without an image is kept (with an
-// empty image_path) and noted.
+// an image, a pose_cPo or a point file without a robot pose. A robot pose without an image is kept
+// (with an empty image_path) and noted.
 Dataset LoadDataset(const std::string& dir, const LoadOptions& options = {});
 
 // Robot poses of a RWHE-Calib RobotPosesVec.txt, one per non-empty line (row 1 first). Each row

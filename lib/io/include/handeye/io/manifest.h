@@ -27,6 +27,7 @@ struct Manifest {
   std::optional<Setup> setup;                           // setup: eye-in-hand | eye-to-hand
   std::optional<double> robot_translation_scale_to_m;   // robot_poses: {translation_unit: m | mm}
   std::optional<EulerConvention> euler;                 // robot_poses: {euler: zyx}
+  std::optional<double> points_scale_to_m;              // points: {unit: m | mm} (points_<i>.txt)
   std::string camera_file;                              // camera: camera.xml (relative to the folder)
 };
 
