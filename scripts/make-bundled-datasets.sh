@@ -8,8 +8,12 @@ he=${HANDEYE:-build/tools/handeye}
 
 make_one() {  # name, then simulate flags
   local name=$1; shift
+  # Keep the hand-written README; everything else is regenerated.
+  local readme=""
+  [ -f "datasets/$name/README.md" ] && readme=$(cat "datasets/$name/README.md")
   rm -rf "datasets/$name"
   "$he" simulate --out "datasets/$name" "$@"
+  [ -n "$readme" ] && printf '%s\n' "$readme" > "datasets/$name/README.md"
   local tmp; tmp=$(mktemp -d)
   "$he" calibrate --dataset "datasets/$name" --out "$tmp/out" > /dev/null
   mkdir -p "datasets/$name/expected"

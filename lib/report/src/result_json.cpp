@@ -20,6 +20,32 @@ nlohmann::json PoseToJson(const Pose& pose) {
           {"rotation_vector_rad", {w.x(), w.y(), w.z()}}};
 }
 
+nlohmann::json ScreeningToJson(const std::vector<ScreeningIteration>& iterations) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t k = 0; k < iterations.size(); ++k) {
+    const ScreeningIteration& it = iterations[k];
+    nlohmann::json samples = nlohmann::json::array();
+    for (const ScreeningSample& s : it.samples) {
+      samples.push_back({{"id", s.id},
+                         {"p_in_base_m", {s.p_in_base.x(), s.p_in_base.y(), s.p_in_base.z()}},
+                         {"z_score", {s.z_score.x(), s.z_score.y(), s.z_score.z()}},
+                         {"statistic", s.statistic},
+                         {"dof", s.dof},
+                         {"threshold", s.threshold},
+                         {"accepted", s.accepted}});
+    }
+    nlohmann::json removed = nlohmann::json::array();
+    for (const RejectedSample& r : it.removed) removed.push_back({{"id", r.id}, {"reason", r.reason}});
+    out.push_back({{"iteration", k + 1},
+                   {"rule", it.rule},
+                   {"z_range_m", it.z_range_m},
+                   {"samples", samples},
+                   {"removed", removed},
+                   {"readmitted", it.readmitted}});
+  }
+  return out;
+}
+
 nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
   nlohmann::json j;
   j["method"] = r.method;
@@ -63,6 +89,7 @@ nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
     rejected.push_back({{"id", s.id}, {"stage", "solver"}, {"reason", s.reason}});
   j["rejected"] = rejected;
   j["warnings"] = r.warnings;
+  j["screening"] = ScreeningToJson(r.screening);
   j["iterations"] = r.iterations;
   j["elapsed_s"] = r.elapsed_s;
   return j;

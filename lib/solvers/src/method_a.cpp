@@ -47,14 +47,7 @@ HandEyeResult SolveMethodA(const std::vector<FixedPointSample>& samples,
                            const SolverOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   HandEyeResult result;
-  result.method = "method-a";
-  result.setup = options.setup;
-  const InputCheck check = CheckPointSamples(samples, options);
-  if (!check.ok()) {
-    result.status = check.status;
-    result.message = check.message;
-    return result;
-  }
+  if (!BeginResult("method-a", CheckPointSamples(samples, options), options.setup, &result)) return result;
   for (const FixedPointSample& s : samples) {
     if (!s.cam_from_target) {
       result.status = SolveStatus::kInvalidInput;

@@ -40,14 +40,7 @@ HandEyeResult SolveOpenCv(const std::vector<PoseSample>& samples, OpenCvMethod m
                           const SolverOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   HandEyeResult result;
-  result.method = MethodName(method);
-  result.setup = options.setup;
-  const InputCheck check = CheckSamples(samples, options);
-  if (!check.ok()) {
-    result.status = check.status;
-    result.message = check.message;
-    return result;
-  }
+  if (!BeginResult(MethodName(method), CheckSamples(samples, options), options.setup, &result)) return result;
   std::vector<cv::Mat> r_hand, t_hand, r_target, t_target;
   for (const PoseSample& s : samples) {
     cv::Mat r, t;

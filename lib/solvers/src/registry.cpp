@@ -13,8 +13,9 @@ constexpr const char* kPointInput =
 MethodInfo FixedPoint(const char* name, const char* description, const char* needs,
                       const char* notes,
                       HandEyeResult (*solve)(const std::vector<FixedPointSample>&,
-                                             const SolverOptions&)) {
-  return {name, description, needs, notes, MethodInput::kFixedPoints, nullptr,
+                                             const SolverOptions&),
+                      bool needs_target_poses = false) {
+  return {name, description, needs, notes, MethodInput::kFixedPoints, needs_target_poses, nullptr,
           [solve](const std::vector<FixedPointSample>& s, const SolverOptions& o) {
             return solve(s, o);
           }};
@@ -25,7 +26,7 @@ constexpr const char* kPoseInput = "robot poses + target poses (cam_from_target:
 
 MethodInfo OpenCv(const char* name, const char* description, OpenCvMethod method,
                   const char* notes = "") {
-  return {name, description, kPoseInput, notes, MethodInput::kTargetPoses,
+  return {name, description, kPoseInput, notes, MethodInput::kTargetPoses, true,
           [method](const std::vector<PoseSample>& s, const SolverOptions& o) {
             return SolveOpenCv(s, method, o);
           },
@@ -46,7 +47,7 @@ const std::vector<MethodInfo>& Methods() {
              OpenCvMethod::kDaniilidis),
       {"visp", "ViSP 3.5 vpHandEyeCalibration: Tsai + linear translation, refined by VVS",
        kPoseInput, "uses all n(n-1)/2 pose pairs: slow beyond ~100 samples",
-       MethodInput::kTargetPoses, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveVisp(s, o); },
+       MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveVisp(s, o); },
        nullptr},
       FixedPoint("yang2025",
                  "Yang et al. 2025 fixed point as printed: eq. (10) + SVD + Gram-Schmidt, Z-score "
@@ -63,7 +64,7 @@ const std::vector<MethodInfo>& Methods() {
                  "robot poses + fixed-point observations + target poses (cam_from_target in every "
                  "sample)",
                  "no outlier screening; the points are used only for the common residual",
-                 &SolveMethodA),
+                 &SolveMethodA, /*needs_target_poses=*/true),
       FixedPoint("closed-loop",
                  "fixed point, order-free: joint linear solve, SO(3) projection, noise-weighted LM "
                  "on SO(3), leave-one-out chi-square screening; every point id at once",

@@ -105,6 +105,16 @@ bool GuardHandFromCam(const Pose& hand_from_cam, HandEyeResult* result) {
 
 }  // namespace
 
+bool BeginResult(const std::string& method, const InputCheck& check, Setup setup,
+                 HandEyeResult* result) {
+  result->method = method;
+  result->setup = setup;
+  if (check.ok()) return true;
+  result->status = check.status;
+  result->message = check.message;
+  return false;
+}
+
 Pose WorldFromHand(const PoseSample& sample, Setup setup) {
   return setup == Setup::kEyeInHand ? sample.base_from_flange : sample.base_from_flange.inverse();
 }

@@ -51,14 +51,7 @@ class StdoutSilencer {
 HandEyeResult SolveVisp(const std::vector<PoseSample>& samples, const SolverOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   HandEyeResult result;
-  result.method = "visp";
-  result.setup = options.setup;
-  const InputCheck check = CheckSamples(samples, options);
-  if (!check.ok()) {
-    result.status = check.status;
-    result.message = check.message;
-    return result;
-  }
+  if (!BeginResult("visp", CheckSamples(samples, options), options.setup, &result)) return result;
   std::vector<vpHomogeneousMatrix> c_m_o, r_m_e;
   for (const PoseSample& s : samples) {
     c_m_o.push_back(ToVisp(s.cam_from_target));

@@ -119,8 +119,7 @@ void PointNoiseFlags::Apply(const std::optional<CameraIntrinsics>& camera, Solve
 }
 
 bool NeedsTargetPose(const MethodInfo& method) {
-  return method.input == MethodInput::kFixedPoints &&
-         method.needs.find("cam_from_target") != std::string::npos;
+  return method.input == MethodInput::kFixedPoints && method.needs_target_poses;
 }
 
 CameraIntrinsics LoadIntrinsicsFile(const std::string& path) { return io::ReadCameraFile(path); }

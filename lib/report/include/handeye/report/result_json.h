@@ -21,6 +21,9 @@ struct RunContext {
 // Pose as {"matrix": 4x4 row-major (metres), "translation_m": [...], "quaternion_xyzw": [...],
 // "rotation_vector_rad": [...]}.
 nlohmann::json PoseToJson(const Pose& pose);
+// Every screening iteration (seed 000 Fig. 6 is drawn from it): per sample P_B, Z-scores or the
+// test statistic with its threshold, whether it was in the fit; removed ids and why.
+nlohmann::json ScreeningToJson(const std::vector<ScreeningIteration>& iterations);
 nlohmann::json ResultToJson(const HandEyeResult& result, const RunContext& context);
 
 }  // namespace handeye::report

@@ -20,6 +20,8 @@ struct MethodInfo {
   std::string needs;        // inputs: e.g. "robot poses + target poses (cam_from_target)"
   std::string notes;        // caveats a user should know
   MethodInput input = MethodInput::kTargetPoses;
+  // The method needs cam_from_target in every sample (every AX = XB method, and Method A).
+  bool needs_target_poses = false;
   // Exactly one of these is set, by `input`.
   std::function<HandEyeResult(const std::vector<PoseSample>&, const SolverOptions&)> solve;
   std::function<HandEyeResult(const std::vector<FixedPointSample>&, const SolverOptions&)> solve_points;

@@ -22,6 +22,11 @@ struct InputCheck {
 // rotation axes parallel within min_axis_angle_deg.
 InputCheck CheckSamples(const std::vector<PoseSample>& samples, const SolverOptions& options);
 
+// Starts a solver's result: the method name, the setup, and a failed input check copied into it.
+// Returns false when the check failed; the caller then returns `*result` as it is.
+bool BeginResult(const std::string& method, const InputCheck& check, Setup setup,
+                 HandEyeResult* result);
+
 // The robot pose as the solvers see it: base_from_flange for eye-in-hand, flange_from_base for
 // eye-to-hand (the documented input transformation).
 Pose WorldFromHand(const PoseSample& sample, Setup setup);
