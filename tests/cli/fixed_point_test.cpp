@@ -59,6 +59,11 @@ TEST(FixedPointCli, NoiseFreeYang2025ThroughFiles) {
     EXPECT_EQ(j.at("input"), m.input == MethodInput::kFixedPoints ? "fixed points" : "target poses");
     EXPECT_TRUE(test::IsNearPose(test::PoseFromJson(j.at("flange_from_cam")), truth.flange_from_cam, 1e-9, 1e-9));
     EXPECT_LT(j.at("point_spread").at("max_distance_m").get<double>(), 1e-9);
+    // Noise-free data give nothing to warn about (a regression: yang2025 once reported a z range
+    // of 1e-12 mm as above its 2 mm criterion).
+    if (m.input == MethodInput::kFixedPoints) {
+      EXPECT_TRUE(j.at("warnings").empty()) << j.at("warnings");
+    }
   }
   const test::CliRun ev = RunCli({"evaluate", "--dataset", dir + "/data", "--result", dir + "/out"});
   ASSERT_EQ(ev.code, 0) << ev.err;
@@ -100,6 +105,22 @@ TEST(FixedPointCli, NoisyYang2025EvaluateReportsTable2Columns) {
     EXPECT_GE(a.at("variance_mm2").get<double>(), 0.0);
     EXPECT_EQ(a.at("p_in_base_range_m").size(), 3u);
   }
+  // Every screening iteration is in result.json (seed 000 Fig. 6 is drawn from it): the paper's
+  // rule with per-axis Z-scores of every sample, ours with its chi-square statistic and threshold.
+  for (const char* method : {"yang2025", "closed-loop"}) {
+    SCOPED_TRACE(method);
+    const nlohmann::json j = test::ReadJson(dir + "/out/" + method + "/result.json");
+    const nlohmann::json& screening = j.at("screening");
+    ASSERT_GE(screening.size(), 1u);
+    const nlohmann::json& first = screening.at(0);
+    EXPECT_EQ(first.at("rule"), std::string(method) == "yang2025" ? "z-score" : "chi-square");
+    EXPECT_EQ(first.at("samples").size(), 20u);
+    for (const auto& s : first.at("samples")) {
+      EXPECT_EQ(s.at("p_in_base_m").size(), 3u);
+      EXPECT_GT(s.at("threshold").get<double>(), 0.0);
+    }
+  }
+  EXPECT_TRUE(test::ReadJson(dir + "/out/opencv-park/result.json").at("screening").empty());
 }
 
 // Flange poses that touch one point from different orientations: the tcp command recovers the

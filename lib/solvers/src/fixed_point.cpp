@@ -522,7 +522,9 @@ HandEyeResult SolvePaper(const std::vector<FixedPointSample>& samples, const Sol
       }
       result.screening.push_back(record);
       if (record.removed.empty()) {
-        if (!criterion_met)
+        // The range is only tested after a re-solve (it > 0); at the first pass a set that is
+        // already within range with no |Z| above 3 is not worth a warning.
+        if (!criterion_met && z_range > fp.z_range_m)
           result.warnings.push_back("z-score screening: the z range of P_B is " +
                                     FormatMm(z_range) + " > " + FormatMm(fp.z_range_m) +
                                     (it == fp.max_screening_iterations
