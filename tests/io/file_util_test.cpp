@@ -58,11 +58,19 @@ TEST(WriteFileAtomic, FailedRenameLeavesTheOldEntryIntact) {
 }
 
 TEST(ReadFileToString, UnreadableFileIsNamed) {
-  if (::geteuid() == 0) GTEST_SKIP() << "running as root: file permissions are not enforced";
   const std::string dir = ScratchDir("read_unreadable");
   WriteText(dir + "/camera.xml", "<root/>");
   ::chmod((dir + "/camera.xml").c_str(), 0);
+  // Root ignores file permissions (CI runs as root): read as the unprivileged user 'nobody'
+  // (uid 65534) for the duration of the call, then take root back.
+  const bool root = ::geteuid() == 0;
+  if (root) {
+    ASSERT_EQ(::seteuid(65534), 0);
+  }
   const IoError e = CatchIoError([&] { ReadFileToString(dir + "/camera.xml"); });
+  if (root) {
+    ASSERT_EQ(::seteuid(0), 0);
+  }
   EXPECT_TRUE(MessageNames(e, "camera.xml", "", "cannot open"));
 }
 
