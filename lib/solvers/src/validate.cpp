@@ -119,6 +119,33 @@ Pose WorldFromHand(const PoseSample& sample, Setup setup) {
   return setup == Setup::kEyeInHand ? sample.base_from_flange : sample.base_from_flange.inverse();
 }
 
+// Shared by both sample kinds: enough samples, and every id present and unique.
+template <typename Sample>
+bool CheckCountAndIds(const std::vector<Sample>& samples, const SolverOptions& options,
+                      InputCheck* check) {
+  if (static_cast<int>(samples.size()) < options.min_samples) {
+    check->status = SolveStatus::kInvalidInput;
+    check->message = "at least " + std::to_string(options.min_samples) +
+                     " samples are needed (two independent motions), got " +
+                     std::to_string(samples.size());
+    return false;
+  }
+  std::set<std::string> ids;
+  for (const Sample& s : samples) {
+    if (s.id.empty()) {
+      check->status = SolveStatus::kInvalidInput;
+      check->message = "a sample has an empty id";
+      return false;
+    }
+    if (!ids.insert(s.id).second) {
+      check->status = SolveStatus::kInvalidInput;
+      check->message = "sample id " + s.id + " appears twice";
+      return false;
+    }
+  }
+  return true;
+}
+
 InputCheck CheckSamples(const std::vector<PoseSample>& samples, const SolverOptions& options) {
   InputCheck check;
   std::string why;
@@ -127,25 +154,8 @@ InputCheck CheckSamples(const std::vector<PoseSample>& samples, const SolverOpti
     check.message = "invalid solver options: " + why;
     return check;
   }
-  if (static_cast<int>(samples.size()) < options.min_samples) {
-    check.status = SolveStatus::kInvalidInput;
-    check.message = "at least " + std::to_string(options.min_samples) +
-                    " samples are needed (two independent motions), got " +
-                    std::to_string(samples.size());
-    return check;
-  }
-  std::set<std::string> ids;
+  if (!CheckCountAndIds(samples, options, &check)) return check;
   for (const PoseSample& s : samples) {
-    if (s.id.empty()) {
-      check.status = SolveStatus::kInvalidInput;
-      check.message = "a sample has an empty id";
-      return check;
-    }
-    if (!ids.insert(s.id).second) {
-      check.status = SolveStatus::kInvalidInput;
-      check.message = "sample id " + s.id + " appears twice";
-      return check;
-    }
     if (!CheckPose(s.base_from_flange, s.id, "robot pose base_from_flange", options.rotation_tolerance,
                    &check.message) ||
         !CheckPose(s.cam_from_target, s.id, "target pose cam_from_target", options.rotation_tolerance,
@@ -203,25 +213,8 @@ InputCheck CheckPointSamples(const std::vector<FixedPointSample>& samples,
     check.message = "invalid solver options: " + why;
     return check;
   }
-  if (static_cast<int>(samples.size()) < options.min_samples) {
-    check.status = SolveStatus::kInvalidInput;
-    check.message = "at least " + std::to_string(options.min_samples) +
-                    " samples are needed (two independent motions), got " +
-                    std::to_string(samples.size());
-    return check;
-  }
-  std::set<std::string> ids;
+  if (!CheckCountAndIds(samples, options, &check)) return check;
   for (const FixedPointSample& s : samples) {
-    if (s.id.empty()) {
-      check.status = SolveStatus::kInvalidInput;
-      check.message = "a sample has an empty id";
-      return check;
-    }
-    if (!ids.insert(s.id).second) {
-      check.status = SolveStatus::kInvalidInput;
-      check.message = "sample id " + s.id + " appears twice";
-      return check;
-    }
     if (!CheckPose(s.base_from_flange, s.id, "robot pose base_from_flange",
                    options.rotation_tolerance, &check.message) ||
         (s.cam_from_target && !CheckPose(*s.cam_from_target, s.id, "target pose cam_from_target",
