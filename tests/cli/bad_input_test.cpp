@@ -20,31 +20,17 @@ namespace {
 namespace fs = std::filesystem;
 using test::RunCli;
 
-class BadInput : public ::testing::Test {
+class BadInput : public test::RejectedRunTest {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = test::ScratchDir(std::string("bad_") + info->name());
-    data_ = root_ + "/data";
-    out_ = root_ + "/out";
+    MakeFolders("bad_");
     ASSERT_EQ(RunCli({"simulate", "--out", data_, "--samples", "8", "--seed", "11"}).code, 0);
-    // An earlier, good result in the output folder must survive every failed run.
-    fs::create_directories(out_);
-    test::WriteText(out_ + "/earlier.txt", "earlier result");
   }
-  // Runs calibrate and checks the common contract: exit 2, message contains every `needles`,
-  // output folder untouched.
+  // calibrate on data_ into out_, with `extra` flags.
   void ExpectRejected(const std::vector<std::string>& needles, std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {"calibrate", "--dataset", data_, "--out", out_};
     args.insert(args.end(), extra.begin(), extra.end());
-    const test::CliRun r = RunCli(args);
-    EXPECT_EQ(r.code, 2) << r.out << r.err;
-    for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;
-    EXPECT_EQ(test::ListFiles(out_), std::vector<std::string>{"earlier.txt"});
-    EXPECT_EQ(test::ReadText(out_ + "/earlier.txt"), "earlier result");
-    // No staged leftovers beside the output folder either.
-    for (const auto& e : fs::directory_iterator(root_))
-      EXPECT_EQ(e.path().filename().string().find(".out.staged"), std::string::npos) << e.path();
+    RejectedRunTest::ExpectRejected(args, needles);
   }
   // Replaces the dataset's pose files with those of `scene` (8 samples at most).
   void ReplaceDataset(const sim::Scene& scene) {
@@ -58,7 +44,6 @@ class BadInput : public ::testing::Test {
       io::WriteVispPoseYaml(data_ + "/pose_cPo_" + s.id + ".yaml", s.cam_from_target);
     }
   }
-  std::string root_, data_, out_;
 };
 
 TEST_F(BadInput, MissingFolder) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "handeye/cli/cli.h"
+#include "handeye/test/datasets.h"
 
 namespace handeye::test {
 
@@ -53,6 +54,27 @@ std::vector<std::string> ListFiles(const std::string& dir) {
     if (e.is_regular_file()) files.push_back(fs::relative(e.path(), dir).string());
   std::sort(files.begin(), files.end());
   return files;
+}
+
+void RejectedRunTest::MakeFolders(const std::string& prefix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  root_ = ScratchDir(prefix + info->name());
+  data_ = root_ + "/data";
+  out_ = root_ + "/out";
+  std::filesystem::create_directories(out_);
+  WriteText(out_ + "/earlier.txt", "earlier result");
+}
+
+void RejectedRunTest::ExpectRejected(const std::vector<std::string>& args,
+                                     const std::vector<std::string>& needles) {
+  const CliRun r = RunCli(args);
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  for (const std::string& n : needles)
+    EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;
+  EXPECT_EQ(ListFiles(out_), std::vector<std::string>{"earlier.txt"});
+  EXPECT_EQ(ReadText(out_ + "/earlier.txt"), "earlier result");
+  for (const auto& e : std::filesystem::directory_iterator(root_))
+    EXPECT_EQ(e.path().filename().string().find(".staged"), std::string::npos) << e.path();
 }
 
 }  // namespace handeye::test

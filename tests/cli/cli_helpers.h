@@ -1,6 +1,8 @@
 // Runs the handeye command in-process and reads its outputs.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -21,5 +23,16 @@ std::string ReadText(const std::string& path);
 void WriteText(const std::string& path, const std::string& text);
 // Names of all files below a folder (relative), sorted; empty when the folder does not exist.
 std::vector<std::string> ListFiles(const std::string& dir);
+
+// Base of the bad-input fixtures: root_, data_ and out_ in a scratch folder named after the test,
+// and an earlier result in out_ that every rejected run must leave intact.
+class RejectedRunTest : public ::testing::Test {
+ protected:
+  void MakeFolders(const std::string& prefix);
+  // Runs the command and checks the common contract: exit 2, the message contains every
+  // `needles`, the output folder untouched, nothing staged beside it.
+  void ExpectRejected(const std::vector<std::string>& args, const std::vector<std::string>& needles);
+  std::string root_, data_, out_;
+};
 
 }  // namespace handeye::test

@@ -16,35 +16,18 @@ namespace {
 namespace fs = std::filesystem;
 using test::RunCli;
 
-class FixedPointBadInput : public ::testing::Test {
+class FixedPointBadInput : public test::RejectedRunTest {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = test::ScratchDir(std::string("fpbad_") + info->name());
-    data_ = root_ + "/data";
-    out_ = root_ + "/out";
+    MakeFolders("fpbad_");
     ASSERT_EQ(RunCli({"simulate", "--scenario", "yang2025", "--out", data_, "--samples", "8", "--test-samples", "0",
                       "--points", "single", "--seed", "11"})
                   .code,
               0);
-    fs::create_directories(out_);
-    test::WriteText(out_ + "/earlier.txt", "earlier result");
-  }
-  // Runs the command and checks the common contract: exit 2, message contains every `needles`,
-  // output folder untouched, nothing staged beside it.
-  void ExpectRejected(std::vector<std::string> args, const std::vector<std::string>& needles) {
-    const test::CliRun r = RunCli(args);
-    EXPECT_EQ(r.code, 2) << r.out << r.err;
-    for (const std::string& n : needles) EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;
-    EXPECT_EQ(test::ListFiles(out_), std::vector<std::string>{"earlier.txt"});
-    EXPECT_EQ(test::ReadText(out_ + "/earlier.txt"), "earlier result");
-    for (const auto& e : fs::directory_iterator(root_))
-      EXPECT_EQ(e.path().filename().string().find(".staged"), std::string::npos) << e.path();
   }
   void ExpectCalibrateRejected(const std::vector<std::string>& needles) {
     ExpectRejected({"calibrate", "--dataset", data_, "--out", out_, "--method", "closed-loop"}, needles);
   }
-  std::string root_, data_, out_;
 };
 
 TEST_F(FixedPointBadInput, MalformedPointLine) {

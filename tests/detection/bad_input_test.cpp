@@ -9,6 +9,7 @@
 #include "handeye/detection/image.h"
 #include "handeye/detection/intrinsics.h"
 #include "handeye/detection/targets.h"
+#include "handeye/test/cameras.h"
 #include "handeye/test/datasets.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -16,17 +17,7 @@
 namespace handeye::detection {
 namespace {
 
-// visp-panda-d435-2022/camera.xml: px=605.1467 py=604.7915 u0=325.5325 v0=244.9508, kud=0.
-CameraIntrinsics PandaCamera() {
-  CameraIntrinsics c;
-  c.width_px = 640;
-  c.height_px = 480;
-  c.fx_px = 605.1467;
-  c.fy_px = 604.7915;
-  c.cx_px = 325.5325;
-  c.cy_px = 244.9508;
-  return c;
-}
+CameraIntrinsics PandaCamera() { return test::VispPandaCamera(); }
 const BoardSpec kPandaBoard{9, 6, 0.0262};
 
 TEST(BadInput, BlankImageIsNotFound) {

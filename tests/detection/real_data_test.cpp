@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "handeye/detection/targets.h"
+#include "handeye/test/cameras.h"
 #include "handeye/test/datasets.h"
 #include "handeye/test/matchers.h"
 
@@ -26,14 +27,7 @@ struct RealSet {
 };
 
 CameraIntrinsics Camera(double fx, double fy, double cx, double cy) {
-  CameraIntrinsics c;
-  c.width_px = 640;
-  c.height_px = 480;
-  c.fx_px = fx;
-  c.fy_px = fy;
-  c.cx_px = cx;
-  c.cy_px = cy;
-  return c;
+  return test::PinholeCamera(640, 480, fx, fy, cx, cy);
 }
 
 void CheckDataset(const RealSet& set, const std::string& dir) {

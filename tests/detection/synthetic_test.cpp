@@ -9,6 +9,7 @@
 #include "handeye/detection/chessboard.h"
 #include "handeye/detection/intrinsics.h"
 #include "handeye/detection/target_pose.h"
+#include "handeye/test/cameras.h"
 #include "handeye/test/datasets.h"
 #include "handeye/test/matchers.h"
 
@@ -19,16 +20,7 @@ namespace {
 
 constexpr double kDark = 30, kLight = 220, kBackground = 120;
 
-CameraIntrinsics TestCamera() {
-  CameraIntrinsics c;
-  c.width_px = 640;
-  c.height_px = 480;
-  c.fx_px = 600.0;
-  c.fy_px = 600.0;
-  c.cx_px = 319.5;
-  c.cy_px = 239.5;
-  return c;
-}
+CameraIntrinsics TestCamera() { return test::PinholeCamera(640, 480, 600.0, 600.0, 319.5, 239.5); }
 
 // Analytic rendering of a printed board (pinhole camera, no distortion), 8x8 supersampled per
 // pixel. Squares: index i = floor(x / s) + 1 in [0, cols], j likewise in [0, rows]; square (i, j)

@@ -5,22 +5,14 @@
 #include <random>
 
 #include "handeye/detection/target_pose.h"
+#include "handeye/test/cameras.h"
 #include "handeye/test/matchers.h"
 #include "handeye/test/seed.h"
 
 namespace handeye::detection {
 namespace {
 
-CameraIntrinsics D435Like() {
-  CameraIntrinsics c;
-  c.width_px = 640;
-  c.height_px = 480;
-  c.fx_px = 605.1467;
-  c.fy_px = 604.7915;
-  c.cx_px = 325.5325;
-  c.cy_px = 244.9508;
-  return c;
-}
+CameraIntrinsics D435Like() { return test::VispPandaCamera(); }
 
 // A random pose that keeps the whole board in front of the camera, 0.3-0.8 m away, tilted up to
 // 40 degrees.

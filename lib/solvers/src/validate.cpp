@@ -105,6 +105,24 @@ bool GuardHandFromCam(const Pose& hand_from_cam, HandEyeResult* result) {
 
 }  // namespace
 
+namespace {
+
+// Stores the answer in the pair of fields that belongs to `setup` (types.h), with its status.
+void SetAnswer(const Pose& hand_from_cam, const Pose& world_from_target, SolveStatus status,
+               const std::string& message, Setup setup, HandEyeResult* result) {
+  if (setup == Setup::kEyeInHand) {
+    result->flange_from_cam = hand_from_cam;
+    result->base_from_target = world_from_target;
+  } else {
+    result->base_from_cam = hand_from_cam;
+    result->flange_from_target = world_from_target;
+  }
+  result->status = status;
+  result->message = message;
+}
+
+}  // namespace
+
 bool BeginResult(const std::string& method, const InputCheck& check, Setup setup,
                  HandEyeResult* result) {
   result->method = method;
@@ -118,6 +136,8 @@ bool BeginResult(const std::string& method, const InputCheck& check, Setup setup
 Pose WorldFromHand(const PoseSample& sample, Setup setup) {
   return setup == Setup::kEyeInHand ? sample.base_from_flange : sample.base_from_flange.inverse();
 }
+
+namespace {
 
 // Shared by both sample kinds: enough samples, and every id present and unique.
 template <typename Sample>
@@ -145,6 +165,8 @@ bool CheckCountAndIds(const std::vector<Sample>& samples, const SolverOptions& o
   }
   return true;
 }
+
+}  // namespace
 
 InputCheck CheckSamples(const std::vector<PoseSample>& samples, const SolverOptions& options) {
   InputCheck check;
@@ -189,15 +211,7 @@ void FinishResult(const std::vector<PoseSample>& samples, const Pose& hand_from_
                                  RotationDistanceRad(world_from_target[i], target) * kDegPerRad,
                                  TranslationDistanceM(world_from_target[i], target)});
   }
-  if (options.setup == Setup::kEyeInHand) {
-    result->flange_from_cam = hand_from_cam;
-    result->base_from_target = target;
-  } else {
-    result->base_from_cam = hand_from_cam;
-    result->flange_from_target = target;
-  }
-  result->status = status;
-  result->message = message;
+  SetAnswer(hand_from_cam, target, status, message, options.setup, result);
 }
 
 Pose WorldFromHand(const FixedPointSample& sample, Setup setup) {
@@ -289,15 +303,7 @@ void FinishFixedPointResult(const std::vector<FixedPointSample>& samples,
   }
   // The lowest point id stands for the target: for a chessboard, corner 0 is the target origin.
   const Pose target = MakePose(Eigen::Matrix3d::Identity(), mean.begin()->second);
-  if (options.setup == Setup::kEyeInHand) {
-    result->flange_from_cam = hand_from_cam;
-    result->base_from_target = target;
-  } else {
-    result->base_from_cam = hand_from_cam;
-    result->flange_from_target = target;
-  }
-  result->status = status;
-  result->message = message;
+  SetAnswer(hand_from_cam, target, status, message, options.setup, result);
 }
 
 }  // namespace handeye
