@@ -1,3 +1,4 @@
 handeye_add_library(NAME evaluation
   SOURCES src/metrics.cpp src/observations.cpp src/crossval.cpp src/crb.cpp
-  PUBLIC_DEPS handeye::solvers handeye::io handeye::detection)
+          src/point_accuracy.cpp src/compare.cpp src/monte_carlo.cpp
+  PUBLIC_DEPS handeye::solvers handeye::io handeye::detection handeye::sim)

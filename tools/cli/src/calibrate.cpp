@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "common.h"
 #include "handeye/cli/cli.h"
+#include "handeye/evaluation/compare.h"
 #include "handeye/evaluation/crossval.h"
 #include "handeye/evaluation/observations.h"
 #include "handeye/io/file_util.h"
@@ -30,27 +31,6 @@ struct CalibrateArgs {
   std::string detector = "auto";
   PointNoiseFlags noise;
 };
-
-std::vector<const MethodInfo*> SelectMethods(const std::string& list) {
-  std::vector<const MethodInfo*> methods;
-  if (list == "all") {
-    for (const MethodInfo& m : Methods()) methods.push_back(&m);
-    return methods;
-  }
-  std::stringstream ss(list);
-  std::string name;
-  while (std::getline(ss, name, ',')) {
-    const MethodInfo* m = FindMethod(name);
-    if (!m) {
-      std::string known;
-      for (const MethodInfo& k : Methods()) known += " " + k.name;
-      throw InputError("unknown method '" + name + "'; known methods:" + known + " (or 'all')");
-    }
-    methods.push_back(m);
-  }
-  if (methods.empty()) throw InputError("--method is empty");
-  return methods;
-}
 
 detection::Detector ParseDetector(const std::string& name) {
   if (name == "auto") return detection::Detector::kAuto;
@@ -99,9 +79,6 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   bool need_poses = false, need_points = false;
   for (const MethodInfo* m : methods) (m->input == MethodInput::kTargetPoses ? need_poses : need_points) = true;
   const bool point_files = dataset.samples_with_points > 0;
-  const bool any_target = std::any_of(dataset.samples.begin(), dataset.samples.end(), [](const io::DatasetSample& s) {
-    return s.cam_from_target || !s.image_path.empty();
-  });
 
   evaluation::ObservationOptions obs_options;
   obs_options.from_images = args.from_images;
@@ -111,40 +88,18 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
 
   // Target poses: for the AX = XB methods, and as the source of corner points when the dataset
   // has no point files. A point dataset without pose_cPo files or images has none (not an error).
-  std::optional<evaluation::Observations> obs;
-  std::string no_poses;
-  if (need_poses || (need_points && !point_files)) {
-    if (!any_target) {
-      no_poses = "the dataset has no target poses (no pose_cPo files, no images)";
-    } else {
-      try {
-        obs = evaluation::BuildObservations(dataset, obs_options);
-      } catch (const evaluation::ObservationError& e) {
-        if (!point_files) throw InputError(e.what());
-        no_poses = e.what();
-      }
-    }
+  evaluation::DatasetInputs inputs;
+  try {
+    inputs = evaluation::PrepareInputs(dataset, obs_options, need_poses, need_points);
+  } catch (const evaluation::ObservationError& e) {
+    throw InputError(e.what());
   }
-  std::optional<evaluation::FixedPointObservations> fp;
-  std::string no_points;
-  if (need_points) {
-    if (point_files) {
-      fp = evaluation::FixedPointsFromFiles(dataset);
-    } else if (obs) {
-      try {
-        fp = evaluation::FixedPointsFromTargetPoses(*obs, dataset.board);
-      } catch (const evaluation::ObservationError& e) {
-        no_points = e.what();
-      }
-    } else {
-      no_points = "no points: " + no_poses;
-    }
-  }
+  const std::optional<evaluation::Observations>& obs = inputs.poses;
+  const std::optional<evaluation::FixedPointObservations>& fp = inputs.points;
 
   SolverOptions solver_options;
   solver_options.setup = dataset.setup;
   args.noise.Apply(obs && obs->camera ? obs->camera : dataset.camera, &solver_options);
-  const std::string min_text = std::to_string(solver_options.min_samples);
 
   std::ostringstream head;
   head << "dataset " << dataset.dir << " (" << dataset.layout << ", " << ToString(dataset.setup)
@@ -163,26 +118,12 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   std::vector<const MethodInfo*> ran;
   std::vector<NotRun> not_run;
   for (const MethodInfo* m : methods) {
-    std::string why;
-    if (m->input == MethodInput::kTargetPoses) {
-      if (!obs) why = "needs target poses (cam_from_target): " + no_poses;
-      else if (static_cast<int>(obs->samples.size()) < solver_options.min_samples)
-        why = "only " + std::to_string(obs->samples.size()) + " samples have a target pose; at least " + min_text + " are needed";
-    } else {
-      if (!fp) why = "needs fixed-point observations: " + no_points;
-      else if (NeedsTargetPose(*m) && !fp->all_have_target_pose)
-        why = "needs target poses (cam_from_target) in every sample besides the points: " +
-              (no_poses.empty() ? std::string("some samples have none") : no_poses);
-      else if (static_cast<int>(fp->samples.size()) < solver_options.min_samples)
-        why = "only " + std::to_string(fp->samples.size()) + " samples have fixed points; at least " + min_text + " are needed";
-    }
+    const std::string why = evaluation::WhyNotRun(*m, inputs, solver_options);
     if (!why.empty()) {
       not_run.push_back({m, why});
       continue;
     }
-    results.push_back(m->input == MethodInput::kTargetPoses ? m->solve(obs->samples, solver_options)
-                                                            : m->solve_points(fp->samples, solver_options));
-    results.back().method = m->name;
+    results.push_back(evaluation::RunMethod(*m, inputs, solver_options));
     ran.push_back(m);
   }
   if (results.empty()) {

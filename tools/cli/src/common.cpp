@@ -1,5 +1,7 @@
 #include "common.h"
 
+#include <sstream>
+
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -120,6 +122,27 @@ void PointNoiseFlags::Apply(const std::optional<CameraIntrinsics>& camera, Solve
 
 bool NeedsTargetPose(const MethodInfo& method) {
   return method.input == MethodInput::kFixedPoints && method.needs_target_poses;
+}
+
+std::vector<const MethodInfo*> SelectMethods(const std::string& list) {
+  std::vector<const MethodInfo*> methods;
+  if (list == "all") {
+    for (const MethodInfo& m : Methods()) methods.push_back(&m);
+    return methods;
+  }
+  std::stringstream ss(list);
+  std::string name;
+  while (std::getline(ss, name, ',')) {
+    const MethodInfo* m = FindMethod(name);
+    if (!m) {
+      std::string known;
+      for (const MethodInfo& k : Methods()) known += " " + k.name;
+      throw InputError("unknown method '" + name + "'; known methods:" + known + " (or 'all')");
+    }
+    methods.push_back(m);
+  }
+  if (methods.empty()) throw InputError("--method is empty");
+  return methods;
 }
 
 CameraIntrinsics LoadIntrinsicsFile(const std::string& path) { return io::ReadCameraFile(path); }

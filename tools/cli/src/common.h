@@ -4,6 +4,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "handeye/geometry/camera.h"
 #include "handeye/geometry/setup.h"
@@ -71,6 +72,10 @@ struct PointNoiseFlags {
 // True for a fixed-point method that also needs cam_from_target in every sample (Method A): its
 // registry entry says so in `needs`.
 bool NeedsTargetPose(const MethodInfo& method);
+
+// "all" or a comma-separated list of registry names, in the order given. Throws InputError for an
+// unknown name (listing the known ones) or an empty list.
+std::vector<const MethodInfo*> SelectMethods(const std::string& list);
 
 // Loads intrinsics from a camera.xml (ViSP) or .yaml/.yml (OpenCV) file.
 CameraIntrinsics LoadIntrinsicsFile(const std::string& path);

@@ -14,6 +14,7 @@
 #include "handeye/cli/cli.h"
 #include "handeye/evaluation/crossval.h"
 #include "handeye/evaluation/observations.h"
+#include "handeye/evaluation/point_accuracy.h"
 #include "handeye/io/file_util.h"
 #include "handeye/io/points.h"
 #include "handeye/solvers/registry.h"
@@ -125,15 +126,10 @@ int Run(const EvaluateArgs& args, std::ostream& out) {
     if (dataset.setup != Setup::kEyeInHand) throw InputError("--tcp gives a point in the base frame: eye-in-hand datasets only");
     truth_points[args.point_id] = io::ReadTcpYaml(args.tcp).p_in_base_m;
     truth_source = args.tcp + " (point " + std::to_string(args.point_id) + ")";
-  } else if (dataset.truth && !dataset.truth->points_in_base.empty()) {
-    for (const auto& p : dataset.truth->points_in_base) truth_points[p.id] = p.position_m;
-    truth_source = "truth.yaml points_in_base";
-  } else if (dataset.truth && dataset.board && dataset.board->IsValid() && train.point_source != "point files") {
-    const Pose& mount = dataset.setup == Setup::kEyeInHand ? dataset.truth->base_from_target : dataset.truth->flange_from_target;
-    const auto corners = dataset.board->CornersInTarget();
-    for (std::size_t k = 0; k < corners.size(); ++k) truth_points[static_cast<int>(k)] = mount * corners[k];
-    truth_source = "truth.yaml target pose and the board corners";
-  } else if (!args.ground_truth_free) {
+  } else {
+    truth_points = evaluation::TruePointsOf(dataset, train.point_source == "point files", &truth_source);
+  }
+  if (truth_points.empty() && args.tcp.empty() && !args.ground_truth_free) {
     throw InputError("no true point for " + dataset.dir +
                      ": give --tcp FILE (the output of handeye tcp) or a dataset with truth.yaml "
                      "(points_in_base, or base_from_target and the board), or pass --ground-truth-free "
@@ -177,51 +173,24 @@ int Run(const EvaluateArgs& args, std::ostream& out) {
     std::ostringstream row;
     row << std::fixed << std::setprecision(3);
     if (!truth_points.empty()) {
+      const evaluation::PointAccuracy acc =
+          evaluation::PointAccuracyOf(test.samples, truth_points, ref_id, r.mount, dataset.setup);
       nlohmann::json per_sample = nlohmann::json::array();
-      std::vector<double> d;
-      std::vector<Eigen::Vector3d> preds;
-      double all_sum = 0.0;
-      int all_n = 0;
-      for (const FixedPointSample& s : test.samples) {
-        for (const PointObservation& p : s.points) {
-          const auto t = truth_points.find(p.point_id);
-          if (t == truth_points.end()) continue;
-          const Eigen::Vector3d pred = evaluation::PredictInWorld(s, p.p_in_cam, r.mount, dataset.setup);
-          const double dist = (pred - t->second).norm();
-          all_sum += dist;
-          ++all_n;
-          if (p.point_id != ref_id) continue;
-          d.push_back(dist);
-          preds.push_back(pred);
-          per_sample.push_back({{"id", s.id}, {"p_in_base_m", Vec(pred)}, {"distance_m", dist}});
-        }
-      }
-      double mean = 0.0, var = 0.0, max = 0.0;
-      for (double x : d) mean += x / static_cast<double>(d.size());
-      for (double x : d) {
-        var += (x - mean) * (x - mean);
-        max = std::max(max, x);
-      }
-      var = d.size() > 1 ? var / static_cast<double>(d.size() - 1) : 0.0;
-      Eigen::Vector3d lo = preds.front(), hi = preds.front(), m = Eigen::Vector3d::Zero();
-      for (const Eigen::Vector3d& p : preds) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-        m += p / static_cast<double>(preds.size());
-      }
-      Eigen::Vector3d sd = Eigen::Vector3d::Zero();
-      for (const Eigen::Vector3d& p : preds) sd += (p - m).cwiseAbs2();
-      if (preds.size() > 1) sd = (sd / static_cast<double>(preds.size() - 1)).cwiseSqrt();
-      const Eigen::Vector3d range = hi - lo;
+      for (const evaluation::PointPrediction& p : acc.samples)
+        per_sample.push_back({{"id", p.id}, {"p_in_base_m", Vec(p.p_in_world_m)}, {"distance_m", p.distance_m}});
+      const double mean = acc.mean_distance_m, var = acc.variance_m2, max = acc.max_distance_m;
+      const Eigen::Vector3d m = acc.mean_m, sd = acc.std_m;
+      const std::size_t n_seen = acc.samples.size();
+      const Eigen::Vector3d range = acc.range_m;
       j["point_accuracy"] = {{"point_id", ref_id}, {"true_p_in_base_m", Vec(truth_points.at(ref_id))},
                              {"test_samples", test_source}, {"samples", per_sample},
                              {"mean_distance_m", mean}, {"variance_mm2", var * 1e6},
                              {"max_distance_m", max},
                              {"p_in_base_mean_m", Vec(m)}, {"p_in_base_std_m", Vec(sd)},
                              {"p_in_base_range_m", Vec(range)},
-                             {"all_points_mean_distance_m", all_n ? all_sum / all_n : 0.0},
-                             {"all_points_count", all_n}};
-      row << std::setw(7) << d.size() << std::setw(11) << 1000.0 * mean << std::setw(12) << var * 1e6
+                             {"all_points_mean_distance_m", acc.all_points_mean_distance_m},
+                             {"all_points_count", acc.all_points_count}};
+      row << std::setw(7) << n_seen << std::setw(11) << 1000.0 * mean << std::setw(12) << var * 1e6
           << std::setw(10) << 1000.0 * max << std::setw(28)
           << [&] {
                std::ostringstream os;

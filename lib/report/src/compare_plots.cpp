@@ -1,0 +1,269 @@
+// The gnuplot scripts of the comparison report (rendered by plots.cpp).
+#include <algorithm>
+#include <map>
+#include <sstream>
+
+#include "handeye/report/compare_report.h"
+#include "rows.h"
+
+namespace handeye::report {
+namespace {
+
+using internal::MethodRow;
+using internal::Num;
+
+// gnuplot word list of method names ("a" "b"), for word(names, i).
+std::string Words(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : " ") + n;
+  return out;
+}
+
+std::string OptCell(const std::optional<double>& v) { return v ? Num(*v, 6) : "-"; }
+
+const char* kCommon =
+    "set grid ytics lc rgb '#dddddd'\n"
+    "set border 3\nset tics nomirror\n"
+    "set key outside right top vertical Left reverse noenhanced\n";
+
+Plot OverviewPlot(const evaluation::DatasetComparison& d, const std::string& stem) {
+  std::ostringstream data;
+  data << "method target_spread point_spread kfold truth_t\n";
+  int n = 0;
+  for (const MethodRow& r : internal::MethodRows(d)) {
+    if (!r.usable) continue;
+    data << r.method << " " << OptCell(r.target_spread_mm) << " " << OptCell(r.point_spread_mm) << " "
+         << OptCell(r.crossval_mm) << " " << OptCell(r.truth_translation_mm) << "\n";
+    ++n;
+  }
+  Plot p;
+  p.name = stem + "-overview";
+  p.title = d.name + ": consistency and accuracy per method (lower is better)";
+  std::ostringstream s;
+  s << kCommon << "set key outside top center horizontal Left reverse noenhanced maxrows 2\n"
+    << "set datafile missing '-'\nset style data histogram\nset style histogram cluster gap 1\n"
+    << "set style fill solid 0.85 border -1\nset boxwidth 0.9\nset xtics rotate by -35 noenhanced\n"
+    << "set ylabel 'distance [mm]'\nset yrange [0:*]\nset xlabel 'method'\n"
+    << "plot 'm.dat' using 2:xtic(1) title 'target spread in the " << internal::WorldFrame(d.setup)
+    << " frame (mean)', '' using 3 title 'fixed-point spread (mean)', '' using 4 title 'k-fold prediction error (mean)'";
+  if (d.truth) s << ", '' using 5 title 'error of the translation vs truth'";
+  s << "\n";
+  p.script = s.str();
+  p.data_files["m.dat"] = data.str();
+  p.width_px = 900;
+  p.height_px = 420;
+  (void)n;
+  return p;
+}
+
+Plot TimingPlot(const evaluation::DatasetComparison& d, const std::string& stem) {
+  std::ostringstream data;
+  for (const MethodRow& r : internal::MethodRows(d))
+    if (r.ran) data << r.method << " " << Num(std::max(r.wall_ms, 1e-3), 4) << "\n";
+  Plot p;
+  p.name = stem + "-timing";
+  p.title = d.name + ": time of each method (wall clock, input conversion included)";
+  p.script = std::string(kCommon) +
+             "set style fill solid 0.85 border -1\nset boxwidth 0.7\nset xtics rotate by -35 noenhanced\n"
+             "set logscale y\nset ylabel 'time [ms] (log scale)'\nset xlabel 'method'\nunset key\n"
+             "plot 't.dat' using 0:2:xtic(1) with boxes lc rgb '#4477aa'\n";
+  p.data_files["t.dat"] = data.str();
+  return p;
+}
+
+// Seed 000 Fig. 6: every screening iteration's test statistic per sample, with its threshold.
+Plot ScreeningPlot(const evaluation::DatasetComparison& d, const evaluation::MethodRun& run, const std::string& stem) {
+  const std::vector<ScreeningIteration>& its = run.result.screening;
+  std::ostringstream data;
+  double threshold = 0.0, top = 0.0;
+  for (std::size_t k = 0; k < its.size(); ++k) {
+    if (k) data << "\n\n";
+    int i = 0;
+    for (const ScreeningSample& s : its[k].samples) {
+      data << ++i << " " << Num(s.statistic, 6) << " " << (s.accepted ? 1 : 0) << "\n";
+      threshold = std::max(threshold, s.threshold);
+      top = std::max(top, s.statistic);
+    }
+  }
+  const bool z = !its.empty() && its.front().rule == "z-score";
+  Plot p;
+  p.name = stem + "-fig6-" + run.method;
+  p.title = d.name + ", " + run.method + ": seed 000 Fig. 6, " + (z ? "max |Z| of P_B" : "chi-square statistic") +
+            " per sample and screening iteration, threshold dashed";
+  std::ostringstream s;
+  s << kCommon << "set xlabel 'sample (input order)'\n"
+    << "set ylabel '" << (z ? "max |Z| over x, y, z [1]" : "chi-square statistic [1]") << "'\n"
+    << "set yrange [0:" << Num(1.15 * std::max(top, threshold), 6) << "]\nset xrange [0:*]\n"
+    << "plot for [i=0:" << its.size() - 1 << "] 's.dat' index i using ($1+0.12*i):2 with points pt 7 ps 0.8 "
+    << "title sprintf('iteration %d', i+1), " << Num(threshold, 6)
+    << " with lines dt 2 lw 2 lc rgb '#cc3311' title 'threshold " << Num(threshold, 2) << "'\n";
+  p.script = s.str();
+  p.data_files["s.dat"] = data.str();
+  return p;
+}
+
+const evaluation::PointAccuracy* PointOf(const evaluation::MethodRun& run) {
+  if (run.point_accuracy && !run.point_accuracy->samples.empty()) return &*run.point_accuracy;
+  if (run.point_fluctuation && !run.point_fluctuation->samples.empty()) return &*run.point_fluctuation;
+  return nullptr;
+}
+
+// Seed 000 Fig. 8: coordinates of P_B per sample and method, relative to the true point.
+Plot FluctuationPlot(const evaluation::DatasetComparison& d, const std::string& stem, bool truth) {
+  Plot p;
+  p.name = stem + "-fig8";
+  std::vector<std::string> names;
+  for (const evaluation::MethodRun& run : d.runs) {
+    const evaluation::PointAccuracy* a = PointOf(run);
+    if (!a) continue;
+    std::ostringstream data;
+    int i = 0;
+    for (const evaluation::PointPrediction& s : a->samples) {
+      const Eigen::Vector3d dev = 1000.0 * (s.p_in_world_m - a->true_p_in_world_m);
+      data << ++i << " " << Num(dev.x(), 6) << " " << Num(dev.y(), 6) << " " << Num(dev.z(), 6) << "\n";
+    }
+    names.push_back(run.method);
+    p.data_files["f" + std::to_string(names.size()) + ".dat"] = data.str();
+  }
+  const std::string ref = truth ? "true point" : "mean of the predictions";
+  p.title = d.name + ": seed 000 Fig. 8, coordinates of P_B per sample (" + (truth ? d.test_source : "the calibration samples") +
+            ") minus the " + ref;
+  std::ostringstream s;
+  s << "names = '" << Words(names) << "'\nset multiplot layout 3,1\nset grid ytics lc rgb '#dddddd'\n"
+    << "set lmargin at screen 0.09\nset rmargin at screen 0.74\n"
+    << "set border 3\nset tics nomirror\nset key outside right top vertical Left reverse noenhanced\n";
+  const char* axes[] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    s << "set ylabel '" << axes[k] << " - " << axes[k] << "_{ref} [mm]'\n";
+    if (k == 2) s << "set xlabel 'sample'\n";
+    if (k > 0) s << "unset key\n";
+    s << "plot for [i=1:words(names)] sprintf('f%d.dat', i) using 1:" << k + 2
+      << " with linespoints pt 7 ps 0.5 title word(names, i)\n";
+  }
+  s << "unset multiplot\n";
+  p.script = s.str();
+  p.width_px = 900;
+  p.height_px = 760;
+  return p;
+}
+
+// Seed 000 Fig. 9: mean distance of P_B to the reference per method, with its standard deviation.
+Plot DistancePlot(const evaluation::DatasetComparison& d, const std::string& stem, bool truth) {
+  std::ostringstream data;
+  for (const evaluation::MethodRun& run : d.runs) {
+    const evaluation::PointAccuracy* a = PointOf(run);
+    if (a) data << run.method << " " << Num(1000.0 * a->mean_distance_m, 6) << " " << Num(1000.0 * std::sqrt(a->variance_m2), 6) << "\n";
+  }
+  Plot p;
+  p.name = stem + "-fig9";
+  p.title = d.name + ": seed 000 Fig. 9, mean distance of P_B to the " + (truth ? "true point" : "mean of the predictions") +
+            " per method (bars), one standard deviation (whiskers)";
+  p.script = std::string(kCommon) +
+             "set style data histogram\nset style histogram errorbars gap 2 lw 1.5\n"
+             "set style fill solid 0.85 border -1\nset xtics rotate by -35 noenhanced\nunset key\n"
+             "set ylabel 'distance [mm]'\nset yrange [0:*]\nset xlabel 'method'\n"
+             "plot 'd.dat' using 2:3:xtic(1) lc rgb '#228833'\n";
+  p.data_files["d.dat"] = data.str();
+  return p;
+}
+
+Plot MonteCarloPlot(const evaluation::MonteCarloResult& mc, bool rotation) {
+  Plot p;
+  p.name = rotation ? "mc-rotation" : "mc-translation";
+  const std::string unit = rotation ? "deg" : "mm";
+  p.title = std::string("Monte Carlo (") + mc.options.scenario + ", " + std::to_string(mc.options.trials) +
+            " trials per level): median " + (rotation ? "rotation" : "translation") +
+            " error of the camera mount vs noise, 5th-95th percentile bars; black dashed: Cramer-Rao bound (RMS) of the fixed-point "
+            "measurements (the target-pose methods also use the full-board PnP pose, so they can fall below it)";
+  double lo = mc.levels.front().noise_level, hi = lo;
+  for (const evaluation::MonteCarloLevel& l : mc.levels) {
+    lo = std::min(lo, l.noise_level);
+    hi = std::max(hi, l.noise_level);
+  }
+  std::ostringstream crb;
+  for (const evaluation::MonteCarloLevel& l : mc.levels)
+    crb << Num(l.noise_level, 6) << " " << Num(rotation ? l.crb_rotation_deg : l.crb_translation_mm, 8) << "\n";
+  p.data_files["crb.dat"] = crb.str();
+  for (std::size_t m = 0; m < mc.methods.size(); ++m) {
+    std::ostringstream data;
+    for (const evaluation::MonteCarloCell& c : mc.cells) {
+      if (c.method != mc.methods[m] || c.rotation_deg.count == 0) continue;
+      const evaluation::ErrorStats& s = rotation ? c.rotation_deg : c.translation_mm;
+      const std::vector<double>& v = rotation ? c.rotation_errors_deg : c.translation_errors_mm;
+      std::vector<double> sorted = v;
+      std::sort(sorted.begin(), sorted.end());
+      const double p05 = sorted[static_cast<std::size_t>(0.05 * static_cast<double>(sorted.size() - 1))];
+      // Offset each method a little along x so that the bars do not overlap (log axis: a factor).
+      const double x = c.noise_level * (1.0 + 0.015 * (static_cast<double>(m) - 0.5 * static_cast<double>(mc.methods.size())));
+      data << Num(x, 6) << " " << Num(s.median, 8) << " " << Num(p05, 8) << " " << Num(s.p95, 8) << "\n";
+    }
+    p.data_files["m" + std::to_string(m + 1) + ".dat"] = data.str();
+  }
+  std::ostringstream s;
+  s << "names = '" << Words(mc.methods) << "'\n" << kCommon
+    << "set logscale xy\nset xrange [" << Num(lo / 1.3, 6) << ":" << Num(hi * 1.3, 6) << "]\nset xlabel 'noise level [x D405 noise: 2.5 mm depth at 0.5 m, 0.3 px]'\n"
+    << "set ylabel '" << (rotation ? "rotation error [deg]" : "translation error [mm]") << " (log scale)'\n"
+    << "plot for [i=1:words(names)] sprintf('m%d.dat', i) using 1:2:3:4 with yerrorlines pt 7 ps 0.6 title word(names, i), "
+    << "'crb.dat' using 1:2 with lines lw 3 dt 2 lc rgb '#000000' title 'Cramer-Rao bound, fixed-point model'\n";
+  p.script = s.str();
+  p.width_px = 900;
+  p.height_px = 460;
+  (void)unit;
+  return p;
+}
+
+Plot TouchPlot(const TouchPointErrors& t, std::size_t k) {
+  std::ostringstream data;
+  double max_mm = 0.0;
+  for (double e : t.errors_m) {
+    data << Num(1000.0 * e, 6) << "\n";
+    max_mm = std::max(max_mm, 1000.0 * e);
+  }
+  const double w = std::max(max_mm / 12.0, 1e-3);
+  Plot p;
+  p.name = "touch-" + std::to_string(k + 1);
+  p.title = t.title + " (" + t.method + "): histogram of the errors at " + std::to_string(t.errors_m.size()) + " touched points";
+  p.script = std::string(kCommon) + "w = " + Num(w, 6) +
+             "\nbin(x) = w * floor(x / w) + w / 2\nset boxwidth w\nset style fill solid 0.85 border -1\nunset key\n"
+             "set xlabel 'error at the touched point [mm]'\nset ylabel 'touched points [count]'\nset yrange [0:*]\n"
+             "plot 'e.dat' using (bin($1)):(1.0) smooth frequency with boxes lc rgb '#aa3377'\n";
+  p.data_files["e.dat"] = data.str();
+  return p;
+}
+
+}  // namespace
+
+std::vector<Plot> ReportPlots(const CompareReport& report) {
+  std::vector<Plot> plots;
+  std::map<std::string, int> used;
+  for (const evaluation::DatasetComparison& d : report.datasets) {
+    std::string stem = internal::Stem(d.name);
+    if (used[stem]++) stem += "-" + std::to_string(used[stem]);
+    bool any_usable = false, any_point = false, truth = false;
+    for (const evaluation::MethodRun& run : d.runs) {
+      any_usable = any_usable || (run.ran && run.result.usable());
+      if (PointOf(run)) {
+        any_point = true;
+        truth = truth || (run.point_accuracy && !run.point_accuracy->samples.empty());
+      }
+    }
+    if (any_usable) plots.push_back(OverviewPlot(d, stem));
+    plots.push_back(TimingPlot(d, stem));
+    for (const evaluation::MethodRun& run : d.runs)
+      if (run.ran && !run.result.screening.empty() && !run.result.screening.front().samples.empty())
+        plots.push_back(ScreeningPlot(d, run, stem));
+    if (any_point) {
+      plots.push_back(FluctuationPlot(d, stem, truth));
+      plots.push_back(DistancePlot(d, stem, truth));
+    }
+  }
+  if (report.monte_carlo && !report.monte_carlo->methods.empty()) {
+    plots.push_back(MonteCarloPlot(*report.monte_carlo, true));
+    plots.push_back(MonteCarloPlot(*report.monte_carlo, false));
+  }
+  for (std::size_t k = 0; k < report.touch_points.size(); ++k)
+    if (!report.touch_points[k].errors_m.empty()) plots.push_back(TouchPlot(report.touch_points[k], k));
+  return plots;
+}
+
+}  // namespace handeye::report

@@ -1,0 +1,77 @@
+#include "rows.h"
+
+#include <cctype>
+#include <cstdio>
+
+namespace handeye::report::internal {
+
+namespace {
+constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+}
+
+std::string Num(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+std::string Opt(const std::optional<double>& v, int digits) { return v ? Num(*v, digits) : "-"; }
+
+std::string Stem(const std::string& name) {
+  std::string s;
+  for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
+  return s.empty() ? "dataset" : s;
+}
+
+const char* WorldFrame(Setup setup) { return setup == Setup::kEyeInHand ? "base" : "flange"; }
+const char* MountName(Setup setup) { return setup == Setup::kEyeInHand ? "flange_from_cam" : "base_from_cam"; }
+
+std::vector<MethodRow> MethodRows(const evaluation::DatasetComparison& d) {
+  std::vector<MethodRow> rows;
+  for (const evaluation::MethodRun& run : d.runs) {
+    MethodRow row;
+    row.dataset = d.name;
+    row.method = run.method;
+    row.input = run.input;
+    row.ran = run.ran;
+    if (!run.ran) {
+      row.status = "not-run";
+      row.message = run.not_run_reason;
+      rows.push_back(row);
+      continue;
+    }
+    const HandEyeResult& r = run.result;
+    row.status = ToString(r.status);
+    row.message = r.message;
+    row.usable = r.usable();
+    row.rejected = static_cast<int>(run.dropped_before_solving.size() + r.rejected.size());
+    row.screening_iterations = static_cast<int>(r.screening.size());
+    row.solver_ms = 1000.0 * r.elapsed_s;
+    row.wall_ms = 1000.0 * run.wall_s;
+    row.warnings = r.warnings;
+    if (row.usable) {
+      const Pose& x = r.camera_mount();
+      const Eigen::Vector3d w = LogSO3(x.linear()) * kDegPerRad;
+      for (int k = 0; k < 3; ++k) {
+        row.t_mm[k] = 1000.0 * x.translation()(k);
+        row.rotvec_deg[k] = w(k);
+      }
+      if (!r.residuals.empty()) row.target_spread_mm = 1000.0 * evaluation::SpreadOf(r).mean_translation_m;
+      if (run.point_spread) row.point_spread_mm = 1000.0 * run.point_spread->mean_distance_m;
+      if (run.crossval && run.crossval->ok) row.crossval_mm = 1000.0 * run.crossval->mean_m;
+      else if (run.crossval) row.crossval_note = run.crossval->message;
+      if (run.truth_error) {
+        row.truth_rotation_deg = run.truth_error->rotation_deg;
+        row.truth_translation_mm = 1000.0 * run.truth_error->translation_m;
+      }
+      if (run.point_accuracy && !run.point_accuracy->samples.empty()) {
+        row.table2_mean_mm = 1000.0 * run.point_accuracy->mean_distance_m;
+        row.table2_variance_mm2 = 1e6 * run.point_accuracy->variance_m2;
+      }
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+}  // namespace handeye::report::internal

@@ -1,0 +1,38 @@
+// Internal: the rows every writer of the comparison report prints, computed once from the model.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "handeye/report/compare_report.h"
+
+namespace handeye::report::internal {
+
+struct MethodRow {
+  std::string dataset, method, input, status, message;
+  bool ran = false, usable = false;
+  double t_mm[3] = {0, 0, 0};
+  double rotvec_deg[3] = {0, 0, 0};
+  std::optional<double> target_spread_mm;    // mean, from the common residuals
+  std::optional<double> point_spread_mm;     // mean distance of the fixed points to their mean
+  std::optional<double> crossval_mm;         // k-fold mean prediction error
+  std::string crossval_note;                 // why there is no crossval_mm
+  std::optional<double> truth_rotation_deg, truth_translation_mm;
+  std::optional<double> table2_mean_mm, table2_variance_mm2;
+  int rejected = 0;                          // input + solver
+  int screening_iterations = 0;
+  double solver_ms = 0.0, wall_ms = 0.0;
+  std::vector<std::string> warnings;
+};
+
+std::vector<MethodRow> MethodRows(const evaluation::DatasetComparison& d);
+// "%.*f" of a value, or "-" when absent.
+std::string Num(double v, int digits);
+std::string Opt(const std::optional<double>& v, int digits);
+// A file-name and id safe stem of a dataset name.
+std::string Stem(const std::string& name);
+const char* WorldFrame(Setup setup);  // "base" | "flange"
+const char* MountName(Setup setup);   // "flange_from_cam" | "base_from_cam"
+
+}  // namespace handeye::report::internal

@@ -1,0 +1,183 @@
+// handeye compare: every method on every dataset (and/or a Monte Carlo scenario), one report
+// folder out (docs/REPORT.md): index.html, report.md, summary.json, CSV tables, SVG plots and each
+// method's result.json. Progress goes to stderr when it is a terminal.
+#include <unistd.h>
+
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "common.h"
+#include "handeye/cli/cli.h"
+#include "handeye/evaluation/compare.h"
+#include "handeye/evaluation/monte_carlo.h"
+#include "handeye/report/compare_report.h"
+
+namespace handeye::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CompareArgs {
+  std::vector<std::string> datasets;
+  std::string methods = "all";
+  std::string out;
+  std::string board, square, setup;
+  bool from_images = false;
+  int folds = 5;
+  PointNoiseFlags noise;
+  // Monte Carlo.
+  std::string scenario;
+  int trials = 200;
+  std::string noise_levels = "0.5,1,2";
+  std::uint64_t seed = 1;
+  int samples = 20;
+  std::string points = "0";
+  int outliers = 2;
+  bool progress = false, no_progress = false;
+};
+
+std::vector<double> ParseList(const std::string& text, const std::string& flag) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(item, &used);
+      if (used != item.size()) throw std::invalid_argument(item);
+      values.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError(flag + ": '" + item + "' is not a number (expected a comma-separated list such as 0.5,1,2)");
+    }
+  }
+  if (values.empty()) throw InputError(flag + " is empty");
+  return values;
+}
+
+// Rewrites a progress line in place on a terminal; says nothing otherwise.
+evaluation::ProgressCallback ProgressPrinter(std::ostream& err, bool enabled, const std::string& stage) {
+  if (!enabled) return {};
+  return [&err, stage](const evaluation::Progress& p) {
+    err << "\r\033[K" << stage << " [" << p.done << "/" << p.total << "] " << p.what << (p.done == p.total ? "\n" : "")
+        << std::flush;
+  };
+}
+
+std::string CommandLine(const CompareArgs& a) {
+  std::ostringstream c;
+  c << "handeye compare";
+  for (const std::string& d : a.datasets) c << " --dataset " << d;
+  if (!a.scenario.empty())
+    c << " --scenario " << a.scenario << " --trials " << a.trials << " --noise " << a.noise_levels << " --seed " << a.seed;
+  c << " --methods " << a.methods << " --out " << a.out;
+  return c.str();
+}
+
+int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
+  if (args.datasets.empty() && args.scenario.empty())
+    throw InputError("give at least one --dataset DIR, or --scenario yang2025 for a Monte Carlo run");
+  const std::vector<const MethodInfo*> methods = SelectMethods(args.methods);
+  std::string why;
+  if (!report::GnuplotAvailable(&why)) {
+    err << "handeye compare: " << why << "\n";
+    return kExitInternal;
+  }
+  const bool show = args.progress || (!args.no_progress && isatty(STDERR_FILENO));
+
+  report::CompareReport rep;
+  rep.tool_version = Version();
+  rep.command = CommandLine(args);
+  evaluation::CompareOptions options;
+  options.observations.from_images = args.from_images;
+  options.crossval.folds = args.folds;
+  if (!options.crossval.IsValid(&why)) throw InputError("--folds: " + why);
+  DatasetFlags flags;
+  flags.board = args.board;
+  flags.square = args.square;
+  flags.setup = args.setup;
+  for (const std::string& dir : args.datasets) {
+    flags.dataset = dir;
+    const io::Dataset dataset = io::LoadDataset(dir, flags.ToLoadOptions());
+    SolverOptions solver_options;
+    args.noise.Apply(dataset.camera, &solver_options);
+    try {
+      rep.datasets.push_back(evaluation::CompareOnDataset(dataset, methods, solver_options, options,
+                                                          ProgressPrinter(err, show, "compare")));
+    } catch (const evaluation::ObservationError& e) {
+      throw InputError(e.what());
+    }
+  }
+  if (!args.scenario.empty()) {
+    evaluation::MonteCarloOptions mc;
+    mc.scenario = args.scenario;
+    mc.trials = args.trials;
+    mc.seed = args.seed;
+    mc.noise_levels = ParseList(args.noise_levels, "--noise");
+    mc.scene.train_samples = args.samples;
+    mc.scene.outlier_count = args.outliers;
+    if (args.points == "all") mc.scene.point_ids = sim::AllCornerIds(mc.scene.board);
+    else mc.scene.point_ids = {static_cast<int>(ParseList(args.points, "--points").front())};
+    if (!mc.IsValid(&why)) throw InputError("--scenario/--trials/--noise: " + why);
+    try {
+      sim::ValidateYang2025Options(mc.scene);
+    } catch (const std::runtime_error& e) {
+      throw InputError(e.what());
+    }
+    rep.monte_carlo = evaluation::RunMonteCarlo(methods, mc, ProgressPrinter(err, show, "monte carlo"));
+  }
+
+  StagedDir staged(args.out);
+  report::WriteCompareReport(rep, staged.path());
+  staged.Commit();
+
+  // The short version on stdout: per dataset, which methods ran and the best of each column.
+  for (const evaluation::DatasetComparison& d : rep.datasets) {
+    int ran = 0, usable = 0;
+    for (const evaluation::MethodRun& r : d.runs) {
+      ran += r.ran;
+      usable += r.ran && r.result.usable();
+    }
+    out << "dataset " << d.dataset_dir << ": " << usable << " of " << d.runs.size() << " methods usable";
+    if (ran < static_cast<int>(d.runs.size())) out << ", " << d.runs.size() - ran << " not applicable";
+    out << "\n";
+  }
+  if (rep.monte_carlo)
+    out << "monte carlo " << rep.monte_carlo->options.scenario << ": " << rep.monte_carlo->methods.size() << " methods x "
+        << rep.monte_carlo->levels.size() << " noise levels x " << rep.monte_carlo->options.trials << " trials in "
+        << std::fixed << std::setprecision(1) << rep.monte_carlo->elapsed_s << " s\n";
+  const fs::path index = fs::absolute(fs::path(args.out) / "index.html").lexically_normal();
+  out << "report: " << index.string() << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+Runner AddCompare(CLI::App& app) {
+  auto args = std::make_shared<CompareArgs>();
+  CLI::App* sub = app.add_subcommand("compare", "Compare every method on datasets and/or a Monte Carlo scenario: HTML report");
+  sub->add_option("--dataset", args->datasets, "Dataset folder (repeatable)");
+  sub->add_option("--out", args->out, "Report folder: index.html, report.md, summary.json, CSV, plots/")->required();
+  sub->add_option("--methods,--method", args->methods, "Comma-separated method names or 'all' (default)");
+  sub->add_option("--board", args->board, "Chessboard inner corners COLSxROWS for every dataset, e.g. 9x6");
+  sub->add_option("--square", args->square, "Chessboard square size for every dataset, metres or with unit");
+  sub->add_option("--setup", args->setup, "eye-in-hand | eye-to-hand for every dataset");
+  sub->add_flag("--from-images", args->from_images, "Detect the target in the images even where pose_cPo files exist");
+  sub->add_option("--folds", args->folds, "Folds of the k-fold prediction error (default 5)");
+  args->noise.Register(sub);
+  sub->add_option("--scenario", args->scenario, "Monte Carlo on a simulated scenario: yang2025 (seed 000)");
+  sub->add_option("--trials", args->trials, "Monte Carlo trials per noise level (default 200)");
+  sub->add_option("--noise", args->noise_levels,
+                  "Monte Carlo noise levels, comma-separated multiples of the D405 noise (2.5 mm depth at 0.5 m, 0.3 px); default 0.5,1,2");
+  sub->add_option("--seed", args->seed, "Monte Carlo seed (default 1)");
+  sub->add_option("--samples", args->samples, "Monte Carlo training samples per trial (default 20)");
+  sub->add_option("--points", args->points, "Monte Carlo corner ids measured per sample: one id (default 0, the paper's P) or 'all'");
+  sub->add_option("--outliers", args->outliers, "Monte Carlo outlier samples per trial (default 2, as in the paper)");
+  sub->add_flag("--progress", args->progress, "Show progress on stderr even when it is not a terminal");
+  sub->add_flag("--no-progress", args->no_progress, "Never show progress");
+  return [args](std::ostream& out, std::ostream& err) { return Run(*args, out, err); };
+}
+
+}  // namespace handeye::cli
