@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
-# The main job: calibrate every bundled dataset with every method, print the summaries and say
-# where the results are. Needs only this repository (datasets/ is made by `handeye simulate`).
+# The main job: compare every method on every bundled dataset, on seed 000's simulated experiment
+# (with its 20 test images, for Table 2), and in a 200-trial Monte Carlo of that experiment at three
+# noise levels; write one report folder and say where it is (docs/REPORT.md tells how to read it).
+# Needs only this repository (datasets/ is made by `handeye simulate`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 he=${HANDEYE:-build/tools/handeye}
 out=${1:-out}
-for d in datasets/*/; do
-  name=$(basename "$d")
-  echo "== $name"
-  "$he" calibrate --dataset "$d" --method all --out "$out/$name"
-  echo
-done
-echo "main job done: results in $(pwd)/$out"
+mkdir -p "$out"
+# Seed 000's set-up (Yang et al. 2025): 20 training and 20 test images, two outlier samples.
+"$he" simulate --scenario yang2025 --seed 1 --out "$out/sim-yang2025" > /dev/null
+args=()
+for d in datasets/*/; do args+=(--dataset "${d%/}"); done
+args+=(--dataset "$out/sim-yang2025")
+"$he" compare "${args[@]}" --methods all \
+  --scenario yang2025 --trials 200 --noise 0.5,1,2 --seed 1 --out "$out/report"
+echo "main job done: open $(pwd)/$out/report/index.html"

@@ -55,8 +55,10 @@ window.addEventListener('load', function () {
               has_svg: !!svg, elements: svg ? svg.querySelectorAll('path,line,rect,circle,polyline,polygon,text').length : 0});
   });
   var pre = document.getElementById('figure-boxes');
-  pre.textContent = JSON.stringify({page_width: document.documentElement.scrollWidth,
-                                    page_height: document.documentElement.scrollHeight, figures: out});
+  // Content size, not the window's: a screenshot taller than the window would miss figures.
+  var body = document.body.getBoundingClientRect();
+  pre.textContent = JSON.stringify({page_width: Math.ceil(body.right + window.scrollX),
+                                    page_height: Math.ceil(body.bottom + window.scrollY), figures: out});
 });
 )";
 

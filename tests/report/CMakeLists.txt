@@ -1,0 +1,4 @@
+handeye_add_test(NAME report/compare_report SOURCES compare_report_test.cpp report_fixture.cpp
+                 DEPS handeye::report)
+handeye_add_test(NAME report/browser SOURCES browser_test.cpp report_fixture.cpp
+                 DEPS handeye::report)

@@ -1,0 +1,273 @@
+// The comparison report's writers (compare_report.h, plots.h): every file, one source of truth
+// (each number in the tables equals the result.json of the same run), self-contained HTML, the
+// repeatability and touch-point sections, and gnuplot errors.
+#include "handeye/report/compare_report.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "handeye/test/datasets.h"
+#include "report_fixture.h"
+
+namespace handeye::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::map<std::string, std::string> row;
+    std::stringstream ls(line);
+    std::size_t k = 0;
+    // The fields compared here come before the quoted message column.
+    for (std::string f; k < header.size() && std::getline(ls, f, ','); ++k) row[header[k]] = f;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::size_t Count(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t pos = 0; (pos = text.find(needle, pos)) != std::string::npos; pos += needle.size()) ++n;
+  return n;
+}
+
+void WritesEveryFileAndEveryPlot(const std::string* dir_) {
+  for (const char* f : {"index.html", "report.md", "summary.json", "methods.csv", "table2.csv", "agreement.csv",
+                        "rejected.csv", "montecarlo.csv", "repeatability.csv"})
+    EXPECT_TRUE(fs::is_regular_file(fs::path(*dir_) / f)) << f;
+  const std::vector<Plot> plots = ReportPlots(test::SmallReport());
+  // overview, timing, Fig. 6 (yang2025), Fig. 8, Fig. 9, two Monte Carlo curves, one touch histogram.
+  ASSERT_EQ(plots.size(), 8u);
+  for (const Plot& p : plots) {
+    const std::string svg = Read(fs::path(*dir_) / "plots" / (p.name + ".svg"));
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << p.name;
+    EXPECT_NE(svg.find("<path"), std::string::npos) << p.name;
+  }
+  EXPECT_TRUE(fs::is_regular_file(fs::path(*dir_) / "plots" / "sim-eye-in-hand-fig6-yang2025.svg"));
+}
+
+void EveryTableNumberIsTheResultJsonNumber(const std::string* dir_) {
+  const nlohmann::json summary = nlohmann::json::parse(Read(fs::path(*dir_) / "summary.json"));
+  const auto csv = ReadCsv(fs::path(*dir_) / "methods.csv");
+  const std::string html = Read(fs::path(*dir_) / "index.html");
+  const auto& methods = summary.at("datasets").at(0).at("methods");
+  ASSERT_EQ(methods.size(), 4u);
+  ASSERT_EQ(csv.size(), 4u);
+  int usable = 0;
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    const std::string m = methods[k].at("method");
+    SCOPED_TRACE("method=" + m);
+    const nlohmann::json result = nlohmann::json::parse(Read(fs::path(*dir_) / "sim-eye-in-hand" / m / "result.json"));
+    EXPECT_EQ(result, methods[k]);  // summary.json holds the very same record
+    ASSERT_EQ(csv[k].at("method"), m);
+    EXPECT_EQ(csv[k].at("status"), result.at("status").get<std::string>());
+    if (!result.at("usable").get<bool>()) continue;
+    ++usable;
+    // methods.csv prints millimetres with 6 decimals: equal to 5e-7 mm after rounding.
+    auto near = [&](const std::string& col, double mm) {
+      EXPECT_NEAR(std::stod(csv[k].at(col)), mm, 5.1e-7) << col;
+    };
+    const auto& t = result.at("flange_from_cam").at("translation_m");
+    near("t_x_mm", 1000.0 * t[0].get<double>());
+    near("t_z_mm", 1000.0 * t[2].get<double>());
+    near("truth_translation_mm", 1000.0 * result.at("error_vs_truth").at("translation_m").get<double>());
+    near("target_spread_mm", 1000.0 * result.at("target_spread").at("mean_translation_m").get<double>());
+    near("point_spread_mm", 1000.0 * result.at("point_spread").at("mean_distance_m").get<double>());
+    near("crossval_mm", 1000.0 * result.at("cross_validation").at("mean_m").get<double>());
+    near("table2_mean_mm", 1000.0 * result.at("point_accuracy").at("mean_distance_m").get<double>());
+    EXPECT_NEAR(std::stod(csv[k].at("wall_ms")), 1000.0 * result.at("wall_s").get<double>(), 5.1e-4);
+    // The HTML table shows the truth error with 3 decimals: the same number.
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), ">%.3f<", 1000.0 * result.at("error_vs_truth").at("translation_m").get<double>());
+    EXPECT_NE(html.find(buf), std::string::npos) << buf;
+  }
+  EXPECT_EQ(usable, 3);
+}
+
+void Table2CsvHasEveryTestSampleOfEveryMethod(const std::string* dir_) {
+  const auto rows = ReadCsv(fs::path(*dir_) / "table2.csv");
+  ASSERT_EQ(rows.size(), 3u * 20u);  // three usable methods x 20 samples
+  const nlohmann::json park = nlohmann::json::parse(Read(fs::path(*dir_) / "sim-eye-in-hand/opencv-park/result.json"));
+  const auto& samples = park.at("point_accuracy").at("samples");
+  ASSERT_EQ(rows[0].at("method"), "opencv-park");
+  EXPECT_EQ(rows[0].at("sample"), samples[0].at("id").get<std::string>());
+  EXPECT_NEAR(std::stod(rows[0].at("distance_mm")), 1000.0 * samples[0].at("distance_m").get<double>(), 5.1e-7);
+}
+
+void AMethodThatCannotRunSaysWhyInEveryFormat(const std::string* dir_) {
+  const nlohmann::json r = nlohmann::json::parse(Read(fs::path(*dir_) / "sim-eye-in-hand/opencv-tsai/result.json"));
+  EXPECT_EQ(r.at("status"), "not-run");
+  EXPECT_FALSE(r.at("usable").get<bool>());
+  const std::string why = "needs target poses (cam_from_target): the dataset has none";
+  EXPECT_EQ(r.at("message"), "not run: " + why);
+  EXPECT_NE(Read(fs::path(*dir_) / "index.html").find(why), std::string::npos);
+  EXPECT_NE(Read(fs::path(*dir_) / "report.md").find(why), std::string::npos);
+  EXPECT_NE(Read(fs::path(*dir_) / "methods.csv").find(why), std::string::npos);
+}
+
+void HtmlIsSelfContained(const std::string* dir_) {
+  const std::string html = Read(fs::path(*dir_) / "index.html");
+  const std::size_t plots = ReportPlots(test::SmallReport()).size();
+  EXPECT_EQ(Count(html, "<figure class=\"plot\""), plots);
+  EXPECT_EQ(Count(html, "<svg"), plots);
+  EXPECT_EQ(Count(html, "<style>"), 1u);
+  // Nothing is fetched: no external stylesheet, script, image or font. The only URLs are the
+  // SVG and XLink namespace names, which a browser never loads.
+  for (const char* bad : {"<link", "src=", "url(http", "@import", "<img"}) EXPECT_EQ(html.find(bad), std::string::npos) << bad;
+  std::string rest = html;
+  for (const char* ns : {"http://www.w3.org/2000/svg", "http://www.w3.org/1999/xlink"}) {
+    for (std::size_t pos; (pos = rest.find(ns)) != std::string::npos;) rest.erase(pos, std::string(ns).size());
+  }
+  EXPECT_EQ(rest.find("http"), std::string::npos);
+  // Plot ids are prefixed per plot, so the inline SVGs do not clash.
+  EXPECT_EQ(Count(html, "id='gpPt0'"), 0u);
+  EXPECT_EQ(Count(html, "id='sim-eye-in-hand-overview_gpPt0'"), 1u);
+}
+
+void RepeatabilityAndTouchPointSectionsComeFromThePlainStructs(const std::string* dir_) {
+  const std::string html = Read(fs::path(*dir_) / "index.html");
+  const std::string md = Read(fs::path(*dir_) / "report.md");
+  for (const std::string* text : {&html, &md}) {
+    EXPECT_NE(text->find("Table 1: repeatability of the rotation"), std::string::npos);
+    EXPECT_NE(text->find("0.0354"), std::string::npos);
+  }
+  EXPECT_NE(html.find("fig-touch-1"), std::string::npos);
+  const std::string csv = Read(fs::path(*dir_) / "repeatability.csv");
+  EXPECT_NE(csv.find("Table 1: repeatability of the rotation,std,rz [deg],0.035400"), std::string::npos) << csv;
+  const nlohmann::json summary = nlohmann::json::parse(Read(fs::path(*dir_) / "summary.json"));
+  EXPECT_EQ(summary.at("touch_points").at(0).at("errors_m").size(), 50u);
+
+  CompareReport bad = test::SmallReport();
+  bad.repeatability[0].rows[0].values.pop_back();
+  EXPECT_THROW(CheckExtras(bad), PlotError);
+}
+
+void MonteCarloCsvHasOneRowPerMethodAndLevelWithTheBound(const std::string* dir_) {
+  const auto rows = ReadCsv(fs::path(*dir_) / "montecarlo.csv");
+  const evaluation::MonteCarloResult& mc = *test::SmallReport().monte_carlo;
+  ASSERT_EQ(rows.size(), mc.cells.size());
+  EXPECT_EQ(rows[0].at("method"), mc.cells[0].method);
+  EXPECT_NEAR(std::stod(rows[0].at("trans_median_mm")), mc.cells[0].translation_mm.median, 5.1e-7);
+  EXPECT_NEAR(std::stod(rows[0].at("crb_translation_mm")), mc.levels[0].crb_translation_mm, 5.1e-7);
+  EXPECT_EQ(rows[0].at("trials"), "3");
+}
+
+// One report run (building it takes seconds: each gtest case runs in its own process under
+// ctest), checked from every side.
+TEST(CompareReportFiles, OneRunWritesEveryFileConsistentAndSelfContained) {
+  const std::string dir = test::ScratchDir("compare_report_files");
+  WriteCompareReport(test::SmallReport(), dir);
+  {
+    SCOPED_TRACE("WritesEveryFileAndEveryPlot");
+    WritesEveryFileAndEveryPlot(&dir);
+  }
+  {
+    SCOPED_TRACE("EveryTableNumberIsTheResultJsonNumber");
+    EveryTableNumberIsTheResultJsonNumber(&dir);
+  }
+  {
+    SCOPED_TRACE("Table2CsvHasEveryTestSampleOfEveryMethod");
+    Table2CsvHasEveryTestSampleOfEveryMethod(&dir);
+  }
+  {
+    SCOPED_TRACE("AMethodThatCannotRunSaysWhyInEveryFormat");
+    AMethodThatCannotRunSaysWhyInEveryFormat(&dir);
+  }
+  {
+    SCOPED_TRACE("HtmlIsSelfContained");
+    HtmlIsSelfContained(&dir);
+  }
+  {
+    SCOPED_TRACE("RepeatabilityAndTouchPointSectionsComeFromThePlainStructs");
+    RepeatabilityAndTouchPointSectionsComeFromThePlainStructs(&dir);
+  }
+  {
+    SCOPED_TRACE("MonteCarloCsvHasOneRowPerMethodAndLevelWithTheBound");
+    MonteCarloCsvHasOneRowPerMethodAndLevelWithTheBound(&dir);
+  }
+}
+
+TEST(CsvWriters, QuoteFieldsWithCommasAndQuotes) {
+  CompareReport r;
+  evaluation::DatasetComparison d;
+  d.name = "a,b";
+  evaluation::MethodRun run;
+  run.method = "m";
+  run.input = "target poses";
+  run.not_run_reason = "say \"why\", twice";
+  d.runs.push_back(run);
+  r.datasets.push_back(d);
+  const std::string csv = MethodsCsv(r);
+  EXPECT_NE(csv.find("\"a,b\",m,target poses,not-run,0"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\"say \"\"why\"\", twice\""), std::string::npos) << csv;
+}
+
+class GnuplotEnv : public ::testing::Test {
+ protected:
+  void TearDown() override { unsetenv("HANDEYE_GNUPLOT"); }
+};
+
+TEST_F(GnuplotEnv, MissingGnuplotIsAClearError) {
+  setenv("HANDEYE_GNUPLOT", "/nonexistent/gnuplot", 1);
+  std::string why;
+  EXPECT_FALSE(GnuplotAvailable(&why));
+  EXPECT_NE(why.find("gnuplot-nox"), std::string::npos) << why;
+  Plot p;
+  p.name = "x";
+  p.script = "plot x";
+  try {
+    RenderSvg(p);
+    FAIL() << "no PlotError";
+  } catch (const PlotError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/gnuplot"), std::string::npos) << e.what();
+  }
+  const std::string out = test::ScratchDir("compare_report_no_gnuplot");
+  EXPECT_THROW(WriteCompareReport(test::SmallReport(), out), PlotError);
+  EXPECT_FALSE(fs::exists(fs::path(out) / "index.html"));
+}
+
+TEST_F(GnuplotEnv, GnuplotErrorsCarryGnuplotsMessageAndGoodPlotsArePrefixed) {
+  Plot bad;
+  bad.name = "bad";
+  bad.script = "plot 'missing.dat' using 1:2";
+  try {
+    RenderSvg(bad);
+    FAIL() << "no PlotError";
+  } catch (const PlotError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.dat"), std::string::npos) << e.what();
+  }
+  Plot good;
+  good.name = "good";
+  good.script = "set xlabel 'x [mm]'\nplot 'd.dat' using 1:2 with linespoints title 'a'";
+  good.data_files["d.dat"] = "1 2\n2 3\n3 5\n";
+  const std::string svg = RenderSvg(good);
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find("x [mm]"), std::string::npos);
+  EXPECT_NE(svg.find("id='good_gpPt0'"), std::string::npos);
+  Plot named;
+  named.name = "a b";
+  EXPECT_THROW(RenderSvg(named), PlotError);
+}
+
+}  // namespace
+}  // namespace handeye::report
