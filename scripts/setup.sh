@@ -13,6 +13,8 @@ packages=(
   nlohmann-json3-dev   # result.json
   libcli11-dev         # command-line parsing
   libgtest-dev libgmock-dev googletest  # unit tests through ctest
+  gnuplot-nox          # the comparison report's plots (SVG terminal)
+  chromium chromium-driver  # the report's browser test (headless screenshot)
 )
 
 missing=()

@@ -21,7 +21,14 @@ std::string Words(const std::vector<std::string>& names) {
 
 std::string OptCell(const std::optional<double>& v) { return v ? Num(*v, 6) : "-"; }
 
+// Twelve distinguishable colours (gnuplot's default cycle repeats after eight, and the registry
+// has more methods than that).
 const char* kCommon =
+    "set linetype 1 lc rgb '#1f77b4'\nset linetype 2 lc rgb '#ff7f0e'\nset linetype 3 lc rgb '#2ca02c'\n"
+    "set linetype 4 lc rgb '#d62728'\nset linetype 5 lc rgb '#9467bd'\nset linetype 6 lc rgb '#8c564b'\n"
+    "set linetype 7 lc rgb '#e377c2'\nset linetype 8 lc rgb '#7f7f7f'\nset linetype 9 lc rgb '#bcbd22'\n"
+    "set linetype 10 lc rgb '#17becf'\nset linetype 11 lc rgb '#000080'\nset linetype 12 lc rgb '#808000'\n"
+    "set linetype cycle 12\n"
     "set grid ytics lc rgb '#dddddd'\n"
     "set border 3\nset tics nomirror\n"
     "set key outside right top vertical Left reverse noenhanced\n";
@@ -129,9 +136,8 @@ Plot FluctuationPlot(const evaluation::DatasetComparison& d, const std::string& 
   p.title = d.name + ": seed 000 Fig. 8, coordinates of P_B per sample (" + (truth ? d.test_source : "the calibration samples") +
             ") minus the " + ref;
   std::ostringstream s;
-  s << "names = '" << Words(names) << "'\nset multiplot layout 3,1\nset grid ytics lc rgb '#dddddd'\n"
-    << "set lmargin at screen 0.09\nset rmargin at screen 0.74\n"
-    << "set border 3\nset tics nomirror\nset key outside right top vertical Left reverse noenhanced\n";
+  s << "names = '" << Words(names) << "'\n" << kCommon << "set multiplot layout 3,1\n"
+    << "set lmargin at screen 0.09\nset rmargin at screen 0.74\n";
   const char* axes[] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k) {
     s << "set ylabel '" << axes[k] << " - " << axes[k] << "_{ref} [mm]'\n";
@@ -180,6 +186,8 @@ Plot MonteCarloPlot(const evaluation::MonteCarloResult& mc, bool rotation) {
     lo = std::min(lo, l.noise_level);
     hi = std::max(hi, l.noise_level);
   }
+  std::string xtics;
+  for (const evaluation::MonteCarloLevel& l : mc.levels) xtics += (xtics.empty() ? "" : ", ") + Num(l.noise_level, 6);
   std::ostringstream crb;
   for (const evaluation::MonteCarloLevel& l : mc.levels)
     crb << Num(l.noise_level, 6) << " " << Num(rotation ? l.crb_rotation_deg : l.crb_translation_mm, 8) << "\n";
@@ -201,7 +209,7 @@ Plot MonteCarloPlot(const evaluation::MonteCarloResult& mc, bool rotation) {
   }
   std::ostringstream s;
   s << "names = '" << Words(mc.methods) << "'\n" << kCommon
-    << "set logscale xy\nset xrange [" << Num(lo / 1.3, 6) << ":" << Num(hi * 1.3, 6) << "]\nset xlabel 'noise level [x D405 noise: 2.5 mm depth at 0.5 m, 0.3 px]'\n"
+    << "set logscale xy\nset xrange [" << Num(lo / 1.3, 6) << ":" << Num(hi * 1.3, 6) << "]\nset xtics (" << xtics << ")\nset xlabel 'noise level [x D405 noise: 2.5 mm depth at 0.5 m, 0.3 px]'\n"
     << "set ylabel '" << (rotation ? "rotation error [deg]" : "translation error [mm]") << " (log scale)'\n"
     << "plot for [i=1:words(names)] sprintf('m%d.dat', i) using 1:2:3:4 with yerrorlines pt 7 ps 0.6 title word(names, i), "
     << "'crb.dat' using 1:2 with lines lw 3 dt 2 lc rgb '#000000' title 'Cramer-Rao bound, fixed-point model'\n";
