@@ -236,18 +236,6 @@ double FitKdu(const CameraIntrinsics& c) {
   return den > 0 ? num / den : -kud;
 }
 
-std::string XmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      default: out.push_back(c);
-    }
-  }
-  return out;
-}
 
 bool IsIntegral(double v) { return std::floor(v) == v && std::abs(v) < 1e9; }
 

@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include "handeye/io/file_util.h"
 #include "handeye/report/compare_report.h"
 #include "rows.h"
 
@@ -14,19 +15,7 @@ using internal::MethodRow;
 using internal::Num;
 using internal::Opt;
 
-std::string Esc(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string Esc(const std::string& s) { return io::XmlEscape(s); }
 
 const char* kCss = R"(
 body { font-family: "DejaVu Sans", Arial, sans-serif; margin: 0 auto; max-width: 1200px; padding: 16px 24px; color: #222; background: #fff; }

@@ -13,6 +13,9 @@ std::string ReadFileToString(const std::string& path, const std::string& sample_
 // stays absent), and IoError says which step failed and why (strerror).
 void WriteFileAtomic(const std::string& path, const std::string& content);
 
+// Text for XML or HTML element content and attribute values: & < > " escaped.
+std::string XmlEscape(const std::string& text);
+
 // Shortest decimal text that reads back to exactly the same double ("0.1", "-0", "1e-300").
 std::string FormatDouble(double value);
 
