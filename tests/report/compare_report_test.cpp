@@ -207,6 +207,32 @@ TEST(CompareReportFiles, OneRunWritesEveryFileConsistentAndSelfContained) {
   }
 }
 
+TEST(HtmlReport, EachFigureIsInItsOwnDatasetSectionWhateverTheNames) {
+  CompareReport r = test::SmallReport();
+  evaluation::DatasetComparison a = r.datasets.front(), ab = a, mc = a, empty;
+  a.name = "a";
+  ab.name = "a-b";
+  mc.name = "mc";
+  empty.name = "empty";  // no method at all: no plot, no crash
+  r.datasets = {a, ab, mc, empty};
+  const std::vector<Plot> plots = ReportPlots(r);
+  const std::vector<std::string> svgs(plots.size(), "<svg></svg>");
+  const std::string html = HtmlReport(r, plots, svgs);
+  const std::size_t sec_a = html.find("id=\"ds-a\""), sec_ab = html.find("id=\"ds-a-b\""),
+                    sec_mc = html.find("id=\"ds-mc-data\""), sec_empty = html.find("id=\"ds-empty\""),
+                    sec_montecarlo = html.find("id=\"monte-carlo\"");
+  ASSERT_NE(sec_a, std::string::npos);
+  ASSERT_NE(sec_ab, std::string::npos);
+  ASSERT_NE(sec_mc, std::string::npos);
+  ASSERT_NE(sec_empty, std::string::npos);
+  ASSERT_NE(sec_montecarlo, std::string::npos);
+  const std::size_t fig_ab = html.find("id=\"fig-a-b-overview\"");
+  EXPECT_GT(fig_ab, sec_ab);  // not pulled into section "a" by its name prefix
+  EXPECT_GT(html.find("id=\"fig-mc-data-overview\""), sec_mc);
+  EXPECT_GT(html.find("id=\"fig-mc-rotation\""), sec_montecarlo);
+  for (const Plot& p : plots) EXPECT_EQ(p.name.rfind("empty", 0), std::string::npos) << p.name;
+}
+
 TEST(CsvWriters, QuoteFieldsWithCommasAndQuotes) {
   CompareReport r;
   evaluation::DatasetComparison d;
@@ -242,7 +268,9 @@ TEST_F(GnuplotEnv, MissingGnuplotIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/gnuplot"), std::string::npos) << e.what();
   }
   const std::string out = test::ScratchDir("compare_report_no_gnuplot");
-  EXPECT_THROW(WriteCompareReport(test::SmallReport(), out), PlotError);
+  CompareReport one_plot;  // a touch-point histogram only: cheap to build
+  one_plot.touch_points.push_back({"touch", "m", "test", {0.001, 0.002}});
+  EXPECT_THROW(WriteCompareReport(one_plot, out), PlotError);
   EXPECT_FALSE(fs::exists(fs::path(out) / "index.html"));
 }
 

@@ -82,7 +82,8 @@ Plot TimingPlot(const evaluation::DatasetComparison& d, const std::string& stem)
 Plot ScreeningPlot(const evaluation::DatasetComparison& d, const evaluation::MethodRun& run, const std::string& stem) {
   const std::vector<ScreeningIteration>& its = run.result.screening;
   std::ostringstream data;
-  double threshold = 0.0, top = 0.0;
+  double threshold = 0.0, top = 0.0, bottom = 1e300;
+  std::size_t max_samples = 0;
   for (std::size_t k = 0; k < its.size(); ++k) {
     if (k) data << "\n\n";
     int i = 0;
@@ -90,7 +91,9 @@ Plot ScreeningPlot(const evaluation::DatasetComparison& d, const evaluation::Met
       data << ++i << " " << Num(s.statistic, 6) << " " << (s.accepted ? 1 : 0) << "\n";
       threshold = std::max(threshold, s.threshold);
       top = std::max(top, s.statistic);
+      if (s.statistic > 0.0) bottom = std::min(bottom, s.statistic);
     }
+    max_samples = std::max(max_samples, its[k].samples.size());
   }
   const bool z = !its.empty() && its.front().rule == "z-score";
   Plot p;
@@ -99,8 +102,11 @@ Plot ScreeningPlot(const evaluation::DatasetComparison& d, const evaluation::Met
             " per sample and screening iteration, threshold dashed";
   std::ostringstream s;
   s << kCommon << "set xlabel 'sample (input order)'\n"
-    << "set ylabel '" << (z ? "max |Z| over x, y, z [1]" : "chi-square statistic [1]") << "'\n"
-    << "set yrange [0:" << Num(1.15 * std::max(top, threshold), 6) << "]\nset xrange [0:*]\n"
+    << "set ylabel '" << (z ? "max |Z| over x, y, z [1]" : "chi-square statistic [1] (log scale)") << "'\n"
+    // The chi-square of a gross outlier is orders of magnitude above the threshold: log axis.
+    << (z ? "set yrange [0:" + Num(1.15 * std::max(top, threshold), 6) + "]\n"
+          : "set logscale y\nset yrange [" + Num(std::max(bottom, 1e-3) / 2.0, 6) + ":" + Num(2.0 * std::max(top, threshold), 6) + "]\n")
+    << "set xrange [0:" << max_samples + 1 << "]\n"
     << "plot for [i=0:" << its.size() - 1 << "] 's.dat' index i using ($1+0.12*i):2 with points pt 7 ps 0.8 "
     << "title sprintf('iteration %d', i+1), " << Num(threshold, 6)
     << " with lines dt 2 lw 2 lc rgb '#cc3311' title 'threshold " << Num(threshold, 2) << "'\n";
@@ -192,8 +198,10 @@ Plot MonteCarloPlot(const evaluation::MonteCarloResult& mc, bool rotation) {
   for (const evaluation::MonteCarloLevel& l : mc.levels)
     crb << Num(l.noise_level, 6) << " " << Num(rotation ? l.crb_rotation_deg : l.crb_translation_mm, 8) << "\n";
   p.data_files["crb.dat"] = crb.str();
+  std::vector<std::string> names;  // methods with at least one usable trial
   for (std::size_t m = 0; m < mc.methods.size(); ++m) {
     std::ostringstream data;
+    bool any = false;
     for (const evaluation::MonteCarloCell& c : mc.cells) {
       if (c.method != mc.methods[m] || c.rotation_deg.count == 0) continue;
       const evaluation::ErrorStats& s = rotation ? c.rotation_deg : c.translation_mm;
@@ -204,11 +212,14 @@ Plot MonteCarloPlot(const evaluation::MonteCarloResult& mc, bool rotation) {
       // Offset each method a little along x so that the bars do not overlap (log axis: a factor).
       const double x = c.noise_level * (1.0 + 0.015 * (static_cast<double>(m) - 0.5 * static_cast<double>(mc.methods.size())));
       data << Num(x, 6) << " " << Num(s.median, 8) << " " << Num(p05, 8) << " " << Num(s.p95, 8) << "\n";
+      any = true;
     }
-    p.data_files["m" + std::to_string(m + 1) + ".dat"] = data.str();
+    if (!any) continue;
+    names.push_back(mc.methods[m]);
+    p.data_files["m" + std::to_string(names.size()) + ".dat"] = data.str();
   }
   std::ostringstream s;
-  s << "names = '" << Words(mc.methods) << "'\n" << kCommon
+  s << "names = '" << Words(names) << "'\n" << kCommon
     << "set logscale xy\nset xrange [" << Num(lo / 1.3, 6) << ":" << Num(hi * 1.3, 6) << "]\nset xtics (" << xtics << ")\nset xlabel 'noise level [x D405 noise: 2.5 mm depth at 0.5 m, 0.3 px]'\n"
     << "set ylabel '" << (rotation ? "rotation error [deg]" : "translation error [mm]") << " (log scale)'\n"
     << "plot for [i=1:words(names)] sprintf('m%d.dat', i) using 1:2:3:4 with yerrorlines pt 7 ps 0.6 title word(names, i), "
@@ -243,10 +254,10 @@ Plot TouchPlot(const TouchPointErrors& t, std::size_t k) {
 
 std::vector<Plot> ReportPlots(const CompareReport& report) {
   std::vector<Plot> plots;
-  std::map<std::string, int> used;
-  for (const evaluation::DatasetComparison& d : report.datasets) {
-    std::string stem = internal::Stem(d.name);
-    if (used[stem]++) stem += "-" + std::to_string(used[stem]);
+  const std::vector<std::string> stems = internal::DatasetStems(report);
+  for (std::size_t k = 0; k < report.datasets.size(); ++k) {
+    const evaluation::DatasetComparison& d = report.datasets[k];
+    const std::string& stem = stems[k];
     bool any_usable = false, any_point = false, truth = false;
     for (const evaluation::MethodRun& run : d.runs) {
       any_usable = any_usable || (run.ran && run.result.usable());
@@ -255,8 +266,11 @@ std::vector<Plot> ReportPlots(const CompareReport& report) {
         truth = truth || (run.point_accuracy && !run.point_accuracy->samples.empty());
       }
     }
+    const std::size_t first = plots.size();
+    bool any_ran = false;
+    for (const evaluation::MethodRun& run : d.runs) any_ran = any_ran || run.ran;
     if (any_usable) plots.push_back(OverviewPlot(d, stem));
-    plots.push_back(TimingPlot(d, stem));
+    if (any_ran) plots.push_back(TimingPlot(d, stem));
     for (const evaluation::MethodRun& run : d.runs)
       if (run.ran && !run.result.screening.empty() && !run.result.screening.front().samples.empty())
         plots.push_back(ScreeningPlot(d, run, stem));
@@ -264,13 +278,18 @@ std::vector<Plot> ReportPlots(const CompareReport& report) {
       plots.push_back(FluctuationPlot(d, stem, truth));
       plots.push_back(DistancePlot(d, stem, truth));
     }
+    for (std::size_t k = first; k < plots.size(); ++k) plots[k].section = stem;
   }
   if (report.monte_carlo && !report.monte_carlo->methods.empty()) {
     plots.push_back(MonteCarloPlot(*report.monte_carlo, true));
     plots.push_back(MonteCarloPlot(*report.monte_carlo, false));
+    plots[plots.size() - 2].section = plots.back().section = "mc";
   }
   for (std::size_t k = 0; k < report.touch_points.size(); ++k)
-    if (!report.touch_points[k].errors_m.empty()) plots.push_back(TouchPlot(report.touch_points[k], k));
+    if (!report.touch_points[k].errors_m.empty()) {
+      plots.push_back(TouchPlot(report.touch_points[k], k));
+      plots.back().section = "touch";
+    }
   return plots;
 }
 

@@ -21,10 +21,10 @@ void WriteCompareReport(const CompareReport& report, const std::string& dir) {
   for (std::size_t k = 0; k < plots.size(); ++k)
     io::WriteFileAtomic((root / "plots" / (plots[k].name + ".svg")).string(),
                         "<?xml version=\"1.0\" encoding=\"utf-8\" standalone=\"no\"?>\n" + svgs[k]);
-  std::map<std::string, int> used;
-  for (const evaluation::DatasetComparison& d : report.datasets) {
-    std::string stem = internal::Stem(d.name);
-    if (used[stem]++) stem += "-" + std::to_string(used[stem]);
+  const std::vector<std::string> stems = internal::DatasetStems(report);
+  for (std::size_t k = 0; k < report.datasets.size(); ++k) {
+    const evaluation::DatasetComparison& d = report.datasets[k];
+    const std::string& stem = stems[k];
     for (const evaluation::MethodRun& run : d.runs) {
       const fs::path m = root / stem / run.method;
       fs::create_directories(m);

@@ -52,9 +52,9 @@ window.addEventListener('load', function () {
 )";
 
 void Figures(std::ostringstream& h, const std::vector<Plot>& plots, const std::vector<std::string>& svgs,
-             const std::string& prefix, std::set<std::size_t>* placed) {
+             const std::string& section, std::set<std::size_t>* placed) {
   for (std::size_t k = 0; k < plots.size(); ++k) {
-    if (placed->count(k) || plots[k].name.rfind(prefix, 0) != 0) continue;
+    if (placed->count(k) || (!section.empty() && plots[k].section != section)) continue;
     placed->insert(k);
     h << "<figure class=\"plot\" id=\"fig-" << plots[k].name << "\">\n" << svgs[k] << "\n<figcaption>"
       << Esc(plots[k].title) << " (<code>plots/" << plots[k].name << ".svg</code>)</figcaption></figure>\n";
@@ -179,7 +179,7 @@ void DatasetSection(std::ostringstream& h, const evaluation::DatasetComparison& 
     h << "</tr></table>\n";
   }
   h << "<h3>Figures</h3>\n";
-  Figures(h, plots, svgs, stem + "-", placed);
+  Figures(h, plots, svgs, stem, placed);
 }
 
 }  // namespace
@@ -191,14 +191,9 @@ std::string HtmlReport(const CompareReport& report, const std::vector<Plot>& plo
   h << "<h1>" << Esc(report.title) << "</h1>\n<p class=\"meta\">Made by <code>" << Esc(report.command) << "</code>, handeye "
     << Esc(report.tool_version) << ". Every number on this page is in <code>summary.json</code> and in each method's "
     << "<code>result.json</code>; tables as CSV beside this file. How to read it: docs/REPORT.md.</p>\n<ul>\n";
-  std::map<std::string, int> used;
-  std::vector<std::string> stems;
-  for (const evaluation::DatasetComparison& d : report.datasets) {
-    std::string stem = internal::Stem(d.name);
-    if (used[stem]++) stem += "-" + std::to_string(used[stem]);
-    stems.push_back(stem);
-    h << "<li><a href=\"#ds-" << stem << "\">Dataset " << Esc(d.name) << "</a></li>\n";
-  }
+  const std::vector<std::string> stems = internal::DatasetStems(report);
+  for (std::size_t k = 0; k < report.datasets.size(); ++k)
+    h << "<li><a href=\"#ds-" << stems[k] << "\">Dataset " << Esc(report.datasets[k].name) << "</a></li>\n";
   if (report.monte_carlo) h << "<li><a href=\"#monte-carlo\">Monte Carlo</a></li>\n";
   if (!report.repeatability.empty() || !report.touch_points.empty()) h << "<li><a href=\"#repeatability\">Repeatability and touch points</a></li>\n";
   h << "</ul>\n";
@@ -226,7 +221,7 @@ std::string HtmlReport(const CompareReport& report, const std::vector<Plot>& plo
         << Num(l.pixel_sigma_px, 3) << "</td><td>" << Num(l.crb_rotation_deg, 4) << "</td><td>" << Num(l.crb_translation_mm, 3) << "</td></tr>\n";
     h << "</table>\n";
     for (const auto& [m, why] : mc.not_run) h << "<p class=\"note\">not run: " << Esc(m) << ": " << Esc(why) << "</p>\n";
-    Figures(h, plots, svgs, "mc-", &placed);
+    Figures(h, plots, svgs, "mc", &placed);
   }
   if (!report.repeatability.empty() || !report.touch_points.empty()) {
     h << "<h2 id=\"repeatability\">Repeatability and touch points</h2>\n";
@@ -243,7 +238,7 @@ std::string HtmlReport(const CompareReport& report, const std::vector<Plot>& plo
     }
     for (const TouchPointErrors& t : report.touch_points)
       h << "<p class=\"note\">" << Esc(t.title) << ": " << Esc(t.source) << "</p>\n";
-    Figures(h, plots, svgs, "touch-", &placed);
+    Figures(h, plots, svgs, "touch", &placed);
   }
   // Anything not placed above (should not happen) still shows.
   Figures(h, plots, svgs, "", &placed);

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <map>
 
 namespace handeye::report::internal {
 
@@ -21,6 +22,18 @@ std::string Stem(const std::string& name) {
   std::string s;
   for (char c : name) s += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
   return s.empty() ? "dataset" : s;
+}
+
+std::vector<std::string> DatasetStems(const CompareReport& report) {
+  std::vector<std::string> stems;
+  std::map<std::string, int> used;
+  for (const evaluation::DatasetComparison& d : report.datasets) {
+    std::string stem = Stem(d.name);
+    if (stem == "mc" || stem == "touch") stem += "-data";
+    if (used[stem]++) stem += "-" + std::to_string(used[stem]);
+    stems.push_back(stem);
+  }
+  return stems;
 }
 
 const char* WorldFrame(Setup setup) { return setup == Setup::kEyeInHand ? "base" : "flange"; }

@@ -32,6 +32,9 @@ std::string Num(double v, int digits);
 std::string Opt(const std::optional<double>& v, int digits);
 // A file-name and id safe stem of a dataset name.
 std::string Stem(const std::string& name);
+// One unique stem per dataset of the report, in order: Stem(name), with "-2", "-3" for repeats,
+// and never "mc" or "touch" (the prefixes of the Monte Carlo and touch-point plots).
+std::vector<std::string> DatasetStems(const CompareReport& report);
 const char* WorldFrame(Setup setup);  // "base" | "flange"
 const char* MountName(Setup setup);   // "flange_from_cam" | "base_from_cam"
 

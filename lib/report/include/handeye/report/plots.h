@@ -20,6 +20,7 @@ struct Plot {
   // plots can be inlined in one HTML page without id clashes. Letters, digits, '-' and '_' only.
   std::string name;
   std::string title;  // the caption under the figure in the HTML page
+  std::string section;  // the report section that shows it (a dataset's stem, "mc", "touch")
   // gnuplot commands after the terminal and output lines (which the runner writes). Data files are
   // referred to by their bare names (the script runs in the folder that holds them).
   std::string script;
