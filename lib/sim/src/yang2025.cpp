@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "handeye/sim/pnp_noise.h"
 #include "handeye/sim/random.h"
 
 namespace handeye::sim {
@@ -111,26 +112,8 @@ void AddSample(const Yang2025Options& o, const std::string& id, int station, std
     pixel_noise[c].y() = o.pixel_sigma_px * StandardNormal(rng);
     depth_noise[c] = StandardNormal(rng);
   }
-  // First-order PnP on the same noisy pixels: delta = (J^T J)^-1 J^T noise, with the pose perturbed
-  // as p -> Exp(w) p + dt in the camera frame.
-  Eigen::Matrix<double, 6, 6> jtj = Eigen::Matrix<double, 6, 6>::Zero();
-  Eigen::Matrix<double, 6, 1> jtn = Eigen::Matrix<double, 6, 1>::Zero();
-  for (std::size_t c = 0; c < n; ++c) {
-    const Eigen::Vector3d p = cam_from_target * corners[c];
-    Eigen::Matrix<double, 2, 3> j_proj;
-    j_proj << o.camera.fx_px / p.z(), 0, -o.camera.fx_px * p.x() / (p.z() * p.z()), 0,
-        o.camera.fy_px / p.z(), -o.camera.fy_px * p.y() / (p.z() * p.z());
-    Eigen::Matrix<double, 3, 6> j_pose;
-    j_pose.leftCols<3>() << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;  // -[p]x
-    j_pose.rightCols<3>().setIdentity();
-    const Eigen::Matrix<double, 2, 6> j = j_proj * j_pose;
-    jtj += j.transpose() * j;
-    jtn += j.transpose() * pixel_noise[c];
-  }
-  const Eigen::Matrix<double, 6, 1> delta = jtj.ldlt().solve(jtn);
-  const Eigen::Matrix3d dr = ExpSO3(delta.head<3>());
-  const Pose cam_from_target_measured =
-      MakePose(dr * cam_from_target.linear(), dr * cam_from_target.translation() + delta.tail<3>());
+  // First-order PnP on the same noisy pixels (pnp_noise.h).
+  const Pose cam_from_target_measured = FirstOrderPnp(o.camera, corners, cam_from_target, pixel_noise);
 
   measured->id = truth->id = id;
   measured->base_from_flange = truth->base_from_flange = base_from_flange;

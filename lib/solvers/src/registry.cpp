@@ -2,6 +2,7 @@
 
 #include "handeye/solvers/baselines.h"
 #include "handeye/solvers/fixed_point.h"
+#include "handeye/solvers/grid.h"
 #include "handeye/solvers/method_a.h"
 
 namespace handeye {
@@ -72,6 +73,13 @@ const std::vector<MethodInfo>& Methods() {
                  "weights from SolverOptions::fixed_point (depth_sigma_at_1m_m, pixel_sigma_px, "
                  "focal_px); needs 5 samples for one point",
                  &SolveClosedLoop),
+      GridMethodInfo("grid", GridRotationFrom::kRegistration, GridPositionFrom::kTwoPoint, GridCompensation::kNone),
+      GridMethodInfo("grid-directions-circle", GridRotationFrom::kDirections, GridPositionFrom::kCircle, GridCompensation::kNone),
+      GridMethodInfo("grid-directions-two-point", GridRotationFrom::kDirections, GridPositionFrom::kTwoPoint, GridCompensation::kNone),
+      GridMethodInfo("grid-registration-circle", GridRotationFrom::kRegistration, GridPositionFrom::kCircle, GridCompensation::kNone),
+      GridMethodInfo("grid-registration-two-point", GridRotationFrom::kRegistration, GridPositionFrom::kTwoPoint, GridCompensation::kNone),
+      GridMethodInfo("grid-sphere", GridRotationFrom::kRegistration, GridPositionFrom::kTwoPoint, GridCompensation::kSphere),
+      GridMethodInfo("grid-linear", GridRotationFrom::kRegistration, GridPositionFrom::kTwoPoint, GridCompensation::kLinear),
   };
   return methods;
 }
