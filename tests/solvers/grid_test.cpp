@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>
+#include <algorithm>
+#include <functional>
 #include <cmath>
 #include <random>
 
@@ -346,6 +348,99 @@ TEST(GridBadInput, EyeToHandNaNAndLabels) {
   const auto l = SolveGrid(e.samples, {}, {}, {{"nope", GridRole::kTranslation, 0}});
   EXPECT_EQ(l.status, SolveStatus::kInvalidInput);
   EXPECT_NE(l.message.find("no sample id matches"), std::string::npos) << l.message;
+}
+
+}  // namespace
+}  // namespace handeye
+namespace handeye {
+namespace {
+
+struct Errors {
+  std::vector<double> rot_deg, trans_mm;
+  double Median(std::vector<double> v) const { std::sort(v.begin(), v.end()); return v[v.size() / 2]; }
+  double P95(std::vector<double> v) const { std::sort(v.begin(), v.end()); return v[(v.size() * 95) / 100 - 1]; }
+  double Mean(const std::vector<double>& v) const { double s = 0; for (double x : v) s += x; return s / v.size(); }
+};
+
+// K scenes with pixel noise only (robot exact), seeds base .. base + K - 1.
+Errors RunScenes(double px, GridOptions g, int k, std::uint64_t base, double* improved_fraction = nullptr) {
+  Errors e;
+  int improved = 0;
+  for (int seed = 0; seed < k; ++seed) {
+    sim::Jia2024Options o = NoiseFree();
+    o.pixel_sigma_px = px;
+    std::mt19937_64 rng(base + seed);
+    const sim::Jia2024Scene scene = sim::SynthesizeJia2024(o, rng);
+    GridReport rep;
+    const HandEyeResult r = SolveGrid(Samples(scene.grid), g, SolverOptions{}, scene.labels, &rep);
+    EXPECT_TRUE(r.usable()) << r.message;
+    e.rot_deg.push_back(RotationDistanceRad(r.flange_from_cam, scene.flange_from_cam) / kDeg);
+    e.trans_mm.push_back(TranslationDistanceM(r.flange_from_cam, scene.flange_from_cam) * 1e3);
+    if (g.compensation != GridCompensation::kNone) {
+      const double before = (rep.compensation.translation_before_m - scene.flange_from_cam.translation()).norm();
+      improved += e.trans_mm.back() * 1e-3 < before;
+    }
+  }
+  if (improved_fraction) *improved_fraction = static_cast<double>(improved) / k;
+  return e;
+}
+
+// Every error here is first order in the pixel noise (the PnP noise model is the linearised
+// Gauss-Newton step, the method is closed form), so error = k * sigma_px. The constants k come from
+// a recorded reference run (seeds 100..129, 30 scenes, sigma 0.1 px, registration/two-point:
+// rotation median 0.0149 deg, p95 0.048 deg; translation median 0.243 mm, p95 0.435 mm; circle fit
+// translation median 5.4 mm) with a factor 2 margin: per px, rotation median 0.3 deg, p95 1.0 deg;
+// translation median 5 mm, p95 9 mm.
+TEST(GridNoisy, ErrorIsBoundedByThePixelNoiseAndScalesWithIt) {
+  for (auto rot : {GridRotationFrom::kDirections, GridRotationFrom::kRegistration}) {
+    SCOPED_TRACE(ToString(rot));
+    GridOptions g;
+    g.rotation = rot;
+    const double px = 0.1;
+    const Errors e1 = RunScenes(px, g, 20, test::TestSeed());
+    const Errors e2 = RunScenes(2 * px, g, 20, test::TestSeed());
+    EXPECT_LT(e1.Median(e1.rot_deg), 0.3 * px);
+    EXPECT_LT(e1.P95(e1.rot_deg), 1.0 * px);
+    EXPECT_LT(e1.Median(e1.trans_mm), 5.0 * px);
+    EXPECT_LT(e1.P95(e1.trans_mm), 9.0 * px);
+    // Same seeds, twice the noise: twice the error (STYLE: 1.5-2.5x).
+    const double ratio_t = e2.Mean(e2.trans_mm) / e1.Mean(e1.trans_mm);
+    const double ratio_r = e2.Mean(e2.rot_deg) / e1.Mean(e1.rot_deg);
+    EXPECT_GT(ratio_t, 1.5);
+    EXPECT_LT(ratio_t, 2.5);
+    EXPECT_GT(ratio_r, 1.5);
+    EXPECT_LT(ratio_r, 2.5);
+  }
+}
+
+// The circle fit on the plan's short arcs (7 points over 12 deg) against the two-point formula on
+// the same samples: the fit does not know the angles and its centre is ill-determined along the
+// chord normal (reference run: 5.4 mm vs 0.24 mm median at 0.1 px).
+TEST(GridNoisy, CircleFitOnShortArcsIsFarWorseThanTwoPoint) {
+  GridOptions two, circle;
+  circle.position = GridPositionFrom::kCircle;
+  const Errors a = RunScenes(0.1, two, 20, test::TestSeed());
+  const Errors b = RunScenes(0.1, circle, 20, test::TestSeed());
+  EXPECT_GT(b.Median(b.trans_mm), 5.0 * a.Median(a.trans_mm));
+}
+
+// Eq. (18)-(19): the compensation rotations (5 deg) move the camera-offset point by only
+// |delta| * 0.09, so the five camera positions span ~0.2 mm: the sphere fit is ill-conditioned
+// (condition ~1e5 even noise-free) and at 0.1 px it makes the answer worse in most runs
+// (reference run: 0 of 20 improved). The test records that it does not reliably help.
+TEST(GridNoisy, SphereCompensationIsIllConditionedAndDoesNotReliablyHelp) {
+  std::mt19937_64 rng(test::TestSeed());
+  const sim::Jia2024Scene scene = sim::SynthesizeJia2024(NoiseFree(), rng);
+  GridOptions g;
+  g.compensation = GridCompensation::kSphere;
+  GridReport rep;
+  ASSERT_TRUE(SolveGrid(Samples(scene.grid), g, SolverOptions{}, scene.labels, &rep).usable());
+  EXPECT_GT(rep.compensation.condition, 1e4);
+  double improved = 0;
+  const Errors e = RunScenes(0.1, g, 20, test::TestSeed(), &improved);
+  const Errors plain = RunScenes(0.1, GridOptions{}, 20, test::TestSeed());
+  EXPECT_LT(improved, 0.5);
+  EXPECT_GT(e.Median(e.trans_mm), plain.Median(plain.trans_mm));
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
+#include <string>
 #include <ostream>
 
 namespace handeye::cli {
@@ -15,6 +17,11 @@ Runner AddMethods(CLI::App& app);
 Runner AddIntrinsics(CLI::App& app);
 Runner AddEvaluate(CLI::App& app);
 Runner AddTcp(CLI::App& app);
+Runner AddPlan(CLI::App& app);
+Runner AddRepeatability(CLI::App& app);
+// handeye simulate --scenario jia2024 (tools/cli/src/grid.cpp); noise_px < 0 keeps the default.
+int RunSimulateJia2024(const std::string& out_dir, std::uint64_t seed, double noise_px, bool force,
+                       std::ostream& out);
 
 const char* Version();
 

@@ -140,8 +140,10 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   if (fs::exists(args.out) && !fs::is_empty(args.out) && !args.force)
     throw InputError("output " + args.out + " exists and is not empty; pass --force to replace it");
   if (args.scenario == "yang2025") return RunYang2025(args, out);
+  if (args.scenario == "jia2024")
+    return RunSimulateJia2024(args.out, args.seed, args.noise_px_given ? args.noise_px : -1.0, args.force, out);
   if (!args.scenario.empty())
-    throw InputError("--scenario must be yang2025 (or absent for the chessboard scene); got '" + args.scenario + "'");
+    throw InputError("--scenario must be yang2025 or jia2024 (or absent for the chessboard scene); got '" + args.scenario + "'");
   if (args.samples < 3) throw InputError("--samples must be at least 3; got " + std::to_string(args.samples));
   for (double v : {args.noise_px, args.robot_noise_deg, args.robot_noise_mm, args.target_noise_deg,
                    args.target_noise_mm})
@@ -223,7 +225,7 @@ Runner AddSimulate(CLI::App& app) {
   sub->add_option("--target-noise-mm", args->target_noise_mm, "Pose-level target translation noise sigma [mm]");
   sub->add_option("--outliers", args->outliers, "Number of samples with a gross target-pose error");
   sub->add_flag("--force", args->force, "Replace a non-empty output folder");
-  sub->add_option("--scenario", args->scenario, "yang2025: seed 000's fixed-point experiment (point files + test/ folder)");
+  sub->add_option("--scenario", args->scenario, "yang2025: seed 000's fixed-point experiment (point files + test/ folder); jia2024: seed 002's grid plan (+ spread/ session)");
   sub->add_option("--test-samples", args->test_samples, "yang2025: test samples written to OUT/test (default 20)")->check(CLI::Range(0, 100000));
   sub->add_option("--points", args->points, "yang2025: 'all' inner corners (default) or 'single' (corner 0)");
   sub->add_option("--depth-noise", args->depth_noise, "yang2025: depth noise sigma as a fraction of the range at 0.5 m (default 0.005)");

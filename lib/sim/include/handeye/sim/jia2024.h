@@ -68,7 +68,9 @@ struct Jia2024Options {
   double repeatability_m = 0.03e-3;       // UR5 datasheet, 1 sigma per axis here
   double repeatability_deg = 0.001;
   double absolute_offset_m = 1.0e-3;      // constant part of the absolute error, 1 sigma per axis
-  double absolute_gradient = 1.8e-3 / 0.5;  // metres of error per metre of travel, 1 sigma per entry
+  // Metres of error per metre of travel, 1 sigma per entry of the 3x3 gradient: about 0.6 mm of
+  // change between the camera view and a point 0.35 m below it, inside the 1.8 mm of [16].
+  double absolute_gradient = 1.0e-3;
   double absolute_rotation_deg = 0.02;    // constant rotation error, 1 sigma per axis
   // Baseline session (Tsai, Park): random views of the board, spread as the paper asks.
   int baseline_samples = 20;
