@@ -3,7 +3,9 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -87,49 +89,39 @@ GridSegments RecogniseGridSegments(const std::vector<PoseSample>& samples, const
   seg.source = "recognised from robot poses";
   const double max_rot = grid.max_translation_rotation_deg * kDegToRad;
   std::vector<bool> used(samples.size(), false);
-  // Translation groups: same orientation as the group's first sample.
-  std::vector<std::vector<std::size_t>> t_groups;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    bool placed = false;
-    for (auto& g : t_groups) {
-      if (RotationDistanceRad(samples[g[0]].base_from_flange.linear(),
-                              samples[i].base_from_flange.linear()) < max_rot) {
-        g.push_back(i);
-        placed = true;
-        break;
+  auto same_orientation = [&](std::size_t a, std::size_t b) {
+    return RotationDistanceRad(samples[a].base_from_flange.linear(),
+                               samples[b].base_from_flange.linear()) < max_rot;
+  };
+  auto same_origin = [&](std::size_t a, std::size_t b) {
+    return (samples[a].base_from_flange.translation() - samples[b].base_from_flange.translation())
+               .norm() < grid.max_origin_motion_m;
+  };
+  // Greedy clustering: each sample joins the first group whose reference (first sample) it
+  // `matches`; it is kept there unless it `repeats` a member. Groups of two or more are returned.
+  auto cluster = [&](const std::function<bool(std::size_t, std::size_t)>& matches,
+                     const std::function<bool(std::size_t, std::size_t)>& repeats) {
+    std::vector<std::vector<std::size_t>> groups, out;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      auto it = std::find_if(groups.begin(), groups.end(),
+                             [&](const std::vector<std::size_t>& g) { return matches(g[0], i); });
+      if (it == groups.end()) {
+        groups.push_back({i});
+      } else if (std::none_of(it->begin(), it->end(), [&](std::size_t k) { return repeats(k, i); })) {
+        it->push_back(i);
       }
     }
-    if (!placed) t_groups.push_back({i});
-  }
-  for (auto& g : t_groups)
-    if (g.size() >= 2) {
-      seg.translation_groups.push_back(g);
-      for (std::size_t i : g) used[i] = true;
-    }
-  // Rotation groups: same flange origin, distinct orientations (a repeated orientation is dropped).
-  std::vector<std::vector<std::size_t>> r_groups;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    bool placed = false;
-    for (auto& g : r_groups) {
-      if ((samples[g[0]].base_from_flange.translation() - samples[i].base_from_flange.translation())
-              .norm() < grid.max_origin_motion_m) {
-        bool repeated = false;
-        for (std::size_t k : g)
-          if (RotationDistanceRad(samples[k].base_from_flange.linear(),
-                                  samples[i].base_from_flange.linear()) < max_rot)
-            repeated = true;
-        if (!repeated) g.push_back(i);
-        placed = true;
-        break;
+    for (auto& g : groups)
+      if (g.size() >= 2) {
+        out.push_back(g);
+        for (std::size_t i : g) used[i] = true;
       }
-    }
-    if (!placed) r_groups.push_back({i});
-  }
-  for (auto& g : r_groups)
-    if (g.size() >= 2) {
-      seg.rotation_groups.push_back(g);
-      for (std::size_t i : g) used[i] = true;
-    }
+    return out;
+  };
+  // Translation groups: the orientation of the group's first sample. Rotation groups: its flange
+  // origin, distinct orientations (a repeated orientation is dropped).
+  seg.translation_groups = cluster(same_orientation, [](std::size_t, std::size_t) { return false; });
+  seg.rotation_groups = cluster(same_origin, same_orientation);
   // Compensation: the remaining samples, if at least four turn about one point off the origin.
   std::vector<std::size_t> rest;
   for (std::size_t i = 0; i < samples.size(); ++i)
