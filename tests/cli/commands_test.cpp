@@ -55,6 +55,7 @@ void CheckNoiseFreeRoundTrip(const std::string& setup) {
   // Fixed-point methods run too: on the board corners p_in_cam = cam_from_target * corner.
   int point_methods = 0;
   for (const MethodInfo& m : Methods()) {
+    if (m.needs_plan) continue;  // not in --method all
     SCOPED_TRACE(m.name);
     const nlohmann::json j = test::ReadJson(out + "/" + m.name + "/result.json");
     ASSERT_EQ(j.at("status"), "converged") << j.at("message");
@@ -120,6 +121,7 @@ TEST(BundledDatasets, CalibrateReproducesTheGoldenResults) {
     const bool in_hand = std::string(name) == "sim-eye-in-hand";
     const char* key = in_hand ? "flange_from_cam" : "base_from_cam";
     for (const MethodInfo& m : Methods()) {
+      if (m.needs_plan) continue;  // not in --method all
       SCOPED_TRACE(m.name);
       const nlohmann::json j = test::ReadJson(out + "/" + m.name + "/result.json");
       const nlohmann::json golden = test::ReadJson(data + "/expected/" + m.name + ".json");

@@ -3,6 +3,8 @@
 // (docs/CLI_FIXED_POINT.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <random>
 
@@ -53,6 +55,7 @@ TEST(FixedPointCli, NoiseFreeYang2025ThroughFiles) {
   const test::CliRun cal = RunCli({"calibrate", "--dataset", dir + "/data", "--out", dir + "/out"});
   ASSERT_EQ(cal.code, 0) << cal.err;
   for (const MethodInfo& m : Methods()) {
+    if (m.needs_plan) continue;  // not in --method all
     SCOPED_TRACE(m.name);
     const nlohmann::json j = test::ReadJson(dir + "/out/" + m.name + "/result.json");
     ASSERT_TRUE(j.at("usable").get<bool>()) << j.at("message");
@@ -69,7 +72,9 @@ TEST(FixedPointCli, NoiseFreeYang2025ThroughFiles) {
   ASSERT_EQ(ev.code, 0) << ev.err;
   EXPECT_NE(ev.out.find("mean [mm]"), std::string::npos) << ev.out;
   const nlohmann::json e = test::ReadJson(dir + "/out/evaluation.json");
-  ASSERT_EQ(e.at("methods").size(), Methods().size());
+  ASSERT_EQ(e.at("methods").size(),
+            static_cast<std::size_t>(std::count_if(Methods().begin(), Methods().end(),
+                                                   [](const MethodInfo& m) { return !m.needs_plan; })));
   for (const auto& m : e.at("methods")) {
     SCOPED_TRACE(m.at("method").get<std::string>());
     ASSERT_EQ(m.at("point_accuracy").at("samples").size(), 6u);
@@ -172,6 +177,7 @@ TEST(FixedPointCli, PointOnlyDatasetRunsOnlyPointMethods) {
   const test::CliRun cal = RunCli({"calibrate", "--dataset", dir + "/data", "--out", dir + "/out"});
   ASSERT_EQ(cal.code, 0) << cal.err;
   for (const MethodInfo& m : Methods()) {
+    if (m.needs_plan) continue;  // not in --method all
     SCOPED_TRACE(m.name);
     const nlohmann::json j = test::ReadJson(dir + "/out/" + m.name + "/result.json");
     const bool runs = m.input == MethodInput::kFixedPoints && m.name != "method-a";

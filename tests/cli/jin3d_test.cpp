@@ -47,6 +47,7 @@ TEST(Jin3d, PointMethodsMatchTheReferenceRotationAndReportTheirSpread) {
   std::map<std::string, double> cv_mm;
   int ran = 0;
   for (const MethodInfo& m : Methods()) {
+    if (m.needs_plan) continue;  // not in --method all
     SCOPED_TRACE(m.name);
     const nlohmann::json j = test::ReadJson(out + "/" + m.name + "/result.json");
     if (m.input == MethodInput::kTargetPoses || m.name == "method-a") {

@@ -26,7 +26,7 @@ class EveryBaseline : public ::testing::TestWithParam<std::string> {
 std::vector<std::string> BaselineNames() {
   std::vector<std::string> names;
   for (const MethodInfo& m : Methods())
-    if (m.input == MethodInput::kTargetPoses) names.push_back(m.name);
+    if (m.input == MethodInput::kTargetPoses && !m.needs_plan) names.push_back(m.name);
   return names;
 }
 

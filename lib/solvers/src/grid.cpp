@@ -653,6 +653,7 @@ MethodInfo GridMethodInfo(const std::string& name, GridRotationFrom rotation,
                      "camera centre";
   info.input = MethodInput::kTargetPoses;
   info.needs_target_poses = true;
+  info.needs_plan = true;
   info.solve = [name, grid](const std::vector<PoseSample>& s, const SolverOptions& o) {
     HandEyeResult r = SolveGrid(s, grid, o);
     r.method = name;

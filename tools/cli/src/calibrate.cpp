@@ -34,7 +34,8 @@ struct CalibrateArgs {
 std::vector<const MethodInfo*> SelectMethods(const std::string& list) {
   std::vector<const MethodInfo*> methods;
   if (list == "all") {
-    for (const MethodInfo& m : Methods()) methods.push_back(&m);
+    for (const MethodInfo& m : Methods())
+      if (!m.needs_plan) methods.push_back(&m);
     return methods;
   }
   std::stringstream ss(list);

@@ -25,6 +25,9 @@ struct MethodInfo {
   // Exactly one of these is set, by `input`.
   std::function<HandEyeResult(const std::vector<PoseSample>&, const SolverOptions&)> solve;
   std::function<HandEyeResult(const std::vector<FixedPointSample>&, const SolverOptions&)> solve_points;
+  // The method needs a planned motion set (seed 002 grid: pure translations and rotations about the
+  // flange origin); `--method all` leaves it out, since random stations never fit it.
+  bool needs_plan = false;
 };
 
 const std::vector<MethodInfo>& Methods();
