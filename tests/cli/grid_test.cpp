@@ -76,8 +76,8 @@ TEST(GridCli, PlanBadInput) {
 }
 
 // Noise-free would be exact; at the default 0.1 px the grid method lands within the bounds of
-// tests/solvers/grid_test.cpp (p95 at 0.1 px: 0.1 deg, 0.9 mm) while the robot errors add
-// about 0.25 deg / 0.8 mm on average (docs/METHOD_JIA2024.md): 1 deg / 5 mm.
+// tests/solvers/grid_test.cpp (p95 at 0.1 px: 0.1 deg, 0.9 mm) and with the robot errors it is
+// 0.08 deg / 0.46 mm on average over 200 runs (docs/METHOD_JIA2024.md): 1 deg / 5 mm.
 TEST(GridCli, SimulateJia2024ThenCalibrateWithGrid) {
   const std::string root = test::ScratchDir("grid_sim");
   const test::CliRun s = RunCli({"simulate", "--scenario", "jia2024", "--seed", "3", "--out", root + "/d"});
