@@ -14,7 +14,8 @@ namespace {
 
 std::vector<const MethodInfo*> AllMethods() {
   std::vector<const MethodInfo*> m;
-  for (const MethodInfo& info : Methods()) m.push_back(&info);
+  for (const MethodInfo& info : Methods())
+    if (!info.needs_plan) m.push_back(&info);  // the grid methods need planned motions
   return m;
 }
 

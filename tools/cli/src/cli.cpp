@@ -28,6 +28,8 @@ int RunMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   add(&AddEvaluate);
   add(&AddTcp);
   add(&AddCompare);
+  add(&AddPlan);
+  add(&AddRepeatability);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -127,7 +127,10 @@ bool NeedsTargetPose(const MethodInfo& method) {
 std::vector<const MethodInfo*> SelectMethods(const std::string& list) {
   std::vector<const MethodInfo*> methods;
   if (list == "all") {
-    for (const MethodInfo& m : Methods()) methods.push_back(&m);
+    // The grid methods need planned motions (pure translations, rotations about flange axes):
+    // named explicitly, never part of "all".
+    for (const MethodInfo& m : Methods())
+      if (!m.needs_plan) methods.push_back(&m);
     return methods;
   }
   std::stringstream ss(list);
