@@ -4,7 +4,7 @@ find_package(CLI11 REQUIRED)
 add_library(handeye_cli STATIC
   cli/src/cli.cpp cli/src/common.cpp cli/src/calibrate.cpp cli/src/simulate.cpp
   cli/src/methods.cpp cli/src/intrinsics.cpp cli/src/evaluate.cpp
-  cli/src/tcp.cpp)
+  cli/src/tcp.cpp cli/src/detect.cpp)
 add_library(handeye::cli ALIAS handeye_cli)
 target_include_directories(handeye_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)
 target_link_libraries(handeye_cli PUBLIC handeye::report handeye::detection handeye::sim

@@ -1,3 +1,3 @@
 handeye_add_library(NAME evaluation
-  SOURCES src/metrics.cpp src/observations.cpp src/crossval.cpp src/crb.cpp
+  SOURCES src/metrics.cpp src/observations.cpp src/crossval.cpp src/crb.cpp src/image_observations.cpp
   PUBLIC_DEPS handeye::solvers handeye::io handeye::detection)

@@ -1,4 +1,5 @@
 # Synthetic scenes with exact ground truth, noise and outlier models (docs/SIMULATION.md). Eigen only.
 handeye_add_library(NAME sim
-  SOURCES src/random.cpp src/scene.cpp src/noise.cpp src/yang2025.cpp
-  PUBLIC_DEPS handeye::geometry)
+  SOURCES src/random.cpp src/scene.cpp src/noise.cpp src/yang2025.cpp src/render.cpp
+  PUBLIC_DEPS handeye::geometry
+  PRIVATE_DEPS ${OpenCV_LIBS})

@@ -268,6 +268,14 @@ cv::Mat ToGray8(const cv::Mat& image) {
   return out;
 }
 
+double MinCornerSpacingPx(const std::vector<Eigen::Vector2d>& corners_px, const BoardSpec& board) {
+  if (corners_px.size() != static_cast<std::size_t>(board.CornerCount())) return 0.0;
+  Corners c;
+  c.reserve(corners_px.size());
+  for (const Eigen::Vector2d& p : corners_px) c.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  return MinSpacingPx(c, board);
+}
+
 CornerDetection DetectChessboard(const cv::Mat& image, const BoardSpec& board,
                                  const DetectorOptions& options) {
   CornerDetection result;

@@ -1,5 +1,7 @@
 #include "handeye/geometry/camera.h"
 
+#include <opencv2/calib3d.hpp>
+
 namespace handeye {
 
 Eigen::Matrix3d CameraIntrinsics::K() const {
@@ -23,6 +25,25 @@ Eigen::Vector2d CameraIntrinsics::Project(const Eigen::Vector3d& p) const {
   const double xd = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
   const double yd = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
   return {fx_px * xd + cx_px, fy_px * yd + cy_px};
+}
+
+std::vector<Eigen::Vector2d> CameraIntrinsics::Undistort(const std::vector<Eigen::Vector2d>& pixels) const {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(pixels.size());
+  if (!HasDistortion()) {
+    for (const Eigen::Vector2d& p : pixels) out.emplace_back((p.x() - cx_px) / fx_px, (p.y() - cy_px) / fy_px);
+    return out;
+  }
+  const cv::Mat k = (cv::Mat_<double>(3, 3) << fx_px, 0, cx_px, 0, fy_px, cy_px, 0, 0, 1);
+  cv::Mat d(1, 5, CV_64F);
+  for (int i = 0; i < 5; ++i) d.at<double>(0, i) = distortion[static_cast<std::size_t>(i)];
+  std::vector<cv::Point2d> in, und;
+  in.reserve(pixels.size());
+  for (const Eigen::Vector2d& p : pixels) in.emplace_back(p.x(), p.y());
+  cv::undistortPoints(in, und, k, d, cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
+  for (const cv::Point2d& p : und) out.emplace_back(p.x, p.y);
+  return out;
 }
 
 }  // namespace handeye

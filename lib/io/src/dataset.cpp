@@ -357,13 +357,33 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     const std::regex cpo_re("^" + qprefix + "pose_cPo_(\\d+)\\.yaml$");
     const std::regex image_re("^" + qprefix + "image-(\\d+)\\.(" + image_ext + ")$", std::regex::icase);
     const std::regex points_re("^" + qprefix + "points_(\\d+)\\.txt$");
+    const std::regex depth_re("^" + qprefix + "depth-(\\d+)(_(\\d+))?\\.png$", std::regex::icase);
     IdMap point_files(dir, "point file");
+    // sample id value -> (frame index, file); a single depth-<i>.png is frame 0.
+    std::map<unsigned long long, std::map<unsigned long long, std::string>> depth_files;
     for (const auto& f : files) {
       std::smatch m;
       if (std::regex_match(f, m, pose_re)) vf.poses.Add(m[1].str(), f);
       else if (std::regex_match(f, m, cpo_re)) vf.cpos.Add(m[1].str(), f);
       else if (std::regex_match(f, m, image_re)) vf.images.Add(m[1].str(), f);
       else if (std::regex_match(f, m, points_re)) point_files.Add(m[1].str(), f);
+      else if (std::regex_match(f, m, depth_re)) {
+        const unsigned long long frame = m[3].matched ? IdValue(m[3].str()) : 0;
+        if (m[1].str().size() > 18 || m[3].str().size() > 18)
+          throw IoError(JoinPath(dir, f), m[1].str(), "depth image id has too many digits");
+        const auto [it, inserted] = depth_files[IdValue(m[1].str())].emplace(frame, f);
+        if (!inserted) {
+          throw IoError(JoinPath(dir, f), m[1].str(),
+                        "duplicate depth frame: " + f + " and " + it->second + " are the same frame");
+        }
+      }
+    }
+    for (const auto& [value, frames] : depth_files) {
+      if (!vf.poses.Find(value)) {
+        throw IoError(JoinPath(dir, frames.begin()->second), std::to_string(value),
+                      "depth image " + frames.begin()->second + " has no robot pose " + prefix + "pose_" +
+                          tag + "_" + std::to_string(value) + ".yaml");
+      }
     }
     for (const auto& [value, id_file] : point_files.All()) {
       if (!vf.poses.Find(value)) {
@@ -398,6 +418,9 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
       if (const auto* pf = point_files.Find(value)) {
         s.points_path = JoinPath(dir, pf->second);
         s.points = ReadPointsTxt(s.points_path, s.id, points_scale, points_unit);
+      }
+      if (const auto d = depth_files.find(value); d != depth_files.end()) {
+        for (const auto& [frame, file] : d->second) s.depth_paths.push_back(JoinPath(dir, file));
       }
       if (const auto* img = vf.images.Find(value)) {
         if (img->first != s.id) {
@@ -513,6 +536,13 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
   }
 
   for (const DatasetSample& s : ds.samples) ds.samples_with_points += s.points.empty() ? 0 : 1;
+  for (const DatasetSample& s : ds.samples) ds.samples_with_depth += s.depth_paths.empty() ? 0 : 1;
+  ds.depth_scale_m_per_unit = manifest.depth_scale_m_per_unit;
+  if (ds.samples_with_depth > 0 && !ds.depth_scale_m_per_unit) {
+    ds.notes.push_back(std::to_string(ds.samples_with_depth) +
+                       " samples have depth images but dataset.yaml gives no depth.scale_m_per_unit: "
+                       "the depth images cannot be read until it does");
+  }
   std::stable_sort(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& a, const DatasetSample& b) {
     return IdValue(a.id) < IdValue(b.id);
   });

@@ -29,7 +29,7 @@ Manifest ReadManifest(const std::string& path) {
   const YAML::Node root = internal::LoadYamlFile(path);
   Manifest m;
   if (root.IsNull()) return m;  // an empty manifest states nothing
-  internal::RejectUnknownKeys(root, {"name", "description", "target", "setup", "robot_poses", "points", "camera"},
+  internal::RejectUnknownKeys(root, {"name", "description", "target", "setup", "robot_poses", "points", "camera", "depth"},
                               path, "dataset.yaml");
   if (root["name"]) m.name = Str(root["name"], path, "'name'");
   if (root["description"]) m.description = Str(root["description"], path, "'description'");
@@ -102,6 +102,17 @@ Manifest ReadManifest(const std::string& path) {
       }
     }
   }
+  if (const YAML::Node d = root["depth"]) {
+    internal::RejectUnknownKeys(d, {"scale_m_per_unit"}, path, "'depth'");
+    if (d["scale_m_per_unit"]) {
+      const double v = internal::FiniteNumber(d["scale_m_per_unit"], path, "", "'depth.scale_m_per_unit'");
+      if (!(v > 0) || v > 0.01) {
+        throw IoError(path, "", "'depth.scale_m_per_unit' must be in (0, 0.01] metres per unit (RealSense: 0.001 or 0.0001), found " +
+                                    FormatDouble(v));
+      }
+      m.depth_scale_m_per_unit = v;
+    }
+  }
   return m;
 }
 
@@ -137,6 +148,7 @@ std::string FormatManifest(const Manifest& m) {
     os << "points:\n  unit: " << (s == 1.0 ? "m" : "mm") << "\n";
   }
   if (!m.camera_file.empty()) os << "camera: " << internal::QuotedYaml(m.camera_file) << "\n";
+  if (m.depth_scale_m_per_unit) os << "depth:\n  scale_m_per_unit: " << FormatDouble(*m.depth_scale_m_per_unit) << "\n";
   return os.str();
 }
 

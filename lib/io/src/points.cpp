@@ -248,4 +248,12 @@ TcpFile ReadTcpYaml(const std::string& path) {
   return tcp;
 }
 
+std::string FormatPointsTxt(const std::vector<PointObservation>& points, const std::string& comment) {
+  std::string text = "# " + comment + "\n";
+  for (const PointObservation& p : points)
+    text += std::to_string(p.point_id) + " " + FormatDouble(p.p_in_cam.x()) + " " + FormatDouble(p.p_in_cam.y()) +
+            " " + FormatDouble(p.p_in_cam.z()) + "\n";
+  return text;
+}
+
 }  // namespace handeye::io

@@ -52,13 +52,6 @@ std::vector<const MethodInfo*> SelectMethods(const std::string& list) {
   return methods;
 }
 
-detection::Detector ParseDetector(const std::string& name) {
-  if (name == "auto") return detection::Detector::kAuto;
-  if (name == "classic") return detection::Detector::kClassic;
-  if (name == "sb") return detection::Detector::kSectorBased;
-  throw InputError("--detector must be auto, classic or sb; got '" + name + "'");
-}
-
 nlohmann::json DetectionsJson(const evaluation::Observations& obs) {
   nlohmann::json images = nlohmann::json::array();
   for (const detection::ImageResult& r : obs.images) {
@@ -106,7 +99,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   evaluation::ObservationOptions obs_options;
   obs_options.from_images = args.from_images;
   obs_options.calibrate_intrinsics = args.calibrate_intrinsics;
-  obs_options.detector.detector = ParseDetector(args.detector);
+  obs_options.detector.detector = ParseDetectorFlag(args.detector);
   if (!args.intrinsics.empty()) obs_options.camera = LoadIntrinsicsFile(args.intrinsics);
 
   // Target poses: for the AX = XB methods, and as the source of corner points when the dataset

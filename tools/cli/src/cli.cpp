@@ -27,6 +27,7 @@ int RunMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   add(&AddIntrinsics);
   add(&AddEvaluate);
   add(&AddTcp);
+  add(&AddDetect);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

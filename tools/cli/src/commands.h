@@ -15,6 +15,7 @@ Runner AddMethods(CLI::App& app);
 Runner AddIntrinsics(CLI::App& app);
 Runner AddEvaluate(CLI::App& app);
 Runner AddTcp(CLI::App& app);
+Runner AddDetect(CLI::App& app);
 
 const char* Version();
 

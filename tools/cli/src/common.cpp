@@ -122,6 +122,13 @@ bool NeedsTargetPose(const MethodInfo& method) {
   return method.input == MethodInput::kFixedPoints && method.needs_target_poses;
 }
 
+detection::Detector ParseDetectorFlag(const std::string& name) {
+  if (name == "auto") return detection::Detector::kAuto;
+  if (name == "classic") return detection::Detector::kClassic;
+  if (name == "sb") return detection::Detector::kSectorBased;
+  throw InputError("--detector must be auto, classic or sb; got '" + name + "'");
+}
+
 CameraIntrinsics LoadIntrinsicsFile(const std::string& path) { return io::ReadCameraFile(path); }
 
 }  // namespace handeye::cli

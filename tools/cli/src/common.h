@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "handeye/detection/chessboard.h"
 #include "handeye/geometry/camera.h"
 #include "handeye/geometry/setup.h"
 #include "handeye/io/dataset.h"
@@ -28,6 +29,8 @@ void ParseBoardFlag(const std::string& text, int* cols, int* rows);
 // "0.0262", "0.0262m", "26.2mm" -> metres. Throws InputError.
 double ParseLengthFlag(const std::string& text, const std::string& flag);
 Setup ParseSetupFlag(const std::string& text);
+// "auto" | "classic" | "sb" (--detector). Throws InputError.
+detection::Detector ParseDetectorFlag(const std::string& name);
 
 // Command-line facts shared by the dataset-reading commands.
 struct DatasetFlags {

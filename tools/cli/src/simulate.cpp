@@ -1,5 +1,7 @@
 // handeye simulate: a synthetic dataset in the ViSP layout, plus dataset.yaml and truth.yaml.
+#include <cmath>
 #include <filesystem>
+#include <optional>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -11,10 +13,14 @@
 #include "handeye/io/camera_files.h"
 #include "handeye/io/file_util.h"
 #include "handeye/io/manifest.h"
+#include "handeye/io/points.h"
 #include "handeye/io/pose_yaml.h"
 #include "handeye/io/truth.h"
+#include "handeye/sim/render.h"
 #include "handeye/sim/scene.h"
 #include "handeye/sim/yang2025.h"
+
+#include <opencv2/imgcodecs.hpp>
 
 namespace handeye::cli {
 namespace {
@@ -37,7 +43,90 @@ struct SimulateArgs {
   std::string points = "all";
   double depth_noise = 0.005;
   bool noise_px_given = false, outliers_given = false, samples_given = false;
+  // --images: rendered colour images and aligned depth frames instead of measured poses/points.
+  bool images = false;
+  int depth_frames = -1;         // -1: scenario default (yang2025 5, seed 000; plain 0)
+  double depth_scale = -1;       // -1: scenario default (yang2025 0.0001 = D405; plain 0.001)
+  double depth_holes = 0.01;
+  double image_noise_dn = 0.0;
+  double blur_px = 0.0;
+  bool lighting = false;
+  double image_scale = 1.0;
+  double k1 = 0.0;
 };
+
+// Rendering settings of --images, and what they mean for dataset.yaml.
+struct RenderPlan {
+  sim::ImageRenderOptions image;
+  sim::DepthRenderOptions depth;
+  int depth_frames = 0;
+  bool lighting = false;
+};
+
+RenderPlan MakeRenderPlan(const SimulateArgs& a, int default_frames, double default_scale) {
+  RenderPlan p;
+  p.depth_frames = a.depth_frames >= 0 ? a.depth_frames : default_frames;
+  p.depth.scale_m_per_unit = a.depth_scale > 0 ? a.depth_scale : default_scale;
+  p.depth.noise_fraction_at_half_m = a.depth_noise;
+  p.depth.hole_fraction = a.depth_holes;
+  p.image.noise_sigma_dn = a.image_noise_dn;
+  p.image.blur_sigma_px = a.blur_px;
+  p.lighting = a.lighting;
+  if (p.depth_frames < 0 || p.depth_frames > 100) throw InputError("--depth-frames must be 0..100");
+  try {
+    sim::ValidateRenderOptions(p.image);
+    sim::ValidateDepthOptions(p.depth);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  return p;
+}
+
+void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
+  if (!cv::imwrite(path.string(), image)) throw std::runtime_error("cannot write " + path.string());
+}
+
+// image-<id>.png and depth-<id>_<k>.png (k = 1..frames) of one sample, rendered at the true pose.
+void RenderSample(const std::filesystem::path& dir, const std::string& id, const CameraIntrinsics& camera,
+                  const BoardSpec& board, const Pose& cam_from_target, const RenderPlan& plan,
+                  std::mt19937_64& rng) {
+  sim::ImageRenderOptions image = plan.image;
+  if (plan.lighting) image.lighting = sim::DrawLighting(sim::LightingRange{}, rng);
+  WritePng(dir / ("image-" + id + ".png"), sim::RenderBoardImage(camera, board, cam_from_target, image, rng));
+  for (int k = 1; k <= plan.depth_frames; ++k)
+    WritePng(dir / ("depth-" + id + "_" + std::to_string(k) + ".png"),
+             sim::RenderDepthImage(camera, cam_from_target, plan.depth, rng));
+}
+
+// The rendering draws from its own generator, so a dataset with --images has exactly the poses of
+// the same command without it.
+std::mt19937_64 RenderRng(std::uint64_t seed) { return std::mt19937_64(seed ^ 0x9E3779B97F4A7C15ULL); }
+
+std::string RenderFlags(const SimulateArgs& a, const RenderPlan& p) {
+  std::ostringstream os;
+  os << " --images --depth-frames " << p.depth_frames << " --depth-scale " << p.depth.scale_m_per_unit
+     << " --depth-holes " << p.depth.hole_fraction << " --depth-noise " << p.depth.noise_fraction_at_half_m;
+  if (a.image_noise_dn > 0) os << " --image-noise-dn " << a.image_noise_dn;
+  if (a.blur_px > 0) os << " --blur-px " << a.blur_px;
+  if (a.lighting) os << " --lighting";
+  if (a.image_scale != 1.0) os << " --image-scale " << a.image_scale;
+  if (a.k1 != 0.0) os << " --k1 " << a.k1;
+  return os.str();
+}
+
+// Camera of --image-scale and --k1: the image resized by the factor (pixel centres kept), k1 set.
+CameraIntrinsics ScaledCamera(CameraIntrinsics c, const SimulateArgs& a) {
+  if (!(a.image_scale > 0.05 && a.image_scale <= 4)) throw InputError("--image-scale must be in (0.05, 4]");
+  if (!std::isfinite(a.k1) || std::abs(a.k1) > 1) throw InputError("--k1 must be in [-1, 1]");
+  c.width_px = static_cast<int>(std::lround(c.width_px * a.image_scale));
+  c.height_px = static_cast<int>(std::lround(c.height_px * a.image_scale));
+  c.fx_px *= a.image_scale;
+  c.fy_px *= a.image_scale;
+  c.cx_px = (c.cx_px + 0.5) * a.image_scale - 0.5;
+  c.cy_px = (c.cy_px + 0.5) * a.image_scale - 0.5;
+  c.distortion[0] = a.k1;
+  return c;
+}
 
 // The canonical command that reproduces this dataset (recorded in dataset.yaml and truth.yaml).
 std::string CommandLine(const SimulateArgs& a) {
@@ -53,23 +142,25 @@ std::string CommandLine(const SimulateArgs& a) {
   return os.str();
 }
 
-std::string PointsText(const FixedPointSample& s) {
-  std::string text = "# id X Y Z [m], camera frame (handeye simulate --scenario yang2025)\n";
-  for (const PointObservation& p : s.points)
-    text += std::to_string(p.point_id) + " " + io::FormatDouble(p.p_in_cam.x()) + " " +
-            io::FormatDouble(p.p_in_cam.y()) + " " + io::FormatDouble(p.p_in_cam.z()) + "\n";
-  return text;
-}
-
 // One point dataset: pose_fPe_<i>.yaml, pose_cPo_<i>.yaml, points_<i>.txt (ids "t3" -> "3").
+// With a render plan: pose_fPe_<i>.yaml, image-<i>.png and depth frames instead, rendered at the
+// true pose of `truth` (same order as `samples`).
 void WritePointSamples(const std::filesystem::path& dir, const std::vector<FixedPointSample>& samples,
-                       const io::Manifest& manifest, const CameraIntrinsics& camera) {
+                       const io::Manifest& manifest, const CameraIntrinsics& camera,
+                       const RenderPlan* plan = nullptr, const std::vector<FixedPointSample>* truth = nullptr,
+                       const BoardSpec* board = nullptr, std::mt19937_64* rng = nullptr) {
   std::filesystem::create_directories(dir);
-  for (const FixedPointSample& s : samples) {
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const FixedPointSample& s = samples[i];
     const std::string id = s.id.front() == 't' ? s.id.substr(1) : s.id;
     io::WriteVispPoseYaml((dir / ("pose_fPe_" + id + ".yaml")).string(), s.base_from_flange);
+    if (plan) {
+      RenderSample(dir, id, camera, *board, *(*truth)[i].cam_from_target, *plan, *rng);
+      continue;
+    }
     if (s.cam_from_target) io::WriteVispPoseYaml((dir / ("pose_cPo_" + id + ".yaml")).string(), *s.cam_from_target);
-    io::WriteFileAtomic((dir / ("points_" + id + ".txt")).string(), PointsText(s));
+    io::WriteFileAtomic((dir / ("points_" + id + ".txt")).string(),
+                        io::FormatPointsTxt(s.points, "id X Y Z [m], camera frame (handeye simulate --scenario yang2025)"));
   }
   io::WriteVispCameraXml((dir / "camera.xml").string(), camera);
   io::WriteFileAtomic((dir / "dataset.yaml").string(), io::FormatManifest(manifest));
@@ -88,6 +179,14 @@ int RunYang2025(const SimulateArgs& args, std::ostream& out) {
   if (args.noise_px_given) o.pixel_sigma_px = args.noise_px;
   if (args.outliers_given) o.outlier_count = args.outliers;
   o.depth_noise_fraction = args.depth_noise;
+  std::optional<RenderPlan> plan;
+  if (args.images) {
+    plan = MakeRenderPlan(args, 5, 1e-4);  // seed 000: 5 depth readings; D405 depth scale
+    o.camera = ScaledCamera(o.camera, args);
+    if (o.camera.HasDistortion())
+      throw InputError("--scenario yang2025 uses an undistorted camera (seed 000 eq. 2); drop --k1");
+    o.outlier_count = 0;  // gross errors come from the images themselves, not from a model
+  }
   sim::Yang2025Scene scene;
   try {
     std::mt19937_64 rng(args.seed);
@@ -100,6 +199,7 @@ int RunYang2025(const SimulateArgs& args, std::ostream& out) {
       << args.seed << " --samples " << o.train_samples << " --test-samples " << o.test_samples << " --points "
       << args.points << " --noise-px " << o.pixel_sigma_px << " --depth-noise " << o.depth_noise_fraction
       << " --outliers " << o.outlier_count;
+  if (plan) cmd << RenderFlags(args, *plan);
   io::Manifest manifest;
   manifest.name = fs::path(args.out).filename().string();
   manifest.description = "made by: " + cmd.str();
@@ -107,6 +207,10 @@ int RunYang2025(const SimulateArgs& args, std::ostream& out) {
   manifest.setup = Setup::kEyeInHand;
   manifest.points_scale_to_m = 1.0;
   manifest.camera_file = "camera.xml";
+  if (plan) {
+    manifest.points_scale_to_m.reset();
+    manifest.depth_scale_m_per_unit = plan->depth.scale_m_per_unit;
+  }
   io::Truth truth;
   truth.setup = Setup::kEyeInHand;
   truth.flange_from_cam = scene.flange_from_cam;
@@ -116,13 +220,15 @@ int RunYang2025(const SimulateArgs& args, std::ostream& out) {
 
   StagedDir staged(args.out);
   const fs::path dir(staged.path());
-  WritePointSamples(dir, scene.train, manifest, o.camera);
+  std::mt19937_64 render_rng = RenderRng(args.seed);
+  const RenderPlan* p = plan ? &*plan : nullptr;
+  WritePointSamples(dir, scene.train, manifest, o.camera, p, &scene.train_true, &o.board, &render_rng);
   io::WriteTruthYaml((dir / "truth.yaml").string(), truth);
   if (!scene.test.empty()) {
     io::Manifest test_manifest = manifest;
     test_manifest.name += "/test";
     test_manifest.description = "test samples (never outliers) of: " + cmd.str();
-    WritePointSamples(dir / "test", scene.test, test_manifest, o.camera);
+    WritePointSamples(dir / "test", scene.test, test_manifest, o.camera, p, &scene.test_true, &o.board, &render_rng);
     io::WriteTruthYaml((dir / "test" / "truth.yaml").string(), truth);
   }
   std::string outliers;
@@ -152,6 +258,14 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   sim::SceneOptions scene_options;
   scene_options.setup = ParseSetupFlag(args.setup);
   scene_options.samples = args.samples;
+  std::optional<RenderPlan> plan;
+  if (args.images) {
+    plan = MakeRenderPlan(args, 0, 1e-3);
+    scene_options.camera = ScaledCamera(scene_options.camera, args);
+    if (args.noise_px > 0 || args.target_noise_deg > 0 || args.target_noise_mm > 0 || args.outliers > 0)
+      throw InputError("--images renders the true views: the target-pose and corner noise come from the "
+                       "images (--image-noise-dn, --blur-px, --lighting); drop --noise-px, --target-noise-*, --outliers");
+  }
   sim::NoiseOptions noise;
   noise.pixel_sigma_px = args.noise_px;
   noise.robot_rotation_sigma_deg = args.robot_noise_deg;
@@ -171,8 +285,13 @@ int Run(const SimulateArgs& args, std::ostream& out) {
 
   StagedDir staged(args.out);
   const fs::path dir(staged.path());
+  std::mt19937_64 render_rng = RenderRng(args.seed);
   for (const sim::SimSample& s : scene.samples) {
     io::WriteVispPoseYaml((dir / ("pose_fPe_" + s.id + ".yaml")).string(), s.base_from_flange);
+    if (plan) {
+      RenderSample(dir, s.id, scene.options.camera, scene.options.board, s.cam_from_target_true, *plan, render_rng);
+      continue;
+    }
     // With pixel noise the target pose is what a user would get: PnP on the noisy corners.
     // Without it, the pose-level value (exact, or with the pose-level noise asked for).
     Pose cam_from_target = s.cam_from_target;
@@ -188,10 +307,11 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   io::WriteVispCameraXml((dir / "camera.xml").string(), scene.options.camera);
   io::Manifest manifest;
   manifest.name = fs::path(args.out).filename().string();
-  manifest.description = "made by: " + CommandLine(args);
+  manifest.description = "made by: " + CommandLine(args) + (plan ? RenderFlags(args, *plan) : std::string());
   manifest.board = scene.options.board;
   manifest.setup = scene.options.setup;
   manifest.camera_file = "camera.xml";
+  if (plan && plan->depth_frames > 0) manifest.depth_scale_m_per_unit = plan->depth.scale_m_per_unit;
   io::WriteFileAtomic((dir / "dataset.yaml").string(), io::FormatManifest(manifest));
   io::Truth truth;
   truth.setup = scene.options.setup;
@@ -227,6 +347,15 @@ Runner AddSimulate(CLI::App& app) {
   sub->add_option("--test-samples", args->test_samples, "yang2025: test samples written to OUT/test (default 20)")->check(CLI::Range(0, 100000));
   sub->add_option("--points", args->points, "yang2025: 'all' inner corners (default) or 'single' (corner 0)");
   sub->add_option("--depth-noise", args->depth_noise, "yang2025: depth noise sigma as a fraction of the range at 0.5 m (default 0.005)");
+  sub->add_flag("--images", args->images, "Render colour images (image-<i>.png) and depth frames (depth-<i>_<k>.png) at the true views instead of writing measured poses");
+  sub->add_option("--depth-frames", args->depth_frames, "--images: depth frames per sample (yang2025 default 5, plain scene 0)");
+  sub->add_option("--depth-scale", args->depth_scale, "--images: metres per depth unit (yang2025 default 0.0001 = D405, plain 0.001)");
+  sub->add_option("--depth-holes", args->depth_holes, "--images: fraction of depth pixels without a measurement (default 0.01)");
+  sub->add_option("--image-noise-dn", args->image_noise_dn, "--images: sensor noise sigma, 8-bit units (default 0)");
+  sub->add_option("--blur-px", args->blur_px, "--images: Gaussian blur sigma [px] (default 0)");
+  sub->add_flag("--lighting", args->lighting, "--images: random gain, offset, gradient and tint per image");
+  sub->add_option("--image-scale", args->image_scale, "--images: resize the camera (e.g. 0.5: D405 1280x720 -> 640x360)");
+  sub->add_option("--k1", args->k1, "--images: radial distortion k1 of the rendered camera (plain scene)");
   return [args, sub](std::ostream& out, std::ostream&) {
     args->noise_px_given = sub->count("--noise-px") > 0;
     args->outliers_given = sub->count("--outliers") > 0;

@@ -78,4 +78,8 @@ CornerDetection DetectChessboard(const cv::Mat& image, const BoardSpec& board,
 // from their min-max range). Exposed for tools that want to show what the detector saw.
 cv::Mat ToGray8(const cv::Mat& image);
 
+// Smallest distance between horizontally or vertically adjacent corners (BoardSpec order), px;
+// infinity for fewer than two corners per row and column.
+double MinCornerSpacingPx(const std::vector<Eigen::Vector2d>& corners_px, const BoardSpec& board);
+
 }  // namespace handeye::detection

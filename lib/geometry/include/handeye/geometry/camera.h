@@ -18,6 +18,9 @@ struct CameraIntrinsics {
   bool HasDistortion() const;
   // Projects a point in the camera frame (metres, z > 0) to distorted pixel coordinates.
   Eigen::Vector2d Project(const Eigen::Vector3d& p_in_cam) const;
+  // Inverse of the projection up to depth: undistorted normalised coordinates (x/z, y/z) of
+  // distorted pixels (iterated to 1e-14, cv::undistortPoints; exact without distortion).
+  std::vector<Eigen::Vector2d> Undistort(const std::vector<Eigen::Vector2d>& pixels_px) const;
 };
 
 }  // namespace handeye

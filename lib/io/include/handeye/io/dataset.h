@@ -35,6 +35,9 @@ struct DatasetSample {
   std::string pose_source;               // "…/pose_fPe_3.yaml" or "…/RobotPosesVec.txt row 10"
   std::vector<PointRecord> points;       // fixed points seen by the camera (metres); may be empty
   std::string points_path;               // file of `points`, empty when there are none
+  // Aligned 16-bit depth images of the sample (ViSP layouts: <prefix>depth-<i>.png, or several
+  // frames <prefix>depth-<i>_<k>.png, sorted by k); empty when there are none.
+  std::vector<std::string> depth_paths;
 };
 
 struct Dataset {
@@ -52,6 +55,9 @@ struct Dataset {
   std::optional<Truth> truth;                // truth.yaml when present
   std::optional<Manifest> manifest;          // dataset.yaml when present
   int samples_with_points = 0;               // samples with fixed-point observations
+  int samples_with_depth = 0;                // samples with depth images
+  // Metres per depth unit (dataset.yaml depth.scale_m_per_unit); unset when not given.
+  std::optional<double> depth_scale_m_per_unit;
 };
 
 // Command-line facts. They override the files; a conflict with the manifest or a board file is

@@ -29,6 +29,10 @@ struct Manifest {
   std::optional<EulerConvention> euler;                 // robot_poses: {euler: zyx}
   std::optional<double> points_scale_to_m;              // points: {unit: m | mm} (points_<i>.txt)
   std::string camera_file;                              // camera: camera.xml (relative to the folder)
+  // depth: {scale_m_per_unit: 0.0001}: metres per unit of the 16-bit depth images
+  // (<prefix>depth-<i>.png, <prefix>depth-<i>_<k>.png; RealSense's depth scale: D405 0.0001,
+  // D415/D435 0.001). Positive and at most 0.01 (1 cm per unit).
+  std::optional<double> depth_scale_m_per_unit;
 };
 
 Manifest ReadManifest(const std::string& path);

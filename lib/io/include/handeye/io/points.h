@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "handeye/geometry/euler.h"
+#include "handeye/geometry/fixed_point_types.h"
 #include "handeye/geometry/pose.h"
 
 namespace handeye::io {
@@ -43,6 +44,10 @@ constexpr double kMinSampleDistanceM = 0.005;
 // in the plausibility message ("m", "mm").
 std::vector<PointRecord> ReadPointsTxt(const std::string& path, const std::string& sample_id,
                                        double scale_to_m = 1.0, const std::string& unit_name = "m");
+
+// points_<i>.txt text (`id X Y Z`, metres, full precision) that ReadPointsTxt reads back exactly;
+// `comment` becomes the first line after "# ".
+std::string FormatPointsTxt(const std::vector<PointObservation>& points, const std::string& comment);
 
 // pointUndistort/<k>_undistort.txt of the jin3d layout: the 3D lines (`id X Y Z`, odd lines) are
 // kept, each must be followed by its pixel line (`id u v 0`, same id), which is only checked.

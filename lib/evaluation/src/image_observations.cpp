@@ -1,0 +1,232 @@
+#include "handeye/evaluation/image_observations.h"
+
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "handeye/detection/image.h"
+#include "handeye/detection/intrinsics.h"
+#include "handeye/io/error.h"
+
+namespace handeye::evaluation {
+namespace {
+
+cv::Mat ReadImageFile(const std::string& path, const std::string& id) {
+  try {
+    return detection::LoadImage(path);
+  } catch (const std::runtime_error& e) {
+    throw io::IoError(path, id, e.what());
+  }
+}
+
+std::string SizeText(int w, int h) { return std::to_string(w) + "x" + std::to_string(h) + " px"; }
+
+// The pose a 180-degree turn of the corner order gives: corner k becomes corner N-1-k, i.e. the
+// target frame turned by pi about its z axis around the grid centre.
+Pose TurnedTarget(const BoardSpec& board) {
+  Pose flip = Pose::Identity();
+  flip.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  flip.translation() = Eigen::Vector3d((board.cols - 1) * board.square_m, (board.rows - 1) * board.square_m, 0);
+  return flip;  // x_in_detected = flip * x_in_turned
+}
+
+double MotionAngleMismatchRad(Setup setup, const Pose& c0, const Pose& cj, const Pose& f0, const Pose& fj) {
+  const Pose a = setup == Setup::kEyeInHand ? Pose(c0 * cj.inverse()) : Pose(c0.inverse() * cj);
+  const Pose b = f0.inverse() * fj;
+  return std::abs(RotationDistanceRad(a.linear(), Eigen::Matrix3d::Identity()) -
+                  RotationDistanceRad(b.linear(), Eigen::Matrix3d::Identity()));
+}
+
+}  // namespace
+
+std::string ResolveSymmetricBoard(const io::Dataset& dataset, const BoardSpec& board,
+                                  const CameraIntrinsics& camera, const detection::PoseOptions& pose_options,
+                                  std::vector<SampleDetection>* samples) {
+  std::map<std::string, const io::DatasetSample*> by_id;
+  for (const io::DatasetSample& s : dataset.samples) by_id[s.id] = &s;
+  const Pose flip = TurnedTarget(board);
+  SampleDetection* ref = nullptr;
+  int turned = 0, ambiguous = 0;
+  for (SampleDetection& s : *samples) {
+    if (!s.usable()) continue;
+    if (!ref) {
+      ref = &s;
+      continue;
+    }
+    const Pose& f0 = by_id.at(ref->id)->base_from_flange;
+    const Pose& fj = by_id.at(s.id)->base_from_flange;
+    const double keep = MotionAngleMismatchRad(dataset.setup, ref->pose.cam_from_target, s.pose.cam_from_target, f0, fj);
+    const double turn = MotionAngleMismatchRad(dataset.setup, ref->pose.cam_from_target,
+                                               s.pose.cam_from_target * flip, f0, fj);
+    if (std::abs(keep - turn) < M_PI / 180.0) {
+      std::ostringstream os;
+      os << "symmetric board: the corner order cannot be told from the robot motion relative to sample "
+         << ref->id << " (rotation-angle mismatch " << keep * 180 / M_PI << " deg as detected, "
+         << turn * 180 / M_PI << " deg turned by 180 deg)";
+      s.reason = os.str();
+      ++ambiguous;
+      continue;
+    }
+    if (turn < keep) {
+      std::reverse(s.corners.corners_px.begin(), s.corners.corners_px.end());
+      s.pose = detection::EstimateTargetPose(s.corners.corners_px, board, camera, pose_options);
+      s.flipped = true;
+      ++turned;
+      if (!s.pose.ok) s.reason = "image " + s.image_path + ": " + s.pose.reason;
+    }
+  }
+  std::ostringstream os;
+  os << "board " << board.cols << "x" << board.rows
+     << " is symmetric under a 180-degree turn: corner order resolved from the robot motion (reference sample "
+     << (ref ? ref->id : std::string("none")) << "); " << turned << " samples turned, " << ambiguous
+     << " ambiguous (dropped)";
+  return os.str();
+}
+
+DatasetDetection DetectDataset(const io::Dataset& dataset, const ImageDetectionOptions& o) {
+  DatasetDetection out;
+  std::string why;
+  if (!dataset.board || !dataset.board->IsValid(&why)) {
+    throw ObservationError("the target size is unknown for " + dataset.dir +
+                           ": pass --board COLSxROWS --square LENGTH (inner corners) or add a dataset.yaml" +
+                           (dataset.board ? " (" + why + ")" : std::string()));
+  }
+  out.board = *dataset.board;
+  std::vector<detection::ImageInput> images;
+  for (const io::DatasetSample& s : dataset.samples)
+    if (!s.image_path.empty()) images.push_back({s.id, s.image_path});
+  if (images.empty()) throw ObservationError("no images in " + dataset.dir + ": nothing to detect");
+  // Every image must be readable before anything is detected: a broken file is an error.
+  std::map<std::string, cv::Mat> loaded;
+  for (const detection::ImageInput& in : images) loaded[in.id] = ReadImageFile(in.path, in.id);
+
+  if (o.camera && !o.calibrate_intrinsics) {
+    out.camera = *o.camera;
+    out.camera_source = "--intrinsics";
+  } else if (dataset.camera && !o.calibrate_intrinsics) {
+    out.camera = *dataset.camera;
+    out.camera_source = dataset.camera_path;
+  } else if (o.calibrate_intrinsics) {
+    detection::IntrinsicsOptions io;
+    io.detector = o.detector;
+    const detection::IntrinsicsResult intr = detection::CalibrateIntrinsics(images, out.board, io);
+    if (!intr.ok) throw ObservationError("intrinsics calibration from the images of " + dataset.dir + " failed: " + intr.message);
+    out.camera = intr.camera;
+    out.camera_source = "calibrated from " + std::to_string(intr.used_ids.size()) + " images";
+  } else {
+    throw ObservationError("no camera intrinsics for the images of " + dataset.dir +
+                           ": pass --intrinsics FILE or --calibrate-intrinsics");
+  }
+  for (const detection::ImageInput& in : images) {
+    const cv::Mat& m = loaded[in.id];
+    if (out.camera.width_px > 0 && (m.cols != out.camera.width_px || m.rows != out.camera.height_px))
+      throw io::IoError(in.path, in.id,
+                        "image is " + SizeText(m.cols, m.rows) + ", the intrinsics (" + out.camera_source +
+                            ") are for " + SizeText(out.camera.width_px, out.camera.height_px));
+  }
+  out.has_depth = dataset.samples_with_depth > 0;
+  if (out.has_depth) {
+    const io::DatasetSample* first = nullptr;
+    for (const io::DatasetSample& s : dataset.samples)
+      if (!s.depth_paths.empty() && !first) first = &s;
+    if (!dataset.depth_scale_m_per_unit) {
+      throw io::IoError(first->depth_paths.front(), first->id,
+                        "depth image without a depth scale: add 'depth: {scale_m_per_unit: 0.001}' to " +
+                            dataset.dir + "/dataset.yaml (RealSense D415/D435: 0.001, D405: 0.0001)");
+    }
+    out.depth_scale_m_per_unit = *dataset.depth_scale_m_per_unit;
+  }
+  std::vector<int> ids = o.point_ids;
+  if (ids.empty())
+    for (int k = 0; k < out.board.CornerCount(); ++k) ids.push_back(k);
+  for (int id : ids)
+    if (id < 0 || id >= out.board.CornerCount())
+      throw ObservationError("point id " + std::to_string(id) + " is not a corner of the " +
+                             std::to_string(out.board.cols) + "x" + std::to_string(out.board.rows) + " board");
+
+  for (const io::DatasetSample& s : dataset.samples) {
+    SampleDetection d;
+    d.id = s.id;
+    d.image_path = s.image_path;
+    d.depth_paths = s.depth_paths;
+    if (s.image_path.empty()) {
+      d.reason = "no image";
+      out.samples.push_back(std::move(d));
+      continue;
+    }
+    const cv::Mat& image = loaded[s.id];
+    d.corners = o.harris ? detection::DetectChessboardHarris(image, out.board, o.detector, o.harris_options)
+                         : detection::DetectChessboard(image, out.board, o.detector);
+    if (!d.corners.found) {
+      d.reason = "image " + s.image_path + ": " + d.corners.reason;
+      out.samples.push_back(std::move(d));
+      continue;
+    }
+    d.pose = detection::EstimateTargetPose(d.corners.corners_px, out.board, out.camera, o.pose);
+    if (!d.pose.ok) d.reason = "image " + s.image_path + ": " + d.pose.reason;
+    out.samples.push_back(std::move(d));
+  }
+  if ((out.board.cols + out.board.rows) % 2 == 0)
+    out.orientation_note = ResolveSymmetricBoard(dataset, out.board, out.camera, o.pose, &out.samples);
+
+  // Depth: after the corner order is final.
+  for (std::size_t i = 0; i < out.samples.size(); ++i) {
+    SampleDetection& d = out.samples[i];
+    if (d.depth_paths.empty() || !d.corners.found) continue;
+    std::vector<cv::Mat> frames;
+    const cv::Mat& image = loaded[d.id];
+    for (const std::string& path : d.depth_paths) {
+      cv::Mat f = ReadImageFile(path, d.id);
+      if (f.type() != CV_16UC1)
+        throw io::IoError(path, d.id, "depth image must be 16-bit single-channel (" + std::string("aligned RealSense depth") +
+                                          "), found " + std::to_string(f.channels()) + " channel(s) of " +
+                                          (f.depth() == CV_8U ? "8" : f.depth() == CV_16U ? "16" : "other") + " bit");
+      if (f.cols != image.cols || f.rows != image.rows)
+        throw io::IoError(path, d.id,
+                          "depth image is " + SizeText(f.cols, f.rows) + ", the colour image " + d.image_path +
+                              " is " + SizeText(image.cols, image.rows) + ": depth must be aligned to colour");
+      frames.push_back(std::move(f));
+    }
+    double std_sum = 0;
+    for (int id : ids) {
+      const Eigen::Vector2d& c = d.corners.corners_px[static_cast<std::size_t>(id)];
+      const detection::AveragedDepth z =
+          detection::AverageDepthAt(frames, out.depth_scale_m_per_unit, c, o.min_depth_frames, o.depth);
+      if (!z.ok) {
+        d.invalid_points.emplace_back(id, z.reason);
+        continue;
+      }
+      d.points.push_back({id, detection::DeprojectPixel(out.camera, c, z.z_m)});
+      std_sum += z.frame_std_m;
+    }
+    if (!d.points.empty()) d.mean_frame_std_m = std_sum / static_cast<double>(d.points.size());
+  }
+  return out;
+}
+
+std::vector<PoseSample> PoseSamples(const io::Dataset& dataset, const DatasetDetection& det) {
+  std::map<std::string, const io::DatasetSample*> by_id;
+  for (const io::DatasetSample& s : dataset.samples) by_id[s.id] = &s;
+  std::vector<PoseSample> out;
+  for (const SampleDetection& d : det.samples)
+    if (d.usable()) out.push_back({d.id, by_id.at(d.id)->base_from_flange, d.pose.cam_from_target});
+  return out;
+}
+
+std::vector<FixedPointSample> FixedPointSamples(const io::Dataset& dataset, const DatasetDetection& det) {
+  std::map<std::string, const io::DatasetSample*> by_id;
+  for (const io::DatasetSample& s : dataset.samples) by_id[s.id] = &s;
+  std::vector<FixedPointSample> out;
+  for (const SampleDetection& d : det.samples) {
+    if (!d.usable() || d.points.empty()) continue;
+    FixedPointSample f;
+    f.id = d.id;
+    f.base_from_flange = by_id.at(d.id)->base_from_flange;
+    f.points = d.points;
+    f.cam_from_target = d.pose.cam_from_target;
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+}  // namespace handeye::evaluation

@@ -1,0 +1,119 @@
+// Rendered camera images and aligned depth images of a chessboard, for image-level tests with exact
+// ground truth (docs/IMAGES_AND_DEPTH.md). Frames and names: docs/FRAMES.md; the board geometry is
+// BoardSpec's (corner k = row * cols + col at (col * s, row * s, 0) in the target frame).
+//
+// Colour images are rendered by exact area coverage: every square of the printed board (and its
+// white margin) is a polygon in the image, each pixel gets the area-weighted mean of the albedos
+// that cover it (pixel (u, v) is the unit square centred on (u, v), OpenCV's convention). With lens
+// distortion the squares are tessellated finely enough that their curved edges stay within 1e-3 px
+// of the polygon. Lighting (gain, offset, gradient, per-channel tint), Gaussian blur and sensor noise
+// are applied afterwards, in that order, then the image is quantised to 8 bit.
+//
+// Depth images are what an aligned RealSense depth stream gives: a 16-bit z value (distance along
+// the optical axis, not along the ray) per colour pixel, z = value * scale_m_per_unit, 0 = no
+// measurement. The scene is the board plane extended as a table. Depth noise grows with the
+// square of the range (stereo: sigma_z = z^2 * sigma_disparity / (f * baseline), Intel's
+// "Tuning depth cameras for best performance" white paper), and is spatially correlated.
+//
+// Every draw goes through the std::mt19937_64 passed in (lib/sim/random.h); nothing seeds a
+// generator, nothing prints. Invalid options throw std::runtime_error naming the option.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <opencv2/core.hpp>
+#include <random>
+
+#include "handeye/geometry/camera.h"
+#include "handeye/geometry/pose.h"
+#include "handeye/geometry/target.h"
+
+namespace handeye::sim {
+
+struct Lighting {
+  // Brightness = albedo * gain * (1 + gradient . (pixel - image centre)) * channel_gain + offset.
+  double gain = 1.0;
+  double offset_dn = 0.0;  // added to every pixel, 8-bit units (digital numbers)
+  // Relative brightness change per pixel from the image centre (x = u, y = v): 1e-3 makes the
+  // right edge of a 640 px image 32 % brighter than the centre.
+  Eigen::Vector2d gradient_per_px = Eigen::Vector2d::Zero();
+  // Blue, green, red gains (OpenCV channel order) of a tinted light; used for colour images.
+  std::array<double, 3> channel_gain = {1.0, 1.0, 1.0};
+};
+
+// Random lighting as in seed 000's "random light-intensity changes": gain uniform in
+// [1 - gain_spread, 1 + gain_spread], offset uniform in [-offset_spread_dn, offset_spread_dn], a
+// gradient of uniform direction and magnitude uniform in [0, max_gradient_per_px], channel gains
+// uniform in [1 - tint_spread, 1 + tint_spread].
+struct LightingRange {
+  double gain_spread = 0.25;
+  double offset_spread_dn = 15.0;
+  double max_gradient_per_px = 6e-4;
+  double tint_spread = 0.08;
+};
+Lighting DrawLighting(const LightingRange& range, std::mt19937_64& rng);
+
+struct ImageRenderOptions {
+  // Albedos in [0, 1] (full scale = 255 DN at gain 1): black ink, white paper, the table.
+  double dark_albedo = 0.10;
+  double light_albedo = 0.85;
+  double background_albedo = 0.45;
+  // White margin around the outer squares, in squares. 1: enough for OpenCV's detectors, which
+  // need a light border around the black outer squares.
+  int margin_squares = 1;
+  Lighting lighting;
+  // Gaussian blur (defocus), 1 sigma in px; 0 = none.
+  double blur_sigma_px = 0.0;
+  // Sensor noise, 1 sigma in DN, iid per pixel and channel, added before quantisation; 0 = none.
+  double noise_sigma_dn = 0.0;
+  // 3-channel BGR (true) or single-channel grey (false).
+  bool colour = true;
+  // Tessellation of each square into n x n polygons when the camera has distortion (without
+  // distortion squares map to exact quadrilaterals and 1 is used). 0 = automatic: enough that the
+  // chord of a curved edge deviates from the arc by less than 1e-3 px.
+  int subdivisions = 0;
+};
+
+// 8-bit image (CV_8UC3 BGR or CV_8UC1) of size camera.width_px x camera.height_px.
+// `rng` is only drawn from when noise_sigma_dn > 0.
+cv::Mat RenderBoardImage(const CameraIntrinsics& camera, const BoardSpec& board,
+                         const Pose& cam_from_target, const ImageRenderOptions& options,
+                         std::mt19937_64& rng);
+
+struct DepthRenderOptions {
+  // Metres per unit of the 16-bit image. RealSense D415/D435: 0.001; D405: 0.0001 (its default).
+  double scale_m_per_unit = 0.001;
+  // 1 sigma of the depth noise as a fraction of the range at 0.5 m, growing with the range squared:
+  // sigma_z = noise_fraction_at_half_m * z * (z / 0.5 m). 0.005 (2.5 mm at 0.5 m) is the default
+  // of the pose-level seed 000 simulation (Yang2025Options::depth_noise_fraction), so the image
+  // and the pose-level simulations share one noise model.
+  double noise_fraction_at_half_m = 0.005;
+  // Correlation length of the noise field (Gaussian kernel sigma, px): stereo matching correlates
+  // neighbouring pixels, so a window around a corner does not average the noise away. The field
+  // is scaled so that each pixel's noise has exactly sigma_z. 0 = iid per pixel.
+  double noise_correlation_px = 2.0;
+  // Fraction of pixels with no measurement (value 0), iid: stereo dropouts.
+  double hole_fraction = 0.01;
+  // Ranges the sensor measures; outside them the value is 0. D405: from 7 cm.
+  double min_range_m = 0.07;
+  double max_range_m = 4.0;
+};
+
+// 16-bit depth image (CV_16UC1) aligned with the colour image of the same camera. Each call is
+// one independent frame (fresh noise and holes).
+cv::Mat RenderDepthImage(const CameraIntrinsics& camera, const Pose& cam_from_target,
+                         const DepthRenderOptions& options, std::mt19937_64& rng);
+
+// True z (metres) of the board plane seen through the centre of pixel (u, v) (distorted pixel
+// coordinates, undistorted exactly); 0 when the ray misses the plane in front of the camera.
+double TrueDepthM(const CameraIntrinsics& camera, const Pose& cam_from_target, double u_px,
+                  double v_px);
+
+// 1 sigma of the depth noise at range z of DepthRenderOptions' model, metres.
+double DepthSigmaM(const DepthRenderOptions& options, double z_m);
+
+// Throws std::runtime_error naming the first invalid option.
+void ValidateRenderOptions(const ImageRenderOptions& options);
+void ValidateDepthOptions(const DepthRenderOptions& options);
+
+}  // namespace handeye::sim
