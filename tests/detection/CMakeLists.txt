@@ -5,3 +5,4 @@ handeye_add_test(NAME detection/real_data SOURCES real_data_test.cpp DEPS handey
 # Separate executable: calibrates intrinsics from 27 images of 1928x1208 px (the slow one).
 handeye_add_test(NAME detection/rwhe_intrinsics SOURCES rwhe_intrinsics_test.cpp
                  DEPS handeye::detection)
+handeye_add_test(NAME detection/harris_depth SOURCES harris_depth_test.cpp DEPS handeye::detection handeye::sim)
