@@ -4,3 +4,5 @@ handeye_add_test(NAME evaluation/crossval SOURCES crossval_test.cpp
                  DEPS handeye::evaluation handeye::solvers handeye::sim)
 handeye_add_test(NAME evaluation/image_vs_pose SOURCES image_vs_pose_test.cpp
                  DEPS handeye::evaluation handeye::solvers handeye::sim)
+handeye_add_test(NAME evaluation/image_observations SOURCES image_observations_test.cpp
+                 DEPS handeye::evaluation handeye::sim)

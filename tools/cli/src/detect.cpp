@@ -37,7 +37,6 @@ struct DetectArgs {
   int depth_window = 3;
   bool annotate = false;
   bool strict = false;
-  bool force = false;
 };
 
 std::string CornersText(const evaluation::SampleDetection& d) {
@@ -102,8 +101,9 @@ cv::Mat Annotate(const cv::Mat& image, const evaluation::SampleDetection& d, con
 
 int Run(const DetectArgs& args, std::ostream& out) {
   namespace fs = std::filesystem;
-  if (fs::exists(args.out) && !fs::is_empty(args.out) && !args.force)
-    throw InputError("output " + args.out + " exists and is not empty; pass --force to replace it");
+  std::error_code ec;
+  if (fs::exists(args.out) && fs::equivalent(args.out, args.data.dataset, ec))
+    throw InputError("--out " + args.out + " is the dataset folder itself; write the observations elsewhere");
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
   evaluation::ImageDetectionOptions o;
   o.detector.detector = ParseDetectorFlag(args.detector);
@@ -239,7 +239,6 @@ Runner AddDetect(CLI::App& app) {
   sub->add_option("--depth-window", args->depth_window, "Half-size of the depth window around a corner, px (default 3: 7x7)")->check(CLI::Range(1, 20));
   sub->add_flag("--annotate", args->annotate, "Write annotated/image-<i>.png with the detections drawn");
   sub->add_flag("--strict", args->strict, "Exit 2 when any image or depth point is dropped");
-  sub->add_flag("--force", args->force, "Replace a non-empty output folder");
   return [args](std::ostream& out, std::ostream&) { return Run(*args, out); };
 }
 

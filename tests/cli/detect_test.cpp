@@ -1,0 +1,217 @@
+// handeye simulate --images -> handeye detect -> handeye calibrate, the real datasets through
+// handeye detect, and the bad inputs of issue 5 (docs/IMAGES_AND_DEPTH.md, docs/BAD_INPUT.md).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli_helpers.h"
+#include "handeye/test/datasets.h"
+
+namespace handeye {
+namespace {
+
+namespace fs = std::filesystem;
+using test::RunCli;
+
+nlohmann::json Result(const std::string& out, const std::string& method) {
+  return test::ReadJson(out + "/" + method + "/result.json");
+}
+
+TEST(DetectCli, Seed000ScenarioFromDepthImagesAloneRunsEveryFixedPointMethod) {
+  // 8 stations at 640x360, 5 depth frames each (seed 000 averages 5 readings), every corner.
+  // The detect output has no file from the simulation but the robot poses: the fixed points come
+  // from the depth images alone.
+  const std::string root = test::ScratchDir("detect_seed000");
+  const test::CliRun sim = RunCli({"simulate", "--scenario", "yang2025", "--images", "--image-scale", "0.5",
+                                   "--samples", "8", "--test-samples", "0", "--seed", "5", "--out", root + "/sim"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  for (const std::string& f : test::ListFiles(root + "/sim")) {
+    EXPECT_EQ(f.find("points_"), std::string::npos) << f;
+    EXPECT_EQ(f.find("pose_cPo"), std::string::npos) << f;
+  }
+  const test::CliRun det = RunCli({"detect", "--dataset", root + "/sim", "--out", root + "/obs", "--annotate"});
+  ASSERT_EQ(det.code, 0) << det.err;
+  EXPECT_NE(det.out.find("8 of 8 images give a target pose, 8 give fixed points from depth"), std::string::npos) << det.out;
+  EXPECT_TRUE(fs::exists(root + "/obs/annotated/image-1.png"));
+  const nlohmann::json d = test::ReadJson(root + "/obs/detections.json");
+  ASSERT_EQ(d.at("samples").size(), 8u);
+  for (const auto& s : d.at("samples")) {
+    EXPECT_TRUE(s.at("usable").get<bool>()) << s;
+    EXPECT_EQ(s.at("depth").at("frames").get<int>(), 5);
+    // Noise-free colour images: the Harris path leaves under 0.05 px RMS.
+    EXPECT_LT(s.at("reprojection_rms_px").get<double>(), 0.05) << s;
+  }
+  const test::CliRun cal = RunCli({"calibrate", "--dataset", root + "/obs", "--method",
+                                   "yang2025,method-a,method-b,closed-loop", "--out", root + "/res"});
+  ASSERT_EQ(cal.code, 0) << cal.err;
+  EXPECT_NE(cal.out.find("8 with fixed points (point files)"), std::string::npos) << cal.out;
+  // Bound: depth noise 2.5 mm (1 sigma at 0.5 m) per pixel, about 0.7 of it after the window
+  // fit (tests/evaluation/image_vs_pose_test.cpp measures the factor), over sqrt(5) frames: 0.8 mm
+  // per point; 88 points in 8 views pin X to a fraction of that. 1 mm / 0.2 deg is several times
+  // the RMS error that test measures for method-b on one frame (docs/IMAGES_AND_DEPTH.md).
+  for (const char* m : {"yang2025", "method-a", "method-b", "closed-loop"}) {
+    SCOPED_TRACE(m);
+    const nlohmann::json j = Result(root + "/res", m);
+    ASSERT_TRUE(j.at("usable").get<bool>()) << j.at("message");
+    EXPECT_LT(j.at("error_vs_truth").at("translation_m").get<double>(), 1e-3);
+    EXPECT_LT(j.at("error_vs_truth").at("rotation_deg").get<double>(), 0.2);
+  }
+}
+
+TEST(DetectCli, PlainSceneWithLightingAndNoiseCalibratesFromImages) {
+  const std::string root = test::ScratchDir("detect_plain");
+  const test::CliRun sim = RunCli({"simulate", "--images", "--samples", "8", "--seed", "3", "--lighting",
+                                   "--image-noise-dn", "2", "--blur-px", "0.7", "--out", root + "/sim"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const test::CliRun det = RunCli({"detect", "--dataset", root + "/sim", "--out", root + "/obs"});
+  ASSERT_EQ(det.code, 0) << det.err;
+  EXPECT_NE(det.out.find("8 of 8 images give a target pose"), std::string::npos) << det.out;
+  EXPECT_TRUE(fs::exists(root + "/obs/corners_1.txt"));
+  EXPECT_FALSE(fs::exists(root + "/obs/points_1.txt"));  // no depth in this dataset
+  const test::CliRun cal = RunCli({"calibrate", "--dataset", root + "/obs", "--method", "opencv-park", "--out", root + "/res"});
+  ASSERT_EQ(cal.code, 0) << cal.err;
+  const nlohmann::json j = Result(root + "/res", "opencv-park");
+  ASSERT_TRUE(j.at("usable").get<bool>()) << j.at("message");
+  // Corner noise here is a few hundredths of a pixel (tests/evaluation/image_vs_pose_test.cpp
+  // measures 0.02 px at 8 DN); DESIGN.md's full-board methods reach 0.05 deg / 0.5 mm at 0.3 px,
+  // so 0.05 deg / 0.5 mm is a loose bound at a tenth of that noise.
+  EXPECT_LT(j.at("error_vs_truth").at("translation_m").get<double>(), 5e-4);
+  EXPECT_LT(j.at("error_vs_truth").at("rotation_deg").get<double>(), 0.05);
+}
+
+class DetectBadInput : public test::RejectedRunTest {
+ protected:
+  // 4 stations of the plain scene, one depth frame each (640x480), rendered once for the suite;
+  // each test breaks its own copy.
+  static void SetUpTestSuite() {
+    source_ = test::ScratchDir("detect_bad_source") + "/data";
+    const test::CliRun sim = RunCli({"simulate", "--images", "--samples", "4", "--depth-frames", "1", "--out", source_});
+    ASSERT_EQ(sim.code, 0) << sim.err;
+  }
+  void SetUp() override {
+    MakeFolders("detect_bad");
+    fs::copy(source_, data_, fs::copy_options::recursive);
+  }
+  static std::string source_;
+};
+std::string DetectBadInput::source_;
+
+TEST_F(DetectBadInput, TruncatedImageNamesTheFile) {
+  const std::string path = data_ + "/image-3.png";
+  const std::string bytes = test::ReadText(path);
+  test::WriteText(path, bytes.substr(0, bytes.size() / 3));
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_}, {"image-3.png", "corrupt or truncated"});
+}
+
+TEST_F(DetectBadInput, DepthImageOfTheWrongSizeNamesTheFile) {
+  ASSERT_TRUE(cv::imwrite(data_ + "/depth-2_1.png", cv::Mat(240, 320, CV_16UC1, cv::Scalar(500))));
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_}, {"depth-2_1.png", "320x240", "aligned"});
+}
+
+TEST_F(DetectBadInput, EightBitDepthImageNamesTheFile) {
+  ASSERT_TRUE(cv::imwrite(data_ + "/depth-2_1.png", cv::Mat(480, 640, CV_8UC1, cv::Scalar(50))));
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_}, {"depth-2_1.png", "16-bit"});
+}
+
+TEST_F(DetectBadInput, MissingDepthScaleNamesTheFileAndTheKey) {
+  std::string manifest = test::ReadText(data_ + "/dataset.yaml");
+  manifest = manifest.substr(0, manifest.find("depth:"));
+  test::WriteText(data_ + "/dataset.yaml", manifest);
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_}, {"depth-1_1.png", "depth scale", "scale_m_per_unit"});
+}
+
+TEST_F(DetectBadInput, ZeroDepthAtTheCornerIsDroppedOrRejectedWithStrict) {
+  ASSERT_TRUE(cv::imwrite(data_ + "/depth-1_1.png", cv::Mat(480, 640, CV_16UC1, cv::Scalar(0))));
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_, "--points", "single", "--strict"},
+                 {"depth-1_1.png", "sample 1", "zero depth"});
+  // Without --strict the sample keeps its target pose and loses its fixed point, with the reason.
+  const std::string out2 = root_ + "/out2";
+  const test::CliRun r = RunCli({"detect", "--dataset", data_, "--out", out2, "--points", "single"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("zero depth"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out2 + "/pose_cPo_1.yaml"));
+  EXPECT_FALSE(fs::exists(out2 + "/points_1.txt"));
+  EXPECT_TRUE(fs::exists(out2 + "/points_2.txt"));
+}
+
+TEST_F(DetectBadInput, NoBoardInViewIsDroppedOrRejectedWithStrict) {
+  ASSERT_TRUE(cv::imwrite(data_ + "/image-4.png", cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 100, 110))));
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_, "--strict", "--detector", "classic"},
+                 {"image-4.png", "no 9x6 chessboard"});
+  const std::string out2 = root_ + "/out2";
+  const test::CliRun r = RunCli({"detect", "--dataset", data_, "--out", out2, "--detector", "classic"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 of 4 images give a target pose"), std::string::npos) << r.out;
+  const nlohmann::json d = test::ReadJson(out2 + "/detections.json");
+  ASSERT_EQ(d.at("samples").size(), 4u);
+  EXPECT_FALSE(d.at("samples")[3].at("usable").get<bool>());
+  EXPECT_NE(d.at("samples")[3].at("reason").get<std::string>().find("no 9x6 chessboard"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out2 + "/pose_cPo_4.yaml"));
+}
+
+TEST_F(DetectBadInput, TooFewBoardsLeftIsAnError) {
+  for (const char* f : {"/image-1.png", "/image-2.png"})
+    ASSERT_TRUE(cv::imwrite(data_ + f, cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 100, 110))));
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_, "--detector", "classic"},
+                 {"at least 3 images", "image-1.png", "image-2.png"});
+}
+
+// Every image of the real datasets is accounted for: detected, or dropped with a reason.
+void ExpectAllAccountedFor(const std::string& out, std::size_t images) {
+  const nlohmann::json d = test::ReadJson(out + "/detections.json");
+  std::size_t with_image = 0;
+  for (const auto& s : d.at("samples")) {
+    if (s.at("image").get<std::string>().empty()) continue;
+    ++with_image;
+    if (!s.at("usable").get<bool>()) {
+      EXPECT_FALSE(s.at("reason").get<std::string>().empty()) << s;
+    } else {
+      EXPECT_TRUE(fs::exists(out + "/pose_cPo_" + s.at("id").get<std::string>() + ".yaml")) << s;
+      EXPECT_LT(s.at("reprojection_rms_px").get<double>(), 3.0) << s;
+    }
+  }
+  EXPECT_EQ(with_image, images);
+  EXPECT_EQ(d.at("images").get<std::size_t>(), images);
+}
+
+TEST(DetectRealDatasets, VispPandaAndFranka) {
+  HANDEYE_REQUIRE_SHARED_DATASET(panda, "visp-panda-d435-2022");
+  HANDEYE_REQUIRE_SHARED_DATASET(franka, "visp-franka-d435-2025");
+  const std::string root = test::ScratchDir("detect_real_visp");
+  const test::CliRun p = RunCli({"detect", "--dataset", panda, "--board", "9x6", "--square", "0.0262", "--out", root + "/panda"});
+  ASSERT_EQ(p.code, 0) << p.err;
+  ExpectAllAccountedFor(root + "/panda", 8);
+  const test::CliRun f = RunCli({"detect", "--dataset", franka, "--out", root + "/franka"});
+  ASSERT_EQ(f.code, 0) << f.err;
+  ExpectAllAccountedFor(root + "/franka", 8);
+  // The detect output calibrates like the original folder (tests/cli/real_datasets_test.cpp).
+  const test::CliRun c = RunCli({"calibrate", "--dataset", root + "/panda", "--method", "opencv-park", "--out", root + "/res"});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_TRUE(Result(root + "/res", "opencv-park").at("usable").get<bool>());
+}
+
+TEST(DetectRealDatasets, RwheKuka1WithItsReferenceIntrinsics) {
+  HANDEYE_REQUIRE_SHARED_DATASET(data, "rwhe-kuka1");
+  const std::string root = test::ScratchDir("detect_real_rwhe");
+  // The dataset has no intrinsics; its PROVENANCE.md gives calibrateCamera's result (calibrating
+  // here again would double the run time: tests/detection/rwhe_intrinsics_test.cpp does that).
+  test::WriteText(root + "/intrinsics.yaml",
+                  "%YAML:1.0\n---\nimage_width: 1928\nimage_height: 1208\ncamera_matrix: !!opencv-matrix\n"
+                  "   rows: 3\n   cols: 3\n   dt: d\n   data: [ 2057.7, 0., 959.6, 0., 2058.0, 610.3, 0., 0., 1. ]\n"
+                  "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n"
+                  "   data: [ -0.1185, 0.1766, 0.00024, 0.00005, -0.0878 ]\n");
+  const test::CliRun r = RunCli({"detect", "--dataset", data, "--board", "28x17", "--intrinsics", root + "/intrinsics.yaml",
+                                 "--detector", "classic", "--out", root + "/out"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::size_t images = 0;
+  for (const auto& e : fs::directory_iterator(data))
+    if (e.path().extension() == ".png") ++images;
+  ExpectAllAccountedFor(root + "/out", images);
+  EXPECT_TRUE(fs::exists(root + "/out/intrinsics.yaml"));  // k1..k3, p1, p2 do not fit camera.xml
+}
+
+}  // namespace
+}  // namespace handeye
