@@ -82,6 +82,22 @@ TEST(DetectCli, PlainSceneWithLightingAndNoiseCalibratesFromImages) {
   EXPECT_LT(j.at("error_vs_truth").at("rotation_deg").get<double>(), 0.05);
 }
 
+TEST(DetectCli, SimulateImagesRefusesPoseLevelNoiseAndKeepsThePoses) {
+  const std::string root = test::ScratchDir("detect_simulate_flags");
+  const test::CliRun bad = RunCli({"simulate", "--images", "--noise-px", "0.3", "--samples", "4", "--out", root + "/a"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("drop --noise-px"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(root + "/a"));
+  // The robot poses with --images are those of the same command without it.
+  ASSERT_EQ(RunCli({"simulate", "--images", "--samples", "4", "--seed", "8", "--out", root + "/img"}).code, 0);
+  ASSERT_EQ(RunCli({"simulate", "--samples", "4", "--seed", "8", "--out", root + "/pose"}).code, 0);
+  for (int i = 1; i <= 4; ++i) {
+    const std::string f = "/pose_fPe_" + std::to_string(i) + ".yaml";
+    EXPECT_EQ(test::ReadText(root + "/img" + f), test::ReadText(root + "/pose" + f)) << f;
+  }
+  EXPECT_EQ(test::ReadText(root + "/img/truth.yaml").substr(0, 40), test::ReadText(root + "/pose/truth.yaml").substr(0, 40));
+}
+
 class DetectBadInput : public test::RejectedRunTest {
  protected:
   // 4 stations of the plain scene, one depth frame each (640x480), rendered once for the suite;

@@ -15,17 +15,8 @@
 namespace handeye::detection {
 namespace {
 
-// The seed 000 camera at half resolution (640x360, fx = 325 px), pixel centres kept.
-CameraIntrinsics HalfD405() {
-  CameraIntrinsics c = sim::D405ColourCamera();
-  c.width_px /= 2;
-  c.height_px /= 2;
-  c.fx_px /= 2;
-  c.fy_px /= 2;
-  c.cx_px = (c.cx_px + 0.5) / 2 - 0.5;
-  c.cy_px = (c.cy_px + 0.5) / 2 - 0.5;
-  return c;
-}
+// The seed 000 camera at half resolution (640x360, fx = 325 px).
+CameraIntrinsics HalfD405() { return sim::D405ColourCamera().Scaled(0.5); }
 
 struct CornerErrors {
   double harris_max = 0, classic_max = 0;

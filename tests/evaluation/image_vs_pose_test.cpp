@@ -48,16 +48,7 @@ struct ErrorStats {
   double trans_m() const { return std::sqrt(ss_trans / n); }
 };
 
-CameraIntrinsics HalfD405() {
-  CameraIntrinsics c = sim::D405ColourCamera();
-  c.width_px /= 2;
-  c.height_px /= 2;
-  c.fx_px /= 2;
-  c.fy_px /= 2;
-  c.cx_px = (c.cx_px + 0.5) / 2 - 0.5;
-  c.cy_px = (c.cy_px + 0.5) / 2 - 0.5;
-  return c;
-}
+CameraIntrinsics HalfD405() { return sim::D405ColourCamera().Scaled(0.5); }
 
 void ExpectAgree(const ErrorStats& image, const ErrorStats& pose) {
   const double rot_ratio = image.rot_deg() / pose.rot_deg();

@@ -1,5 +1,6 @@
 #include "handeye/geometry/camera.h"
 
+#include <cmath>
 #include <opencv2/calib3d.hpp>
 
 namespace handeye {
@@ -25,6 +26,17 @@ Eigen::Vector2d CameraIntrinsics::Project(const Eigen::Vector3d& p) const {
   const double xd = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
   const double yd = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
   return {fx_px * xd + cx_px, fy_px * yd + cy_px};
+}
+
+CameraIntrinsics CameraIntrinsics::Scaled(double factor) const {
+  CameraIntrinsics c = *this;
+  c.width_px = static_cast<int>(std::lround(width_px * factor));
+  c.height_px = static_cast<int>(std::lround(height_px * factor));
+  c.fx_px *= factor;
+  c.fy_px *= factor;
+  c.cx_px = (cx_px + 0.5) * factor - 0.5;
+  c.cy_px = (cy_px + 0.5) * factor - 0.5;
+  return c;
 }
 
 std::vector<Eigen::Vector2d> CameraIntrinsics::Undistort(const std::vector<Eigen::Vector2d>& pixels) const {

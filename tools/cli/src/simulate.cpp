@@ -115,15 +115,10 @@ std::string RenderFlags(const SimulateArgs& a, const RenderPlan& p) {
 }
 
 // Camera of --image-scale and --k1: the image resized by the factor (pixel centres kept), k1 set.
-CameraIntrinsics ScaledCamera(CameraIntrinsics c, const SimulateArgs& a) {
+CameraIntrinsics ScaledCamera(const CameraIntrinsics& camera, const SimulateArgs& a) {
   if (!(a.image_scale > 0.05 && a.image_scale <= 4)) throw InputError("--image-scale must be in (0.05, 4]");
   if (!std::isfinite(a.k1) || std::abs(a.k1) > 1) throw InputError("--k1 must be in [-1, 1]");
-  c.width_px = static_cast<int>(std::lround(c.width_px * a.image_scale));
-  c.height_px = static_cast<int>(std::lround(c.height_px * a.image_scale));
-  c.fx_px *= a.image_scale;
-  c.fy_px *= a.image_scale;
-  c.cx_px = (c.cx_px + 0.5) * a.image_scale - 0.5;
-  c.cy_px = (c.cy_px + 0.5) * a.image_scale - 0.5;
+  CameraIntrinsics c = camera.Scaled(a.image_scale);
   c.distortion[0] = a.k1;
   return c;
 }

@@ -21,6 +21,9 @@ struct CameraIntrinsics {
   // Inverse of the projection up to depth: undistorted normalised coordinates (x/z, y/z) of
   // distorted pixels (iterated to 1e-14, cv::undistortPoints; exact without distortion).
   std::vector<Eigen::Vector2d> Undistort(const std::vector<Eigen::Vector2d>& pixels_px) const;
+  // The same lens with the image resized by `factor` (0.5: 1280x720 -> 640x360): size and focal
+  // lengths scaled, pixel centres kept ((c + 0.5) * factor - 0.5), distortion unchanged.
+  CameraIntrinsics Scaled(double factor) const;
 };
 
 }  // namespace handeye
