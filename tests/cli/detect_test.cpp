@@ -100,20 +100,14 @@ TEST(DetectCli, SimulateImagesRefusesPoseLevelNoiseAndKeepsThePoses) {
 
 class DetectBadInput : public test::RejectedRunTest {
  protected:
-  // 4 stations of the plain scene, one depth frame each (640x480), rendered once for the suite;
-  // each test breaks its own copy.
-  static void SetUpTestSuite() {
-    source_ = test::ScratchDir("detect_bad_source") + "/data";
-    const test::CliRun sim = RunCli({"simulate", "--images", "--samples", "4", "--depth-frames", "1", "--out", source_});
-    ASSERT_EQ(sim.code, 0) << sim.err;
-  }
+  // 4 stations of the plain scene, one depth frame each (640x480), in this test's own folder
+  // (ctest runs the tests of this suite in parallel processes, so nothing is shared).
   void SetUp() override {
     MakeFolders("detect_bad");
-    fs::copy(source_, data_, fs::copy_options::recursive);
+    const test::CliRun sim = RunCli({"simulate", "--images", "--samples", "4", "--depth-frames", "1", "--out", data_});
+    ASSERT_EQ(sim.code, 0) << sim.err;
   }
-  static std::string source_;
 };
-std::string DetectBadInput::source_;
 
 TEST_F(DetectBadInput, TruncatedImageNamesTheFile) {
   const std::string path = data_ + "/image-3.png";
