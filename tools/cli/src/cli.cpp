@@ -30,6 +30,7 @@ int RunMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   add(&AddCompare);
   add(&AddPlan);
   add(&AddRepeatability);
+  add(&AddDetect);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -23,6 +23,7 @@ Runner AddRepeatability(CLI::App& app);
 // handeye simulate --scenario jia2024 (tools/cli/src/grid.cpp); noise_px < 0 keeps the default.
 int RunSimulateJia2024(const std::string& out_dir, std::uint64_t seed, double noise_px, bool force,
                        std::ostream& out);
+Runner AddDetect(CLI::App& app);
 
 const char* Version();
 

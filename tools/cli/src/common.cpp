@@ -146,6 +146,11 @@ std::vector<const MethodInfo*> SelectMethods(const std::string& list) {
   }
   if (methods.empty()) throw InputError("--method is empty");
   return methods;
+detection::Detector ParseDetectorFlag(const std::string& name) {
+  if (name == "auto") return detection::Detector::kAuto;
+  if (name == "classic") return detection::Detector::kClassic;
+  if (name == "sb") return detection::Detector::kSectorBased;
+  throw InputError("--detector must be auto, classic or sb; got '" + name + "'");
 }
 
 CameraIntrinsics LoadIntrinsicsFile(const std::string& path) { return io::ReadCameraFile(path); }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "handeye/detection/chessboard.h"
 #include "handeye/geometry/camera.h"
 #include "handeye/geometry/setup.h"
 #include "handeye/io/dataset.h"
@@ -29,6 +30,8 @@ void ParseBoardFlag(const std::string& text, int* cols, int* rows);
 // "0.0262", "0.0262m", "26.2mm" -> metres. Throws InputError.
 double ParseLengthFlag(const std::string& text, const std::string& flag);
 Setup ParseSetupFlag(const std::string& text);
+// "auto" | "classic" | "sb" (--detector). Throws InputError.
+detection::Detector ParseDetectorFlag(const std::string& name);
 
 // Command-line facts shared by the dataset-reading commands.
 struct DatasetFlags {
