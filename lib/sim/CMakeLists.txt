@@ -1,4 +1,4 @@
 # Synthetic scenes with exact ground truth, noise and outlier models (docs/SIMULATION.md). Eigen only.
 handeye_add_library(NAME sim
-  SOURCES src/random.cpp src/scene.cpp src/noise.cpp src/yang2025.cpp
+  SOURCES src/random.cpp src/scene.cpp src/noise.cpp src/yang2025.cpp src/corners.cpp
   PUBLIC_DEPS handeye::geometry)

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "handeye/solvers/fixed_point.h"
+#include "handeye/solvers/reprojection.h"
 #include "handeye/solvers/validate.h"
 
 namespace handeye::evaluation {
@@ -54,6 +55,36 @@ FixedPointCrb FixedPointCramerRao(const std::vector<FixedPointSample>& samples,
     return crb;
   }
   crb.covariance = schur.inverse();
+  crb.rotation_rms_deg = std::sqrt(crb.covariance.topLeftCorner<3, 3>().trace()) * kDegPerRad;
+  crb.translation_rms_m = std::sqrt(crb.covariance.bottomRightCorner<3, 3>().trace());
+  crb.ok = true;
+  crb.message = "ok";
+  return crb;
+}
+
+ReprojectionCrb ReprojectionCramerRao(const CornerDataset& data, const Pose& hand_from_cam,
+                                      const Pose& world_from_target, double pixel_sigma_px,
+                                      Setup setup) {
+  constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+  ReprojectionCrb crb;
+  if (!(pixel_sigma_px > 0.0)) {
+    crb.message = "pixel_sigma_px must be > 0";
+    return crb;
+  }
+  const Eigen::Matrix<double, 12, 12> fisher =
+      ReprojectionNormalMatrix(data, hand_from_cam, world_from_target, setup) /
+      (pixel_sigma_px * pixel_sigma_px);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 12, 12>> eig(fisher);
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(11))) {
+    crb.message =
+        "the Fisher information of the camera and target mounts is singular (too few samples or "
+        "too little rotation)";
+    return crb;
+  }
+  const Eigen::Matrix<double, 12, 12> inverse =
+      eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
+      eig.eigenvectors().transpose();
+  crb.covariance = inverse.topLeftCorner<6, 6>();
   crb.rotation_rms_deg = std::sqrt(crb.covariance.topLeftCorner<3, 3>().trace()) * kDegPerRad;
   crb.translation_rms_m = std::sqrt(crb.covariance.bottomRightCorner<3, 3>().trace());
   crb.ok = true;

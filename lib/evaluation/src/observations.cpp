@@ -125,4 +125,37 @@ FixedPointObservations BuildFixedPointObservations(const io::Dataset& dataset,
   return FixedPointsFromTargetPoses(BuildObservations(dataset, options), dataset.board);
 }
 
+CornerObservations CornersFromImages(const Observations& target,
+                                     const std::optional<BoardSpec>& board) {
+  std::string why;
+  if (!board || !board->IsValid(&why)) {
+    throw ObservationError(
+        "the reprojection method needs the board geometry: pass --board COLSxROWS --square "
+        "LENGTH or add target: to dataset.yaml" +
+        (board ? " (" + why + ")" : std::string()));
+  }
+  if (!target.camera || target.images.empty()) {
+    throw ObservationError(
+        "the reprojection method needs the chessboard images and intrinsics (corner pixels); "
+        "the target poses came from " + target.target_source +
+        ": pass --from-images with --intrinsics, or a dataset with images and camera.xml");
+  }
+  CornerObservations out;
+  out.data.camera = *target.camera;
+  out.data.points_in_target = board->CornersInTarget();
+  out.dropped = target.dropped;
+  std::map<std::string, const detection::ImageResult*> by_id;
+  for (const detection::ImageResult& r : target.images) by_id[r.id] = &r;
+  for (const PoseSample& s : target.samples) {
+    const auto it = by_id.find(s.id);
+    if (it == by_id.end() || !it->second->usable()) {
+      out.dropped.push_back({s.id, "no detected image corners (target pose from a pose_cPo file)"});
+      continue;
+    }
+    out.data.samples.push_back({s.id, s.base_from_flange, s.cam_from_target,
+                                it->second->corners.corners_px});
+  }
+  return out;
+}
+
 }  // namespace handeye::evaluation

@@ -85,7 +85,8 @@ bool InView(const Yang2025Options& o, const Pose& cam_from_target) {
 // One sample: draw a valid view, then the noise of every corner, and fill measured and true
 // samples.
 void AddSample(const Yang2025Options& o, const std::string& id, int station, std::mt19937_64& rng,
-               FixedPointSample* measured, FixedPointSample* truth) {
+               FixedPointSample* measured, FixedPointSample* truth,
+               std::vector<Eigen::Vector2d>* corners_px) {
   Pose cam_from_base;
   Pose cam_from_target;
   int attempt = 0;
@@ -132,6 +133,9 @@ void AddSample(const Yang2025Options& o, const std::string& id, int station, std
   const Pose cam_from_target_measured =
       MakePose(dr * cam_from_target.linear(), dr * cam_from_target.translation() + delta.tail<3>());
 
+  corners_px->resize(n);
+  for (std::size_t c = 0; c < n; ++c)
+    (*corners_px)[c] = o.camera.Project(cam_from_target * corners[c]) + pixel_noise[c];
   measured->id = truth->id = id;
   measured->base_from_flange = truth->base_from_flange = base_from_flange;
   measured->cam_from_target = cam_from_target_measured;
@@ -256,12 +260,16 @@ Yang2025Scene SynthesizeYang2025(const Yang2025Options& o, std::mt19937_64& rng)
         {id, o.base_from_target * corners[static_cast<std::size_t>(id)]});
   scene.train.resize(static_cast<std::size_t>(o.train_samples));
   scene.train_true.resize(scene.train.size());
+  scene.train_corners_px.resize(scene.train.size());
   for (int i = 0; i < o.train_samples; ++i)
-    AddSample(o, std::to_string(i + 1), i % 5, rng, &scene.train[i], &scene.train_true[i]);
+    AddSample(o, std::to_string(i + 1), i % 5, rng, &scene.train[i], &scene.train_true[i],
+              &scene.train_corners_px[i]);
   scene.test.resize(static_cast<std::size_t>(o.test_samples));
   scene.test_true.resize(scene.test.size());
+  scene.test_corners_px.resize(scene.test.size());
   for (int i = 0; i < o.test_samples; ++i)
-    AddSample(o, "t" + std::to_string(i + 1), i % 5, rng, &scene.test[i], &scene.test_true[i]);
+    AddSample(o, "t" + std::to_string(i + 1), i % 5, rng, &scene.test[i], &scene.test_true[i],
+              &scene.test_corners_px[i]);
   // Outliers: a partial Fisher-Yates shuffle picks outlier_count distinct training samples.
   std::vector<std::size_t> order(scene.train.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;

@@ -2,6 +2,8 @@
 
 #include "handeye/solvers/baselines.h"
 #include "handeye/solvers/fixed_point.h"
+#include "handeye/solvers/linear.h"
+#include "handeye/solvers/reprojection.h"
 #include "handeye/solvers/method_a.h"
 
 namespace handeye {
@@ -18,7 +20,8 @@ MethodInfo FixedPoint(const char* name, const char* description, const char* nee
   return {name, description, needs, notes, MethodInput::kFixedPoints, needs_target_poses, nullptr,
           [solve](const std::vector<FixedPointSample>& s, const SolverOptions& o) {
             return solve(s, o);
-          }};
+          },
+          nullptr};
 }
 
 constexpr const char* kPoseInput = "robot poses + target poses (cam_from_target: pose_cPo files or "
@@ -30,7 +33,7 @@ MethodInfo OpenCv(const char* name, const char* description, OpenCvMethod method
           [method](const std::vector<PoseSample>& s, const SolverOptions& o) {
             return SolveOpenCv(s, method, o);
           },
-          nullptr};
+          nullptr, nullptr};
 }
 
 }  // namespace
@@ -48,7 +51,7 @@ const std::vector<MethodInfo>& Methods() {
       {"visp", "ViSP 3.5 vpHandEyeCalibration: Tsai + linear translation, refined by VVS",
        kPoseInput, "uses all n(n-1)/2 pose pairs: slow beyond ~100 samples",
        MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveVisp(s, o); },
-       nullptr},
+       nullptr, nullptr},
       FixedPoint("yang2025",
                  "Yang et al. 2025 fixed point as printed: eq. (10) + SVD + Gram-Schmidt, Z-score "
                  "screening (|Z|>3, 2 mm range), LM over (q, t)",
@@ -72,6 +75,21 @@ const std::vector<MethodInfo>& Methods() {
                  "weights from SolverOptions::fixed_point (depth_sigma_at_1m_m, pixel_sigma_px, "
                  "focal_px); needs 5 samples for one point",
                  &SolveClosedLoop),
+      {"tsai", "Tsai-Lenz 1989 in Eigen, linear time: motion pairs by --pairs, small rotations skipped",
+       kPoseInput, "pairs: all up to 200 samples, else star + consecutive (SolverOptions::motion_pairs)",
+       MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveTsai(s, o); },
+       nullptr, nullptr},
+      {"park", "Park-Martin 1994 in Eigen, linear time: motion pairs by --pairs, small rotations skipped",
+       kPoseInput, "pairs: all up to 200 samples, else star + consecutive (SolverOptions::motion_pairs)",
+       MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolvePark(s, o); },
+       nullptr, nullptr},
+      {"reprojection",
+       "maximum likelihood: camera and target mounts from the reprojection error of every corner, "
+       "LM from the best of tsai/park, optional Huber/Cauchy loss, 1-sigma covariance",
+       "robot poses + chessboard images (every corner detected) + intrinsics",
+       "needs the images: not available from pose_cPo files alone (docs/METHOD_REPROJECTION.md)",
+       MethodInput::kCorners, true, nullptr, nullptr,
+       [](const CornerDataset& d, const SolverOptions& o) { return SolveReprojection(d, o); }},
   };
   return methods;
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "handeye/geometry/corner_types.h"
 #include "handeye/geometry/fixed_point_types.h"
 #include "handeye/solvers/types.h"
 
@@ -32,5 +33,21 @@ struct FixedPointCrb {
 // the information matrix is singular (too few samples, too little rotation).
 FixedPointCrb FixedPointCramerRao(const std::vector<FixedPointSample>& samples,
                                   const Pose& hand_from_cam, const SolverOptions& options);
+
+// Full-board reprojection bound (docs/METHOD_REPROJECTION.md, "Cramer-Rao bound"). Measurement
+// model: every corner k of every image i,
+//   u_ik = Project(K, hand_from_cam^-1 * world_from_hand_i^-1 * world_from_target * q_k) + n,
+//   n ~ N(0, pixel_sigma_px^2 I2),
+// robot poses and intrinsics exact. Unknowns: the 6 parameters of X = hand_from_cam (R Exp(w),
+// t + dt) and the 6 of the target mount world_from_target. F = sum J^T J / sigma^2
+// (ReprojectionNormalMatrix, lib/solvers/reprojection.h); the bound on X is the X block of F^-1.
+// Same result type as the fixed-point bound.
+using ReprojectionCrb = FixedPointCrb;
+
+// `data` carries the robot poses and the model points (its pixels are not used); the bound is
+// evaluated at the given truth. ok = false when F is singular.
+ReprojectionCrb ReprojectionCramerRao(const CornerDataset& data, const Pose& hand_from_cam,
+                                      const Pose& world_from_target, double pixel_sigma_px,
+                                      Setup setup);
 
 }  // namespace handeye::evaluation

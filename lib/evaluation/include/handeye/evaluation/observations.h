@@ -10,6 +10,7 @@
 #include "handeye/detection/intrinsics.h"
 #include "handeye/detection/targets.h"
 #include "handeye/io/dataset.h"
+#include "handeye/geometry/corner_types.h"
 #include "handeye/geometry/fixed_point_types.h"
 #include "handeye/solvers/types.h"
 
@@ -71,5 +72,18 @@ FixedPointObservations FixedPointsFromTargetPoses(const Observations& target,
 // BuildObservations(dataset, options).
 FixedPointObservations BuildFixedPointObservations(const io::Dataset& dataset,
                                                    const ObservationOptions& options = {});
+
+// Input of the reprojection method (MethodInput::kCorners): every usable sample of `target` whose
+// target was detected in an image, with its corners in BoardSpec order, its PnP pose and robot
+// pose; the intrinsics the images were detected with and the board corners. Samples whose target
+// pose came from a pose_cPo file carry no pixels: they are dropped by id, as are the samples
+// `target` dropped. ObservationError when no image was processed (no intrinsics) or the board is
+// unknown.
+struct CornerObservations {
+  CornerDataset data;
+  std::vector<RejectedSample> dropped;
+};
+CornerObservations CornersFromImages(const Observations& target,
+                                     const std::optional<BoardSpec>& board);
 
 }  // namespace handeye::evaluation

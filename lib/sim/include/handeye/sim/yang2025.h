@@ -107,6 +107,12 @@ struct Yang2025Scene {
   std::vector<FixedPointSample> test;
   std::vector<FixedPointSample> train_true;
   std::vector<FixedPointSample> test_true;
+  // Measured pixels of every board corner (BoardSpec::CornersInTarget order) of each sample, in the
+  // order of `train` / `test`: the same pixel noise as the points and the PnP pose (never the
+  // outlier error, which is in the depth points only). Input of the reprojection method
+  // (lib/sim/corners.h, Yang2025Corners).
+  std::vector<std::vector<Eigen::Vector2d>> train_corners_px;
+  std::vector<std::vector<Eigen::Vector2d>> test_corners_px;
   // Ids of the training samples that got a gross error, in the order of `train`.
   std::vector<std::string> outlier_ids;
   // Ground truth.

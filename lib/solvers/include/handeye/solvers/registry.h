@@ -6,13 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "handeye/geometry/corner_types.h"
 #include "handeye/geometry/fixed_point_types.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye {
 
-// What a method consumes: target poses (AX = XB methods) or fixed-point observations.
-enum class MethodInput { kTargetPoses, kFixedPoints };
+// What a method consumes: target poses (AX = XB methods), fixed-point observations, or the
+// detected corner pixels of every image with the board model and intrinsics (reprojection).
+enum class MethodInput { kTargetPoses, kFixedPoints, kCorners };
 
 struct MethodInfo {
   std::string name;         // --method NAME
@@ -25,6 +27,8 @@ struct MethodInfo {
   // Exactly one of these is set, by `input`.
   std::function<HandEyeResult(const std::vector<PoseSample>&, const SolverOptions&)> solve;
   std::function<HandEyeResult(const std::vector<FixedPointSample>&, const SolverOptions&)> solve_points;
+  // Set when input is kCorners.
+  std::function<HandEyeResult(const CornerDataset&, const SolverOptions&)> solve_corners;
 };
 
 const std::vector<MethodInfo>& Methods();

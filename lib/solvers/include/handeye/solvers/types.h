@@ -70,6 +70,30 @@ struct ScreeningIteration {
   std::vector<std::string> readmitted;   // earlier removals accepted again at this iteration
 };
 
+// 1-sigma uncertainty of the camera mount (docs/METHOD_REPROJECTION.md, "Uncertainty"): the
+// covariance of the estimate from the Jacobian at the optimum, sigma^2 (J^T J)^-1, with the noise
+// level sigma estimated from the residuals, sigma^2 = cost / (measurements - parameters). Methods
+// that do not compute it leave `available` false.
+struct MountUncertainty {
+  bool available = false;
+  std::string message = "not computed by this method";
+  // Covariance of (w [rad], dt [m]), camera mount = (R Exp(w), t + dt): w in the camera frame, dt
+  // in the hand frame (flange for eye-in-hand, base for eye-to-hand); the same parametrisation as
+  // the Cramer-Rao bounds of lib/evaluation/crb.h.
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  // Expected RMS errors: sqrt(trace) of the rotation block (degrees) and of the translation block.
+  double rotation_sigma_deg = 0.0;
+  double translation_sigma_m = 0.0;
+  // Per-axis 1-sigma (square roots of the diagonal), degrees and metres.
+  Eigen::Vector3d rotation_axis_sigma_deg = Eigen::Vector3d::Zero();
+  Eigen::Vector3d translation_axis_sigma_m = Eigen::Vector3d::Zero();
+  // Noise level estimated from the residuals (pixels for the reprojection method) and the degrees
+  // of freedom it rests on (measurements - parameters).
+  double noise_sigma = 0.0;
+  std::string noise_unit;
+  int dof = 0;
+};
+
 // What every solver returns. For eye-in-hand, flange_from_cam and base_from_target are the
 // answer; for eye-to-hand, base_from_cam and flange_from_target. The pair that does not belong to
 // `setup` is left at identity and is never written out.
@@ -89,6 +113,11 @@ struct HandEyeResult {
   double elapsed_s = 0.0;
   // Fixed-point methods with an outlier screening: every iteration, in order (empty otherwise).
   std::vector<ScreeningIteration> screening;
+  // Covariance of the camera mount (methods that compute one: reprojection).
+  MountUncertainty uncertainty;
+  // Reprojection method: RMS reprojection error over every corner at the optimum, pixels (0 when
+  // not computed).
+  double reprojection_rms_px = 0.0;
 
   // True when status is kConverged or kMaxIterations; then the transforms are finite rotations.
   bool usable() const;
@@ -131,6 +160,52 @@ struct FixedPointOptions {
   bool IsValid(std::string* why) const;
 };
 
+// Which pairs of stations the motion-based linear solvers (tsai, park) use, and which they skip.
+enum class MotionPairs {
+  kAuto,         // kAll up to auto_all_max_samples samples, else kStarConsecutive (linear time)
+  kConsecutive,  // (i, i+1): n-1 pairs
+  kStar,         // (r, i) for every i != r, r the middle sample: n-1 pairs
+  kStarConsecutive,  // the union of the two above: 2n-4 pairs, linear time
+  kAll,          // every (i, j), i < j: n(n-1)/2 pairs (what OpenCV and ViSP use)
+};
+const char* ToString(MotionPairs pairs);
+bool ParseMotionPairs(const std::string& name, MotionPairs* pairs);
+
+struct MotionPairOptions {
+  MotionPairs pairs = MotionPairs::kAuto;
+  // kAuto uses every pair up to this many samples (19900 pairs, under a millisecond), beyond it the
+  // linear-time star + consecutive set.
+  int auto_all_max_samples = 200;
+  // A pair whose robot motion rotates by less than this carries no rotation information and, in
+  // Tsai's equations, amplifies noise (OpenCV PR #24897 skips such pairs since 4.10): skipped.
+  double min_pair_rotation_deg = 2.0;
+  // Tsai only: a pair rotating by more than 180 - this is skipped (Tsai's 2 sin(theta/2) axis
+  // loses its sign there; OpenCV PR #24897 skips them as well).
+  double max_pair_rotation_margin_deg = 2.0;
+  bool IsValid(std::string* why) const;
+};
+
+// Robust loss of the reprojection method on each corner's pixel error e (a 2-vector):
+// kNone rho = |e|^2, kHuber rho = |e|^2 for |e| <= s else 2 s |e| - s^2, kCauchy rho = s^2
+// log(1 + |e|^2 / s^2), s = loss_scale_px.
+enum class RobustLoss { kNone, kHuber, kCauchy };
+const char* ToString(RobustLoss loss);
+bool ParseRobustLoss(const std::string& name, RobustLoss* loss);
+
+struct ReprojectionOptions {
+  // Maximum likelihood under Gaussian pixel noise (no robust loss) by default: the Cramer-Rao
+  // bound holds for it.
+  RobustLoss loss = RobustLoss::kNone;
+  // Scale of the robust loss, pixels. 1 px is about 3 sigma of a subpixel corner detector.
+  double loss_scale_px = 1.0;
+  // Also refine fx, fy, cx, cy, k1, k2 (the robot poses make them observable); the others are held.
+  bool refine_intrinsics = false;
+  // Levenberg-Marquardt: iteration limit, and the relative step below which it has converged.
+  int max_iterations = 100;
+  double step_tolerance = 1e-12;
+  bool IsValid(std::string* why) const;
+};
+
 // Options shared by every solver: input validation and degeneracy checks (done before solving).
 struct SolverOptions {
   Setup setup = Setup::kEyeInHand;
@@ -158,6 +233,10 @@ struct SolverOptions {
   double opencv_condition_min_angle_deg = 120.0;
   // Used by the fixed-point methods only (MethodInput::kFixedPoints).
   FixedPointOptions fixed_point;
+  // Used by the linear-time tsai and park methods (docs/METHODS.md, lib/solvers/linear.h).
+  MotionPairOptions motion_pairs;
+  // Used by the reprojection method only (MethodInput::kCorners).
+  ReprojectionOptions reprojection;
   bool IsValid(std::string* why) const;
 };
 

@@ -1,0 +1,216 @@
+// The reprojection method (docs/METHOD_REPROJECTION.md) on simulated corners: analytic Jacobians
+// against numeric differences, noise-free recovery to 1e-9 in both setups (with and without lens
+// distortion, with refined intrinsics), the robust losses against gross corner errors, the noise
+// estimate behind the uncertainty, and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "handeye/sim/corners.h"
+#include "handeye/sim/scene.h"
+#include "handeye/solvers/registry.h"
+#include "handeye/solvers/reprojection.h"
+#include "handeye/test/matchers.h"
+#include "handeye/test/scene_samples.h"
+#include "handeye/test/seed.h"
+
+namespace handeye {
+namespace {
+
+sim::Scene NoiseFree(Setup setup, std::mt19937_64& rng, bool distortion = false) {
+  sim::SceneOptions options;
+  options.setup = setup;
+  if (distortion) options.camera.distortion = {-0.12, 0.05, 0.001, -0.0015, 0.0};
+  return sim::SynthesizeScene(options, rng);
+}
+
+TEST(Reprojection, AnalyticJacobianMatchesNumericDifferences) {
+  std::mt19937_64 rng(test::TestSeed());
+  const sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng, /*distortion=*/true);
+  const CornerDataset data = sim::SceneCorners(scene);
+  const Pose x = scene.options.flange_from_cam, w = scene.options.base_from_target;
+  const Pose hand = data.samples[3].base_from_flange;
+  const Eigen::Vector3d q = data.points_in_target[17];
+  Eigen::Vector2d px;
+  const Eigen::Matrix<double, 2, 12> j = ReprojectionJacobian(data.camera, hand, x, w, q, &px);
+  // Central differences with h = 1e-6 (rad, m): truncation O(h^2 * |d3 px|) ~ 1e-12 * 1e4 px,
+  // rounding O(eps * 300 px / h) ~ 1e-7 px per unit: 1e-4 relative to entries of order 1e3 px.
+  const double h = 1e-6;
+  for (int p = 0; p < 12; ++p) {
+    Eigen::Matrix<double, 12, 1> d = Eigen::Matrix<double, 12, 1>::Zero();
+    d[p] = h;
+    auto pixel = [&](double s) {
+      const Pose xp = MakePose(x.linear() * ExpSO3(s * d.segment<3>(0)),
+                               x.translation() + s * d.segment<3>(3));
+      const Pose wp = MakePose(w.linear() * ExpSO3(s * d.segment<3>(6)),
+                               w.translation() + s * d.segment<3>(9));
+      Eigen::Vector2d out;
+      ReprojectionJacobian(data.camera, hand, xp, wp, q, &out);
+      return out;
+    };
+    const Eigen::Vector2d numeric = (pixel(1.0) - pixel(-1.0)) / (2.0 * h);
+    EXPECT_LE((numeric - j.col(p)).norm(), 1e-4 * (1.0 + j.col(p).norm())) << "parameter " << p;
+  }
+  EXPECT_LE((px - scene.samples[3].corners_px_true[17]).norm(), 1e-9);
+}
+
+class BothSetups : public ::testing::TestWithParam<Setup> {};
+
+TEST_P(BothSetups, RecoversNoiseFreeMountsToMachinePrecision) {
+  for (bool distortion : {false, true}) {
+    SCOPED_TRACE(distortion ? "with distortion" : "pinhole");
+    std::mt19937_64 rng(test::TestSeed());
+    const sim::Scene scene = NoiseFree(GetParam(), rng, distortion);
+    SolverOptions options;
+    options.setup = GetParam();
+    const HandEyeResult r = FindMethod("reprojection")->solve_corners(sim::SceneCorners(scene), options);
+    ASSERT_TRUE(r.usable()) << r.message;
+    EXPECT_EQ(r.status, SolveStatus::kConverged) << r.message;
+    const sim::Scene& s = scene;
+    EXPECT_TRUE(test::IsNearPose(r.camera_mount(), test::TrueCameraMount(s), 1e-9, 1e-9));
+    EXPECT_TRUE(test::IsNearPose(r.target_mount(),
+                                 GetParam() == Setup::kEyeInHand ? s.options.base_from_target
+                                                                 : s.options.flange_from_target,
+                                 1e-9, 1e-9));
+    EXPECT_LE(r.reprojection_rms_px, 1e-8);
+  }
+}
+
+TEST_P(BothSetups, RefinedIntrinsicsRecoverTheTruthFromAWrongStart) {
+  std::mt19937_64 rng(test::TestSeed());
+  const sim::Scene scene = NoiseFree(GetParam(), rng, /*distortion=*/true);
+  CornerDataset data = sim::SceneCorners(scene);
+  data.camera.fx_px += 6.0;
+  data.camera.cy_px -= 3.0;
+  data.camera.distortion[0] += 0.02;
+  SolverOptions options;
+  options.setup = GetParam();
+  options.reprojection.refine_intrinsics = true;
+  const HandEyeResult r = SolveReprojection(data, options);
+  ASSERT_TRUE(r.usable()) << r.message;
+  // Noise-free: the wrong intrinsics are fully corrected, so the mount is exact again.
+  EXPECT_TRUE(test::IsNearPose(r.camera_mount(), test::TrueCameraMount(scene), 1e-8, 1e-9));
+  EXPECT_LE(r.reprojection_rms_px, 1e-7);
+  // Without refinement the same wrong intrinsics leave a visible residual.
+  options.reprojection.refine_intrinsics = false;
+  const HandEyeResult fixed = SolveReprojection(data, options);
+  ASSERT_TRUE(fixed.usable()) << fixed.message;
+  EXPECT_GT(fixed.reprojection_rms_px, 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Reprojection, BothSetups,
+                         ::testing::Values(Setup::kEyeInHand, Setup::kEyeToHand));
+
+TEST(Reprojection, NoiseEstimateAndUncertaintyFollowTheInjectedNoise) {
+  std::mt19937_64 rng(test::TestSeed());
+  sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng);
+  sim::NoiseOptions noise;
+  noise.pixel_sigma_px = 0.5;
+  sim::AddNoise(noise, rng, &scene);
+  const HandEyeResult r = SolveReprojection(sim::SceneCorners(scene), {});
+  ASSERT_TRUE(r.usable()) << r.message;
+  ASSERT_TRUE(r.uncertainty.available) << r.uncertainty.message;
+  // 20 x 54 corners = 2160 residuals, 2148 dof: the sigma estimate has a relative spread of
+  // 1/sqrt(2 * 2148) = 1.5 %; 10 % is more than 6 of those.
+  EXPECT_NEAR(r.uncertainty.noise_sigma, 0.5, 0.05);
+  EXPECT_EQ(r.uncertainty.noise_unit, "px");
+  EXPECT_EQ(r.uncertainty.dof, 2 * 20 * 54 - 12);
+  // The error is a draw from N(0, covariance): its Mahalanobis norm squared is chi-square with 6
+  // dof, below 22.5 with probability 0.999.
+  Eigen::Matrix<double, 6, 1> e;
+  e.head<3>() = LogSO3(test::TrueCameraMount(scene).linear().transpose() * r.flange_from_cam.linear());
+  e.tail<3>() = r.flange_from_cam.translation() - test::TrueCameraMount(scene).translation();
+  EXPECT_LT(e.dot(r.uncertainty.covariance.ldlt().solve(e)), 22.5);
+  // Doubling the noise doubles the reported sigma (same draws, scaled).
+  std::mt19937_64 rng2(test::TestSeed());
+  sim::Scene scene2 = NoiseFree(Setup::kEyeInHand, rng2);
+  noise.pixel_sigma_px = 1.0;
+  sim::AddNoise(noise, rng2, &scene2);
+  const HandEyeResult r2 = SolveReprojection(sim::SceneCorners(scene2), {});
+  ASSERT_TRUE(r2.usable()) << r2.message;
+  EXPECT_NEAR(r2.uncertainty.rotation_sigma_deg / r.uncertainty.rotation_sigma_deg, 2.0, 0.05);
+  EXPECT_NEAR(r2.uncertainty.translation_sigma_m / r.uncertainty.translation_sigma_m, 2.0, 0.05);
+}
+
+TEST(Reprojection, RobustLossesResistGrossCornerErrors) {
+  std::mt19937_64 rng(test::TestSeed());
+  sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng);
+  sim::NoiseOptions noise;
+  noise.pixel_sigma_px = 0.3;
+  sim::AddNoise(noise, rng, &scene);
+  CornerDataset data = sim::SceneCorners(scene);
+  // 10 % of the corners, drawn at random, 20 px off in a random direction (a mis-detected corner).
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (CornerSample& s : data.samples) {
+    for (Eigen::Vector2d& px : s.corners_px) {
+      if (uniform(rng) >= 0.1) continue;
+      const double a = 2.0 * 3.14159265358979323846 * uniform(rng);
+      px += 20.0 * Eigen::Vector2d(std::cos(a), std::sin(a));
+    }
+  }
+  const Pose truth = test::TrueCameraMount(scene);
+  SolverOptions options;
+  const HandEyeResult plain = SolveReprojection(data, options);
+  ASSERT_TRUE(plain.usable()) << plain.message;
+  for (RobustLoss loss : {RobustLoss::kHuber, RobustLoss::kCauchy}) {
+    SCOPED_TRACE(ToString(loss));
+    options.reprojection.loss = loss;
+    const HandEyeResult r = SolveReprojection(data, options);
+    ASSERT_TRUE(r.usable()) << r.message;
+    const double err = TranslationDistanceM(r.flange_from_cam, truth);
+    // The plain fit sees an effective noise of sqrt(0.1 * 200) = 4.5 px per coordinate instead of
+    // 0.3 px; a robust fit stays near the 0.3 px error, so at least 3x better.
+    EXPECT_LT(3.0 * err, TranslationDistanceM(plain.flange_from_cam, truth));
+  }
+  options.reprojection.loss = RobustLoss::kCauchy;
+  const HandEyeResult cauchy = SolveReprojection(data, options);
+  // Cauchy ignores 20 px errors (weight 1/401 at s = 1 px): the answer is as good as with 0.3 px
+  // noise alone, a few hundredths of a mm at 20 views (the 1-sigma of this scene at 0.3 px is
+  // about 0.05 mm; 0.3 mm is 6 of those).
+  EXPECT_LT(TranslationDistanceM(cauchy.flange_from_cam, truth), 3e-4);
+}
+
+TEST(Reprojection, BadInputNamesTheSample) {
+  std::mt19937_64 rng(test::TestSeed());
+  const sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng);
+  {
+    CornerDataset data = sim::SceneCorners(scene);
+    data.samples[4].corners_px.pop_back();
+    const HandEyeResult r = SolveReprojection(data, {});
+    EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+    EXPECT_NE(r.message.find("sample " + data.samples[4].id), std::string::npos) << r.message;
+  }
+  {
+    CornerDataset data = sim::SceneCorners(scene);
+    data.samples[2].corners_px[5].x() = std::nan("");
+    const HandEyeResult r = SolveReprojection(data, {});
+    EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+    EXPECT_NE(r.message.find("non-finite"), std::string::npos) << r.message;
+  }
+  {
+    CornerDataset data = sim::SceneCorners(scene);
+    data.camera.fx_px = 0.0;
+    EXPECT_EQ(SolveReprojection(data, {}).status, SolveStatus::kInvalidInput);
+  }
+  {
+    SolverOptions options;
+    options.reprojection.loss_scale_px = -1.0;
+    EXPECT_EQ(SolveReprojection(sim::SceneCorners(scene), options).status,
+              SolveStatus::kInvalidInput);
+  }
+  {
+    CornerDataset data = sim::SceneCorners(scene);
+    data.samples.resize(2);
+    EXPECT_EQ(SolveReprojection(data, {}).status, SolveStatus::kInvalidInput);
+  }
+  {
+    std::mt19937_64 rng2(test::TestSeed());
+    const sim::Scene single = sim::SynthesizeSingleAxisScene({}, Eigen::Vector3d(0.2, 0.1, 1), rng2);
+    const HandEyeResult r = SolveReprojection(sim::SceneCorners(single), {});
+    EXPECT_EQ(r.status, SolveStatus::kDegenerate) << r.message;
+  }
+}
+
+}  // namespace
+}  // namespace handeye
