@@ -20,6 +20,30 @@ nlohmann::json PoseToJson(const Pose& pose) {
           {"rotation_vector_rad", {w.x(), w.y(), w.z()}}};
 }
 
+nlohmann::json UncertaintyToJson(const MountUncertainty& u) {
+  nlohmann::json j = {{"available", u.available}, {"message", u.message}};
+  if (!u.available) return j;
+  j["rotation_sigma_deg"] = u.rotation_sigma_deg;
+  j["translation_sigma_mm"] = 1000.0 * u.translation_sigma_m;
+  j["rotation_axis_sigma_deg"] = {u.rotation_axis_sigma_deg.x(), u.rotation_axis_sigma_deg.y(),
+                                  u.rotation_axis_sigma_deg.z()};
+  j["translation_axis_sigma_mm"] = {1000.0 * u.translation_axis_sigma_m.x(),
+                                    1000.0 * u.translation_axis_sigma_m.y(),
+                                    1000.0 * u.translation_axis_sigma_m.z()};
+  nlohmann::json cov = nlohmann::json::array();
+  for (int r = 0; r < 6; ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int c = 0; c < 6; ++c) row.push_back(u.covariance(r, c));
+    cov.push_back(row);
+  }
+  j["covariance"] = cov;
+  j["covariance_parameters"] = "(w [rad], dt [m]): mount = (R Exp(w), t + dt)";
+  j["noise_sigma"] = u.noise_sigma;
+  j["noise_unit"] = u.noise_unit;
+  j["dof"] = u.dof;
+  return j;
+}
+
 nlohmann::json ScreeningToJson(const std::vector<ScreeningIteration>& iterations) {
   nlohmann::json out = nlohmann::json::array();
   for (std::size_t k = 0; k < iterations.size(); ++k) {
@@ -91,6 +115,8 @@ nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
   j["warnings"] = r.warnings;
   j["screening"] = ScreeningToJson(r.screening);
   j["iterations"] = r.iterations;
+  j["uncertainty"] = UncertaintyToJson(r.uncertainty);
+  if (r.reprojection_rms_px > 0.0) j["reprojection_rms_px"] = r.reprojection_rms_px;
   j["elapsed_s"] = r.elapsed_s;
   return j;
 }

@@ -55,6 +55,17 @@ std::string FormatSummaryTable(const std::vector<HandEyeResult>& results,
     std::snprintf(buf, sizeof(buf), "%.2f", r.elapsed_s * 1000.0);
     os << buf << "\n";
   }
+  for (const HandEyeResult& r : results) {
+    if (!r.usable() || !r.uncertainty.available) continue;
+    char buf[256];
+    std::snprintf(buf, sizeof(buf),
+                  "1-sigma (%s): rotation %.4f deg, translation %.3f mm (noise %.3f %s from the "
+                  "residuals, %d dof)\n",
+                  r.method.c_str(), r.uncertainty.rotation_sigma_deg,
+                  r.uncertainty.translation_sigma_m * 1000.0, r.uncertainty.noise_sigma,
+                  r.uncertainty.noise_unit.c_str(), r.uncertainty.dof);
+    os << buf;
+  }
   for (const HandEyeResult& r : results)
     for (const std::string& w : r.warnings) os << "warning (" << r.method << "): " << w << "\n";
   return os.str();

@@ -97,7 +97,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   const std::vector<const MethodInfo*> methods = SelectMethods(args.method);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
   bool need_poses = false, need_points = false;
-  for (const MethodInfo* m : methods) (m->input == MethodInput::kTargetPoses ? need_poses : need_points) = true;
+  for (const MethodInfo* m : methods) (m->input == MethodInput::kFixedPoints ? need_points : need_poses) = true;
   const bool point_files = dataset.samples_with_points > 0;
   const bool any_target = std::any_of(dataset.samples.begin(), dataset.samples.end(), [](const io::DatasetSample& s) {
     return s.cam_from_target || !s.image_path.empty();
@@ -159,12 +159,28 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   if (obs && fp && point_files)
     for (const RejectedSample& d : fp->dropped) head << "dropped sample " << d.id << " (point methods): " << d.reason << "\n";
 
+  // Corner pixels for the reprojection method: from the images the target poses were detected in.
+  std::optional<evaluation::CornerObservations> corners;
+  std::string no_corners;
+  if (obs && std::any_of(methods.begin(), methods.end(), [](const MethodInfo* m) { return m->input == MethodInput::kCorners; })) {
+    try {
+      corners = evaluation::CornersFromImages(*obs, dataset.board);
+    } catch (const evaluation::ObservationError& e) {
+      no_corners = e.what();
+    }
+  }
+
   std::vector<HandEyeResult> results;
   std::vector<const MethodInfo*> ran;
   std::vector<NotRun> not_run;
   for (const MethodInfo* m : methods) {
     std::string why;
-    if (m->input == MethodInput::kTargetPoses) {
+    if (m->input == MethodInput::kCorners) {
+      if (!obs) why = "needs chessboard images: " + no_poses;
+      else if (!corners) why = no_corners;
+      else if (static_cast<int>(corners->data.samples.size()) < solver_options.min_samples)
+        why = "only " + std::to_string(corners->data.samples.size()) + " samples have detected corners; at least " + min_text + " are needed";
+    } else if (m->input == MethodInput::kTargetPoses) {
       if (!obs) why = "needs target poses (cam_from_target): " + no_poses;
       else if (static_cast<int>(obs->samples.size()) < solver_options.min_samples)
         why = "only " + std::to_string(obs->samples.size()) + " samples have a target pose; at least " + min_text + " are needed";
@@ -181,6 +197,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
       continue;
     }
     results.push_back(m->input == MethodInput::kTargetPoses ? m->solve(obs->samples, solver_options)
+                      : m->input == MethodInput::kCorners   ? m->solve_corners(corners->data, solver_options)
                                                             : m->solve_points(fp->samples, solver_options));
     results.back().method = m->name;
     ran.push_back(m);
@@ -233,9 +250,13 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
     const HandEyeResult& r = results[i];
     const fs::path dir = fs::path(staged.path()) / r.method;
     fs::create_directories(dir);
-    context.dropped_before_solving = ran[i]->input == MethodInput::kTargetPoses ? obs->dropped : fp->dropped;
+    context.dropped_before_solving = ran[i]->input == MethodInput::kTargetPoses ? obs->dropped
+                                     : ran[i]->input == MethodInput::kCorners   ? corners->dropped
+                                                                                : fp->dropped;
     nlohmann::json j = report::ResultToJson(r, context);
-    j["input"] = ran[i]->input == MethodInput::kTargetPoses ? "target poses" : "fixed points";
+    j["input"] = ran[i]->input == MethodInput::kTargetPoses ? "target poses"
+                 : ran[i]->input == MethodInput::kCorners   ? "corner pixels"
+                                                            : "fixed points";
     if (spreads[i]) j["point_spread"] = PointSpreadJson(*spreads[i]);
     io::WriteFileAtomic((dir / "result.json").string(), j.dump(2) + "\n");
     if (r.usable()) io::WriteFileAtomic((dir / pose_file).string(), io::FormatVispPoseYaml(r.camera_mount()));

@@ -24,6 +24,9 @@ nlohmann::json PoseToJson(const Pose& pose);
 // Every screening iteration (seed 000 Fig. 6 is drawn from it): per sample P_B, Z-scores or the
 // test statistic with its threshold, whether it was in the fit; removed ids and why.
 nlohmann::json ScreeningToJson(const std::vector<ScreeningIteration>& iterations);
+// The camera mount's 1-sigma (degrees, millimetres, per axis) and 6x6 covariance when available;
+// {"available": false, "message": ...} otherwise.
+nlohmann::json UncertaintyToJson(const MountUncertainty& uncertainty);
 nlohmann::json ResultToJson(const HandEyeResult& result, const RunContext& context);
 
 }  // namespace handeye::report
