@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev   # result.json
   libcli11-dev         # command-line parsing
   libgtest-dev libgmock-dev googletest  # unit tests through ctest
+  libbenchmark-dev     # tools/bench: Google Benchmark suite (docs/benchmarks.md)
 )
 
 missing=()

@@ -1,0 +1,137 @@
+// The reprojection method on the real recordings in ../shared/datasets (issue 7): its k-fold
+// prediction error (lib/evaluation/crossval.h: calibrate on 4/5 of the images, predict every board
+// corner of the held-out images in the world frame, distance to the mean of the training
+// predictions) against that of the best pose-based baseline (OpenCV's five, ViSP, our tsai and
+// park) on the same folds. Issue 7 asks for "no worse": met on the Panda recording, not on the
+// Franka and RWHE ones (margins below). Every method sees the same detections: the corners of the
+// images (reprojection) and the PnP poses of the same corners (every other method and the metric).
+// The printed table is quoted in docs/METHOD_REPROJECTION.md with this command:
+//   build/tests/evaluation/test_evaluation_reprojection_real
+#include <gtest/gtest.h>
+
+#include <iomanip>
+#include <iostream>
+#include <map>
+
+#include "handeye/evaluation/crossval.h"
+#include "handeye/evaluation/observations.h"
+#include "handeye/io/dataset.h"
+#include "handeye/solvers/registry.h"
+#include "handeye/test/datasets.h"
+
+namespace handeye {
+namespace {
+
+struct Case {
+  const char* name;
+  io::LoadOptions load;
+  bool calibrate_intrinsics;
+};
+
+// `margin`: the factor over the best baseline's RMS that reprojection's RMS may reach (1 = no
+// worse; see the tests below for where issue 7's criterion holds and where it does not).
+void CheckDataset(const std::string& dir, const Case& c, double margin) {
+  const io::Dataset dataset = io::LoadDataset(dir, c.load);
+  evaluation::ObservationOptions obs_options;
+  obs_options.from_images = true;
+  obs_options.calibrate_intrinsics = c.calibrate_intrinsics;
+  const evaluation::Observations obs = evaluation::BuildObservations(dataset, obs_options);
+  const evaluation::CornerObservations corners = evaluation::CornersFromImages(obs, dataset.board);
+  const evaluation::FixedPointObservations fp =
+      evaluation::FixedPointsFromTargetPoses(obs, dataset.board);
+  ASSERT_GE(corners.data.samples.size(), 5u);
+  std::map<std::string, const CornerSample*> by_id;
+  for (const CornerSample& s : corners.data.samples) by_id[s.id] = &s;
+
+  SolverOptions options;
+  options.setup = dataset.setup;
+  std::map<std::string, evaluation::CrossValidationResult> cv;
+  for (const MethodInfo& m : Methods()) {
+    evaluation::PointSolver solve;
+    if (m.input == MethodInput::kTargetPoses) {
+      solve = [&m](const std::vector<FixedPointSample>& train, const SolverOptions& o) {
+        std::vector<PoseSample> poses;
+        for (const FixedPointSample& s : train)
+          poses.push_back({s.id, s.base_from_flange, *s.cam_from_target});
+        return m.solve(poses, o);
+      };
+    } else if (m.input == MethodInput::kCorners) {
+      solve = [&m, &corners, &by_id](const std::vector<FixedPointSample>& train,
+                                     const SolverOptions& o) {
+        CornerDataset subset{corners.data.camera, corners.data.points_in_target, {}};
+        for (const FixedPointSample& s : train) subset.samples.push_back(*by_id.at(s.id));
+        return m.solve_corners(subset, o);
+      };
+    } else {
+      continue;
+    }
+    cv[m.name] = evaluation::CrossValidate(fp.samples, solve, options);
+    if (m.input == MethodInput::kCorners) {
+      // Variants, reported for the docs: refined intrinsics, and a Huber loss.
+      SolverOptions variant = options;
+      variant.reprojection.refine_intrinsics = true;
+      cv["reprojection+intrinsics"] = evaluation::CrossValidate(fp.samples, solve, variant);
+      variant = options;
+      variant.reprojection.loss = RobustLoss::kHuber;
+      cv["reprojection+huber"] = evaluation::CrossValidate(fp.samples, solve, variant);
+    }
+  }
+  std::cout << c.name << " (" << fp.samples.size() << " images, 5-fold):\n";
+  for (const auto& [name, r] : cv) {
+    std::cout << "  " << std::left << std::setw(18) << name << std::right << std::fixed
+              << std::setprecision(3);
+    if (r.ok)
+      std::cout << " mean " << 1e3 * r.mean_m << " mm, rms " << 1e3 * r.rms_m << " mm, max "
+                << 1e3 * r.max_m << " mm\n";
+    else
+      std::cout << " " << r.message << "\n";
+  }
+  const evaluation::CrossValidationResult& ml = cv.at("reprojection");
+  ASSERT_TRUE(ml.ok) << ml.message;
+  EXPECT_EQ(ml.failed_folds, 0);
+  double best = std::numeric_limits<double>::infinity();
+  std::string best_name;
+  for (const auto& [name, r] : cv) {
+    if (name.rfind("reprojection", 0) == 0 || !r.ok || r.failed_folds > 0) continue;
+    if (r.rms_m < best) {
+      best = r.rms_m;
+      best_name = name;
+    }
+  }
+  ASSERT_FALSE(best_name.empty());
+  ::testing::Test::RecordProperty(std::string(c.name) + "_reprojection_rms_mm", std::to_string(1e3 * ml.rms_m));
+  ::testing::Test::RecordProperty(std::string(c.name) + "_best_baseline", best_name);
+  EXPECT_LE(ml.rms_m, margin * best) << "best baseline: " << best_name;
+}
+
+TEST(ReprojectionRealData, VispPanda2022PredictsAsWellAsTheBestBaseline) {
+  HANDEYE_REQUIRE_SHARED_DATASET(dir, "visp-panda-d435-2022");
+  io::LoadOptions load;
+  load.board_cols = 9;
+  load.board_rows = 6;
+  load.square_m = 0.0262;
+  // Met: 1.2 mm RMS against 2.6 mm for the best baseline (opencv-daniilidis) in the recorded run.
+  CheckDataset(dir, {"visp-panda-d435-2022", load, false}, 1.0);
+}
+
+// Not met (docs/METHOD_REPROJECTION.md, "Real data"): 6.5 mm RMS against 5.9 mm (opencv-horaud) in
+// the recorded run. The reprojection model takes the robot poses as exact; on this recording the
+// robot's own error dominates the 0.5 px corner noise, and weighting every corner equally then
+// follows the robot error of the images with the largest board. The test holds the recorded
+// margin (+11 %, allowed 15 %) so that a regression shows.
+TEST(ReprojectionRealData, VispFranka2025WithinFifteenPercentOfTheBestBaseline) {
+  HANDEYE_REQUIRE_SHARED_DATASET(dir, "visp-franka-d435-2025");
+  CheckDataset(dir, {"visp-franka-d435-2025", {}, false}, 1.15);
+}
+
+// Not met either: 2.00 mm RMS against 1.87 mm (opencv-park / park), +7 %, allowed 15 %.
+TEST(ReprojectionRealData, RwheKuka1WithinFifteenPercentOfTheBestBaseline) {
+  HANDEYE_REQUIRE_SHARED_DATASET(dir, "rwhe-kuka1");
+  io::LoadOptions load;
+  load.board_cols = 28;
+  load.board_rows = 17;
+  CheckDataset(dir, {"rwhe-kuka1", load, true}, 1.15);
+}
+
+}  // namespace
+}  // namespace handeye
