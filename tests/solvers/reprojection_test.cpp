@@ -55,6 +55,15 @@ TEST(Reprojection, AnalyticJacobianMatchesNumericDifferences) {
   EXPECT_LE((px - scene.samples[3].corners_px_true[17]).norm(), 1e-9);
 }
 
+// The default eye-in-hand scene with iid pixel noise of `sigma_px` on every corner.
+sim::Scene NoisyPixels(double sigma_px, std::mt19937_64& rng) {
+  sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng);
+  sim::NoiseOptions noise;
+  noise.pixel_sigma_px = sigma_px;
+  sim::AddNoise(noise, rng, &scene);
+  return scene;
+}
+
 class BothSetups : public ::testing::TestWithParam<Setup> {};
 
 TEST_P(BothSetups, RecoversNoiseFreeMountsToMachinePrecision) {
@@ -104,10 +113,7 @@ INSTANTIATE_TEST_SUITE_P(Reprojection, BothSetups,
 
 TEST(Reprojection, NoiseEstimateAndUncertaintyFollowTheInjectedNoise) {
   std::mt19937_64 rng(test::TestSeed());
-  sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng);
-  sim::NoiseOptions noise;
-  noise.pixel_sigma_px = 0.5;
-  sim::AddNoise(noise, rng, &scene);
+  const sim::Scene scene = NoisyPixels(0.5, rng);
   const HandEyeResult r = SolveReprojection(sim::SceneCorners(scene), {});
   ASSERT_TRUE(r.usable()) << r.message;
   ASSERT_TRUE(r.uncertainty.available) << r.uncertainty.message;
@@ -124,9 +130,7 @@ TEST(Reprojection, NoiseEstimateAndUncertaintyFollowTheInjectedNoise) {
   EXPECT_LT(e.dot(r.uncertainty.covariance.ldlt().solve(e)), 22.5);
   // Doubling the noise doubles the reported sigma (same draws, scaled).
   std::mt19937_64 rng2(test::TestSeed());
-  sim::Scene scene2 = NoiseFree(Setup::kEyeInHand, rng2);
-  noise.pixel_sigma_px = 1.0;
-  sim::AddNoise(noise, rng2, &scene2);
+  const sim::Scene scene2 = NoisyPixels(1.0, rng2);
   const HandEyeResult r2 = SolveReprojection(sim::SceneCorners(scene2), {});
   ASSERT_TRUE(r2.usable()) << r2.message;
   EXPECT_NEAR(r2.uncertainty.rotation_sigma_deg / r.uncertainty.rotation_sigma_deg, 2.0, 0.05);
@@ -135,10 +139,7 @@ TEST(Reprojection, NoiseEstimateAndUncertaintyFollowTheInjectedNoise) {
 
 TEST(Reprojection, RobustLossesResistGrossCornerErrors) {
   std::mt19937_64 rng(test::TestSeed());
-  sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng);
-  sim::NoiseOptions noise;
-  noise.pixel_sigma_px = 0.3;
-  sim::AddNoise(noise, rng, &scene);
+  const sim::Scene scene = NoisyPixels(0.3, rng);
   CornerDataset data = sim::SceneCorners(scene);
   // 10 % of the corners, drawn at random, 20 px off in a random direction (a mis-detected corner).
   std::uniform_real_distribution<double> uniform(0.0, 1.0);

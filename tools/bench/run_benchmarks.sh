@@ -5,7 +5,8 @@
 set -euo pipefail
 build=${1:-build}
 bin="$build/tools/bench/handeye_bench"
-echo "name,iterations,real_time_ms,cpu_time_ms,rss_before_MB,peak_rss_MB"
+# Google Benchmark writes user counters in alphabetical order: peak_rss_MB, then rss_before_MB.
+echo "name,iterations,real_time_ms,cpu_time_ms,peak_rss_MB,rss_before_MB"
 "$bin" --benchmark_list_tests | while read -r name; do
   "$bin" --benchmark_filter="^${name}\$" --benchmark_format=csv --benchmark_min_time=0.2 2>/dev/null |
     awk -F, -v n="$name" 'NR>1 && $1 ~ n { gsub(/"/, "", $1);

@@ -93,15 +93,23 @@ FixedPointObservations FixedPointsFromFiles(const io::Dataset& dataset) {
   return fp;
 }
 
-FixedPointObservations FixedPointsFromTargetPoses(const Observations& target,
-                                                  const std::optional<BoardSpec>& board) {
+namespace {
+
+// ObservationError unless the board geometry is known and valid; `purpose` says who needs it.
+void RequireBoard(const std::optional<BoardSpec>& board, const std::string& purpose) {
   std::string why;
   if (!board || !board->IsValid(&why)) {
-    throw ObservationError(
-        "the board geometry is needed to turn target poses into corner points: pass --board "
-        "COLSxROWS --square LENGTH or add target: to dataset.yaml" +
-        (board ? " (" + why + ")" : std::string()));
+    throw ObservationError(purpose + ": pass --board COLSxROWS --square LENGTH or add target: to "
+                           "dataset.yaml" +
+                           (board ? " (" + why + ")" : std::string()));
   }
+}
+
+}  // namespace
+
+FixedPointObservations FixedPointsFromTargetPoses(const Observations& target,
+                                                  const std::optional<BoardSpec>& board) {
+  RequireBoard(board, "the board geometry is needed to turn target poses into corner points");
   const std::vector<Eigen::Vector3d> corners = board->CornersInTarget();
   FixedPointObservations fp;
   fp.point_source = "board corners from target poses (" + target.target_source + ")";
@@ -127,13 +135,7 @@ FixedPointObservations BuildFixedPointObservations(const io::Dataset& dataset,
 
 CornerObservations CornersFromImages(const Observations& target,
                                      const std::optional<BoardSpec>& board) {
-  std::string why;
-  if (!board || !board->IsValid(&why)) {
-    throw ObservationError(
-        "the reprojection method needs the board geometry: pass --board COLSxROWS --square "
-        "LENGTH or add target: to dataset.yaml" +
-        (board ? " (" + why + ")" : std::string()));
-  }
+  RequireBoard(board, "the reprojection method needs the board geometry");
   if (!target.camera || target.images.empty()) {
     throw ObservationError(
         "the reprojection method needs the chessboard images and intrinsics (corner pixels); "

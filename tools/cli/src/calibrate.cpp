@@ -29,6 +29,10 @@ struct CalibrateArgs {
   bool from_images = false;
   std::string detector = "auto";
   PointNoiseFlags noise;
+  std::string pairs = "auto";   // tsai, park: MotionPairOptions::pairs
+  std::string loss = "none";    // reprojection: ReprojectionOptions::loss
+  double loss_scale_px = ReprojectionOptions{}.loss_scale_px;
+  bool refine_intrinsics = false;
 };
 
 std::vector<const MethodInfo*> SelectMethods(const std::string& list) {
@@ -143,6 +147,14 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
 
   SolverOptions solver_options;
   solver_options.setup = dataset.setup;
+  if (!ParseMotionPairs(args.pairs, &solver_options.motion_pairs.pairs))
+    throw InputError("--pairs " + args.pairs + ": expected auto, consecutive, star, star+consecutive or all");
+  if (!ParseRobustLoss(args.loss, &solver_options.reprojection.loss))
+    throw InputError("--loss " + args.loss + ": expected none, huber or cauchy");
+  solver_options.reprojection.loss_scale_px = args.loss_scale_px;
+  solver_options.reprojection.refine_intrinsics = args.refine_intrinsics;
+  std::string options_why;
+  if (!solver_options.reprojection.IsValid(&options_why)) throw InputError("--loss-scale: " + options_why);
   args.noise.Apply(obs && obs->camera ? obs->camera : dataset.camera, &solver_options);
   const std::string min_text = std::to_string(solver_options.min_samples);
 
@@ -296,6 +308,10 @@ Runner AddCalibrate(CLI::App& app) {
   sub->add_flag("--calibrate-intrinsics", args->calibrate_intrinsics, "Calibrate the intrinsics from the dataset's images first");
   sub->add_flag("--from-images", args->from_images, "Detect the target in the images even where pose_cPo files exist");
   sub->add_option("--detector", args->detector, "Chessboard detector: auto (classic, then SB) | classic | sb");
+  sub->add_option("--pairs", args->pairs, "tsai, park: motion pairs auto | consecutive | star | star+consecutive | all (auto: all up to 200 samples)");
+  sub->add_option("--loss", args->loss, "reprojection: robust loss none | huber | cauchy (default none: maximum likelihood)");
+  sub->add_option("--loss-scale", args->loss_scale_px, "reprojection: scale of the robust loss, pixels (default 1)");
+  sub->add_flag("--refine-intrinsics", args->refine_intrinsics, "reprojection: also refine fx, fy, cx, cy, k1, k2");
   args->noise.Register(sub);
   return [args](std::ostream& out, std::ostream& err) { return Run(*args, out, err); };
 }
