@@ -4,3 +4,4 @@ handeye_add_test(NAME cli/real_datasets SOURCES real_datasets_test.cpp cli_helpe
 handeye_add_test(NAME cli/fixed_point SOURCES fixed_point_test.cpp cli_helpers.cpp DEPS handeye::cli)
 handeye_add_test(NAME cli/fixed_point_bad_input SOURCES fixed_point_bad_input_test.cpp cli_helpers.cpp DEPS handeye::cli)
 handeye_add_test(NAME cli/jin3d SOURCES jin3d_test.cpp cli_helpers.cpp DEPS handeye::cli)
+handeye_add_test(NAME cli/reprojection SOURCES reprojection_cli_test.cpp cli_helpers.cpp DEPS handeye::cli)
