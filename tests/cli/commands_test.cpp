@@ -57,6 +57,14 @@ void CheckNoiseFreeRoundTrip(const std::string& setup) {
   for (const MethodInfo& m : Methods()) {
     SCOPED_TRACE(m.name);
     const nlohmann::json j = test::ReadJson(out + "/" + m.name + "/result.json");
+    if (m.input == MethodInput::kCorners) {
+      // `simulate` writes pose_cPo files, no images: the corner method says why it did not run
+      // (its noise-free recovery is tested on simulated corners in tests/solvers/reprojection_test).
+      EXPECT_EQ(j.at("status"), "not-run");
+      EXPECT_NE(j.at("message").get<std::string>().find("reprojection method needs"), std::string::npos)
+          << j.at("message");
+      continue;
+    }
     ASSERT_EQ(j.at("status"), "converged") << j.at("message");
     const bool points = m.input == MethodInput::kFixedPoints;
     point_methods += points ? 1 : 0;
@@ -121,6 +129,7 @@ TEST(BundledDatasets, CalibrateReproducesTheGoldenResults) {
     const char* key = in_hand ? "flange_from_cam" : "base_from_cam";
     for (const MethodInfo& m : Methods()) {
       SCOPED_TRACE(m.name);
+      if (m.input == MethodInput::kCorners) continue;  // pose_cPo files only: no corner pixels
       const nlohmann::json j = test::ReadJson(out + "/" + m.name + "/result.json");
       const nlohmann::json golden = test::ReadJson(data + "/expected/" + m.name + ".json");
       ASSERT_TRUE(j.at("usable").get<bool>()) << j.at("message");

@@ -52,9 +52,15 @@ TEST(FixedPointCli, NoiseFreeYang2025ThroughFiles) {
   ASSERT_EQ(truth.points_in_base.size(), 88u);  // every inner corner of the 11x8 board
   const test::CliRun cal = RunCli({"calibrate", "--dataset", dir + "/data", "--out", dir + "/out"});
   ASSERT_EQ(cal.code, 0) << cal.err;
+  std::size_t corner_methods = 0;  // need images; this scenario writes point and pose files only
   for (const MethodInfo& m : Methods()) {
     SCOPED_TRACE(m.name);
     const nlohmann::json j = test::ReadJson(dir + "/out/" + m.name + "/result.json");
+    if (m.input == MethodInput::kCorners) {
+      EXPECT_EQ(j.at("status"), "not-run");
+      ++corner_methods;
+      continue;
+    }
     ASSERT_TRUE(j.at("usable").get<bool>()) << j.at("message");
     EXPECT_EQ(j.at("input"), m.input == MethodInput::kFixedPoints ? "fixed points" : "target poses");
     EXPECT_TRUE(test::IsNearPose(test::PoseFromJson(j.at("flange_from_cam")), truth.flange_from_cam, 1e-9, 1e-9));
@@ -70,8 +76,13 @@ TEST(FixedPointCli, NoiseFreeYang2025ThroughFiles) {
   EXPECT_NE(ev.out.find("mean [mm]"), std::string::npos) << ev.out;
   const nlohmann::json e = test::ReadJson(dir + "/out/evaluation.json");
   ASSERT_EQ(e.at("methods").size(), Methods().size());
+  std::size_t not_usable = 0;
   for (const auto& m : e.at("methods")) {
     SCOPED_TRACE(m.at("method").get<std::string>());
+    if (!m.at("usable").get<bool>()) {  // the corner methods, which did not run
+      ++not_usable;
+      continue;
+    }
     ASSERT_EQ(m.at("point_accuracy").at("samples").size(), 6u);
     EXPECT_LT(m.at("point_accuracy").at("mean_distance_m").get<double>(), 1e-9);
     EXPECT_LT(m.at("error_vs_truth").at("rotation_deg").get<double>(), 1e-7);
@@ -82,6 +93,7 @@ TEST(FixedPointCli, NoiseFreeYang2025ThroughFiles) {
       EXPECT_LT(m.at("cross_validation").at("max_m").get<double>(), 1e-9);
     }
   }
+  EXPECT_EQ(not_usable, corner_methods);
 }
 
 // The default (noisy) scenario: Table 2's columns are there and of the size the noise gives
@@ -174,7 +186,7 @@ TEST(FixedPointCli, PointOnlyDatasetRunsOnlyPointMethods) {
   for (const MethodInfo& m : Methods()) {
     SCOPED_TRACE(m.name);
     const nlohmann::json j = test::ReadJson(dir + "/out/" + m.name + "/result.json");
-    const bool runs = m.input == MethodInput::kFixedPoints && m.name != "method-a";
+    const bool runs = m.input == MethodInput::kFixedPoints && m.name != "method-a";  // reprojection: no images
     if (runs) {
       EXPECT_TRUE(j.at("usable").get<bool>()) << j.at("message");
     } else {

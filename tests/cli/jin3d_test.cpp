@@ -49,7 +49,7 @@ TEST(Jin3d, PointMethodsMatchTheReferenceRotationAndReportTheirSpread) {
   for (const MethodInfo& m : Methods()) {
     SCOPED_TRACE(m.name);
     const nlohmann::json j = test::ReadJson(out + "/" + m.name + "/result.json");
-    if (m.input == MethodInput::kTargetPoses || m.name == "method-a") {
+    if (m.input == MethodInput::kTargetPoses || m.input == MethodInput::kCorners || m.name == "method-a") {
       // The folder has no target poses: reported, not an error.
       EXPECT_EQ(j.at("status"), "not-run");
       EXPECT_NE(j.at("message").get<std::string>().find("target poses"), std::string::npos);

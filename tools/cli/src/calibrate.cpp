@@ -188,7 +188,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   for (const MethodInfo* m : methods) {
     std::string why;
     if (m->input == MethodInput::kCorners) {
-      if (!obs) why = "needs chessboard images: " + no_poses;
+      if (!obs) why = "needs target poses from chessboard images (corner pixels): " + no_poses;
       else if (!corners) why = no_corners;
       else if (static_cast<int>(corners->data.samples.size()) < solver_options.min_samples)
         why = "only " + std::to_string(corners->data.samples.size()) + " samples have detected corners; at least " + min_text + " are needed";
