@@ -12,3 +12,9 @@ foreach(layer geometry io detection sim solvers evaluation report cli install)
     add_subdirectory(${layer})
   endif()
 endforeach()
+# One tiny benchmark case (tools/bench, docs/benchmarks.md): the benchmark binary runs.
+if(TARGET handeye_bench)
+  add_test(NAME bench/smoke
+           COMMAND handeye_bench --benchmark_filter=^park/20$ --benchmark_min_time=0.01)
+  set_tests_properties(bench/smoke PROPERTIES LABELS unit)
+endif()
