@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev googletest  # unit tests through ctest
   gnuplot-nox          # the comparison report's plots (SVG terminal)
   chromium chromium-driver  # the report's browser test (headless screenshot)
+  libbenchmark-dev     # tools/bench: Google Benchmark suite (docs/benchmarks.md)
 )
 
 missing=()

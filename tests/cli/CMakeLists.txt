@@ -7,3 +7,4 @@ handeye_add_test(NAME cli/jin3d SOURCES jin3d_test.cpp cli_helpers.cpp DEPS hand
 handeye_add_test(NAME cli/compare SOURCES compare_test.cpp cli_helpers.cpp DEPS handeye::cli)
 handeye_add_test(NAME cli/grid SOURCES grid_test.cpp cli_helpers.cpp DEPS handeye::cli)
 handeye_add_test(NAME cli/detect SOURCES detect_test.cpp cli_helpers.cpp DEPS handeye::cli)
+handeye_add_test(NAME cli/reprojection SOURCES reprojection_cli_test.cpp cli_helpers.cpp DEPS handeye::cli)

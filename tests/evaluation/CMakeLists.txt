@@ -8,3 +8,5 @@ handeye_add_test(NAME evaluation/image_vs_pose SOURCES image_vs_pose_test.cpp
                  DEPS handeye::evaluation handeye::solvers handeye::sim)
 handeye_add_test(NAME evaluation/image_observations SOURCES image_observations_test.cpp
                  DEPS handeye::evaluation handeye::sim)
+handeye_add_test(NAME evaluation/reprojection_real SOURCES reprojection_real_test.cpp
+                 DEPS handeye::evaluation handeye::solvers)

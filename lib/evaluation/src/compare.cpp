@@ -10,7 +10,9 @@ namespace {
 constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 
 const char* InputName(const MethodInfo& m) {
-  return m.input == MethodInput::kTargetPoses ? "target poses" : "fixed points";
+  return m.input == MethodInput::kTargetPoses ? "target poses"
+         : m.input == MethodInput::kCorners   ? "corner pixels"
+                                              : "fixed points";
 }
 
 bool NeedsPosesBesidePoints(const MethodInfo& m) {
@@ -59,6 +61,15 @@ DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions
       in.no_points = "no points: " + in.no_poses;
     }
   }
+  if (in.poses) {
+    try {
+      in.corners = CornersFromImages(*in.poses, dataset.board);
+    } catch (const ObservationError& e) {
+      in.no_corners = e.what();
+    }
+  } else {
+    in.no_corners = in.no_poses.empty() ? "no target poses were built" : in.no_poses;
+  }
   in.summary = dataset.layout + ", " + ToString(dataset.setup) + ": " +
                std::to_string(dataset.samples.size()) + " samples";
   if (in.poses) in.summary += ", " + std::to_string(in.poses->samples.size()) + " with a target pose (" + in.poses->target_source + ")";
@@ -85,11 +96,19 @@ std::string WhyNotRun(const MethodInfo& m, const DatasetInputs& in, const Solver
       return "only " + std::to_string(in.points->samples.size()) + " samples have fixed points; at least " + min_text + " are needed";
     return "";
   }
+  if (m.input == MethodInput::kCorners) {
+    if (!m.solve_corners) return "the registry entry has no corner solver";
+    if (!in.corners) return "needs the corner pixels of chessboard images: " + in.no_corners;
+    if (static_cast<int>(in.corners->data.samples.size()) < options.min_samples)
+      return "only " + std::to_string(in.corners->data.samples.size()) + " samples have detected corners; at least " + min_text + " are needed";
+    return "";
+  }
   return "compare does not know how to feed this method's input kind";
 }
 
 HandEyeResult RunMethod(const MethodInfo& m, const DatasetInputs& in, const SolverOptions& options) {
   HandEyeResult r = m.input == MethodInput::kTargetPoses ? m.solve(in.poses->samples, options)
+                     : m.input == MethodInput::kCorners ? m.solve_corners(in.corners->data, options)
                                                          : m.solve_points(in.points->samples, options);
   r.method = m.name;
   return r;
@@ -101,7 +120,7 @@ DatasetComparison CompareOnDataset(const io::Dataset& dataset,
                                    const ProgressCallback& progress) {
   solver_options.setup = dataset.setup;
   bool need_poses = false;
-  for (const MethodInfo* m : methods) need_poses = need_poses || m->input == MethodInput::kTargetPoses;
+  for (const MethodInfo* m : methods) need_poses = need_poses || m->input != MethodInput::kFixedPoints;
   // Points are always built: they are where every method is scored (spread, cross-validation).
   const DatasetInputs in = PrepareInputs(dataset, options.observations, need_poses, true);
   DatasetComparison c;

@@ -30,6 +30,10 @@ struct CalibrateArgs {
   bool from_images = false;
   std::string detector = "auto";
   PointNoiseFlags noise;
+  std::string pairs = "auto";   // tsai, park: MotionPairOptions::pairs
+  std::string loss = "none";    // reprojection: ReprojectionOptions::loss
+  double loss_scale_px = ReprojectionOptions{}.loss_scale_px;
+  bool refine_intrinsics = false;
 };
 
 nlohmann::json DetectionsJson(const evaluation::Observations& obs) {
@@ -70,7 +74,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   const std::vector<const MethodInfo*> methods = SelectMethods(args.method);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
   bool need_poses = false, need_points = false;
-  for (const MethodInfo* m : methods) (m->input == MethodInput::kTargetPoses ? need_poses : need_points) = true;
+  for (const MethodInfo* m : methods) (m->input == MethodInput::kFixedPoints ? need_points : need_poses) = true;
   const bool point_files = dataset.samples_with_points > 0;
 
   evaluation::ObservationOptions obs_options;
@@ -92,6 +96,14 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
 
   SolverOptions solver_options;
   solver_options.setup = dataset.setup;
+  if (!ParseMotionPairs(args.pairs, &solver_options.motion_pairs.pairs))
+    throw InputError("--pairs " + args.pairs + ": expected auto, consecutive, star, star+consecutive or all");
+  if (!ParseRobustLoss(args.loss, &solver_options.reprojection.loss))
+    throw InputError("--loss " + args.loss + ": expected none, huber or cauchy");
+  solver_options.reprojection.loss_scale_px = args.loss_scale_px;
+  solver_options.reprojection.refine_intrinsics = args.refine_intrinsics;
+  std::string options_why;
+  if (!solver_options.reprojection.IsValid(&options_why)) throw InputError("--loss-scale: " + options_why);
   args.noise.Apply(obs && obs->camera ? obs->camera : dataset.camera, &solver_options);
 
   std::ostringstream head;
@@ -106,6 +118,8 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   for (const RejectedSample& d : dropped) head << "dropped sample " << d.id << ": " << d.reason << "\n";
   if (obs && fp && point_files)
     for (const RejectedSample& d : fp->dropped) head << "dropped sample " << d.id << " (point methods): " << d.reason << "\n";
+
+  const std::optional<evaluation::CornerObservations>& corners = inputs.corners;
 
   std::vector<HandEyeResult> results;
   std::vector<const MethodInfo*> ran;
@@ -167,9 +181,13 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
     const HandEyeResult& r = results[i];
     const fs::path dir = fs::path(staged.path()) / r.method;
     fs::create_directories(dir);
-    context.dropped_before_solving = ran[i]->input == MethodInput::kTargetPoses ? obs->dropped : fp->dropped;
+    context.dropped_before_solving = ran[i]->input == MethodInput::kTargetPoses ? obs->dropped
+                                     : ran[i]->input == MethodInput::kCorners   ? corners->dropped
+                                                                                : fp->dropped;
     nlohmann::json j = report::ResultToJson(r, context);
-    j["input"] = ran[i]->input == MethodInput::kTargetPoses ? "target poses" : "fixed points";
+    j["input"] = ran[i]->input == MethodInput::kTargetPoses ? "target poses"
+                 : ran[i]->input == MethodInput::kCorners   ? "corner pixels"
+                                                            : "fixed points";
     if (spreads[i]) j["point_spread"] = PointSpreadJson(*spreads[i]);
     io::WriteFileAtomic((dir / "result.json").string(), j.dump(2) + "\n");
     if (r.usable()) io::WriteFileAtomic((dir / pose_file).string(), io::FormatVispPoseYaml(r.camera_mount()));
@@ -209,6 +227,10 @@ Runner AddCalibrate(CLI::App& app) {
   sub->add_flag("--calibrate-intrinsics", args->calibrate_intrinsics, "Calibrate the intrinsics from the dataset's images first");
   sub->add_flag("--from-images", args->from_images, "Detect the target in the images even where pose_cPo files exist");
   sub->add_option("--detector", args->detector, "Chessboard detector: auto (classic, then SB) | classic | sb");
+  sub->add_option("--pairs", args->pairs, "tsai, park: motion pairs auto | consecutive | star | star+consecutive | all (auto: all up to 200 samples)");
+  sub->add_option("--loss", args->loss, "reprojection: robust loss none | huber | cauchy (default none: maximum likelihood)");
+  sub->add_option("--loss-scale", args->loss_scale_px, "reprojection: scale of the robust loss, pixels (default 1)");
+  sub->add_flag("--refine-intrinsics", args->refine_intrinsics, "reprojection: also refine fx, fy, cx, cy, k1, k2");
   args->noise.Register(sub);
   return [args](std::ostream& out, std::ostream& err) { return Run(*args, out, err); };
 }

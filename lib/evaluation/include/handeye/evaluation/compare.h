@@ -38,12 +38,15 @@ struct DatasetInputs {
   std::string no_poses;  // why `poses` is empty
   std::optional<FixedPointObservations> points;
   std::string no_points;  // why `points` is empty
+  // Corner pixels of the images the target poses came from (MethodInput::kCorners).
+  std::optional<CornerObservations> corners;
+  std::string no_corners;  // why `corners` is empty
   // One line: layout, setup, how many samples have what.
   std::string summary;
 };
 
-// Builds the target poses when `need_poses` (or when the points come from the board corners) and
-// the fixed points when `need_points`. Throws ObservationError when target poses are needed, the
+// Builds the target poses when `need_poses` (or when the points come from the board corners), the
+// fixed points when `need_points`, and the corner pixels whenever the target poses come from images. Throws ObservationError when target poses are needed, the
 // dataset has no point files, and the poses cannot be built (no intrinsics, no board size...).
 DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions& options,
                             bool need_poses, bool need_points);

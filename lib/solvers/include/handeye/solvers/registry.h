@@ -6,13 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "handeye/geometry/corner_types.h"
 #include "handeye/geometry/fixed_point_types.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye {
 
-// What a method consumes: target poses (AX = XB methods) or fixed-point observations.
-enum class MethodInput { kTargetPoses, kFixedPoints };
+// What a method consumes: target poses (AX = XB methods), fixed-point observations, or the
+// detected corner pixels of every image with the board model and intrinsics (reprojection).
+enum class MethodInput { kTargetPoses, kFixedPoints, kCorners };
 
 struct MethodInfo {
   std::string name;         // --method NAME
@@ -22,9 +24,10 @@ struct MethodInfo {
   MethodInput input = MethodInput::kTargetPoses;
   // The method needs cam_from_target in every sample (every AX = XB method, and Method A).
   bool needs_target_poses = false;
-  // Exactly one of these is set, by `input`.
+  // Exactly one of solve, solve_points, solve_corners is set, by `input`.
   std::function<HandEyeResult(const std::vector<PoseSample>&, const SolverOptions&)> solve;
   std::function<HandEyeResult(const std::vector<FixedPointSample>&, const SolverOptions&)> solve_points;
+  std::function<HandEyeResult(const CornerDataset&, const SolverOptions&)> solve_corners;
   // The method needs a planned motion set (seed 002 grid: pure translations and rotations about the
   // flange origin); `--method all` leaves it out, since random stations never fit it.
   bool needs_plan = false;
