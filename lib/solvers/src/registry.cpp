@@ -33,10 +33,15 @@ MethodInfo OpenCv(const char* name, const char* description, OpenCvMethod method
           nullptr};
 }
 
+std::vector<MethodInfo> GuardAll(std::vector<MethodInfo> methods) {
+  for (MethodInfo& m : methods) m = GuardedMethod(std::move(m));
+  return methods;
+}
+
 }  // namespace
 
 const std::vector<MethodInfo>& Methods() {
-  static const std::vector<MethodInfo> methods = {
+  static const std::vector<MethodInfo> methods = GuardAll({
       OpenCv("opencv-tsai", "Tsai-Lenz 1989 (OpenCV 4.6 cv::calibrateHandEye)", OpenCvMethod::kTsai),
       OpenCv("opencv-park", "Park-Martin 1994, Lie-group least squares (OpenCV)", OpenCvMethod::kPark),
       OpenCv("opencv-horaud", "Horaud-Dornaika 1995, quaternion rotation (OpenCV)",
@@ -72,7 +77,7 @@ const std::vector<MethodInfo>& Methods() {
                  "weights from SolverOptions::fixed_point (depth_sigma_at_1m_m, pixel_sigma_px, "
                  "focal_px); needs 5 samples for one point",
                  &SolveClosedLoop),
-  };
+  });
   return methods;
 }
 

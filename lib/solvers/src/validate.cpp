@@ -4,6 +4,9 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <utility>
+
+#include "handeye/solvers/registry.h"
 
 namespace handeye {
 namespace {
@@ -304,6 +307,117 @@ void FinishFixedPointResult(const std::vector<FixedPointSample>& samples,
   // The lowest point id stands for the target: for a chessboard, corner 0 is the target origin.
   const Pose target = MakePose(Eigen::Matrix3d::Identity(), mean.begin()->second);
   SetAnswer(hand_from_cam, target, status, message, options.setup, result);
+}
+
+namespace {
+
+// Empty when `result` passes the guard, else what is wrong.
+std::string GuardProblem(const std::string& method, Setup setup,
+                         const std::vector<std::string>& input_ids, const HandEyeResult& result) {
+  if (result.method != method) {
+    return "the result names method '" + result.method + "', not '" + method + "'";
+  }
+  if (!result.usable()) {
+    return result.message.empty() ? "a failed result without a message" : "";
+  }
+  if (result.setup != setup) {
+    return std::string("the result is for ") + ToString(result.setup) + ", the input for " +
+           ToString(setup);
+  }
+  std::string why;
+  for (const auto& [name, pose] : {std::pair<const char*, const Pose*>{"camera mount", &result.camera_mount()},
+                                   {"target mount", &result.target_mount()}}) {
+    if (!IsFinite(*pose)) return std::string(name) + " is not finite";
+    if (pose->matrix().row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
+      return std::string(name) + " is not rigid (last row is not 0 0 0 1)";
+    }
+    if (!IsRotation(pose->linear(), 1e-6, &why)) return std::string(name) + ": " + why;
+  }
+  if (result.camera_mount().matrix() == Eigen::Matrix4d::Identity()) {
+    return "camera mount is the untouched identity";
+  }
+  const std::set<std::string> ids(input_ids.begin(), input_ids.end());
+  if (result.residuals.empty()) return "no residual: the result was not finished by FinishResult";
+  if (result.residuals.size() + result.rejected.size() != input_ids.size()) {
+    return std::to_string(result.residuals.size()) + " residuals and " +
+           std::to_string(result.rejected.size()) + " rejected samples for " +
+           std::to_string(input_ids.size()) + " input samples";
+  }
+  for (const SampleResidual& r : result.residuals) {
+    if (ids.count(r.id) == 0) return "a residual names sample '" + r.id + "', which is not in the input";
+    if (!(std::isfinite(r.rotation_deg) && r.rotation_deg >= 0.0 &&
+          std::isfinite(r.translation_m) && r.translation_m >= 0.0)) {
+      return "the residual of sample " + r.id + " is not a finite non-negative number";
+    }
+  }
+  for (const RejectedSample& r : result.rejected) {
+    if (ids.count(r.id) == 0) return "a rejected sample '" + r.id + "' is not in the input";
+  }
+  return "";
+}
+
+}  // namespace
+
+void GuardResult(const std::string& method, Setup setup, const std::vector<std::string>& input_ids,
+                 HandEyeResult* result) {
+  const std::string problem = GuardProblem(method, setup, input_ids, *result);
+  if (problem.empty()) return;
+  const std::string reported = std::string(ToString(result->status)) +
+                               (result->message.empty() ? "" : ": " + result->message);
+  result->method = method;
+  result->setup = setup;
+  result->status = SolveStatus::kNumericalFailure;
+  result->message = "result guard: " + problem + " (the solver reported " + reported + ")";
+  result->flange_from_cam = result->base_from_target = Pose::Identity();
+  result->base_from_cam = result->flange_from_target = Pose::Identity();
+}
+
+namespace {
+
+template <typename Sample>
+std::vector<std::string> IdsOf(const std::vector<Sample>& samples) {
+  std::vector<std::string> ids;
+  ids.reserve(samples.size());
+  for (const Sample& s : samples) ids.push_back(s.id);
+  return ids;
+}
+
+// Runs `solve`; an exception becomes a kNumericalFailure result naming it. Then the guard.
+template <typename Sample, typename Solve>
+HandEyeResult RunGuarded(const std::string& name, const Solve& solve,
+                         const std::vector<Sample>& samples, const SolverOptions& options) {
+  HandEyeResult result;
+  try {
+    result = solve(samples, options);
+  } catch (const std::exception& e) {
+    result = HandEyeResult();
+    result.method = name;
+    result.setup = options.setup;
+    result.status = SolveStatus::kNumericalFailure;
+    result.message = std::string("the solver failed with an exception: ") + e.what();
+    return result;
+  }
+  GuardResult(name, options.setup, IdsOf(samples), &result);
+  return result;
+}
+
+}  // namespace
+
+MethodInfo GuardedMethod(MethodInfo method) {
+  const std::string name = method.name;
+  if (method.solve) {
+    auto inner = std::move(method.solve);
+    method.solve = [name, inner](const std::vector<PoseSample>& s, const SolverOptions& o) {
+      return RunGuarded(name, inner, s, o);
+    };
+  }
+  if (method.solve_points) {
+    auto inner = std::move(method.solve_points);
+    method.solve_points = [name, inner](const std::vector<FixedPointSample>& s, const SolverOptions& o) {
+      return RunGuarded(name, inner, s, o);
+    };
+  }
+  return method;
 }
 
 }  // namespace handeye

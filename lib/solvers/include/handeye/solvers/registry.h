@@ -27,7 +27,12 @@ struct MethodInfo {
   std::function<HandEyeResult(const std::vector<FixedPointSample>&, const SolverOptions&)> solve_points;
 };
 
+// Every entry's solve function is wrapped by GuardedMethod.
 const std::vector<MethodInfo>& Methods();
+// `method` with its solve function wrapped: an exception thrown by the solver becomes
+// kNumericalFailure with its message, and the result passes GuardResult (validate.h). Exposed so
+// that tests can wrap a deliberately broken solver.
+MethodInfo GuardedMethod(MethodInfo method);
 // nullptr when no method has that name.
 const MethodInfo* FindMethod(const std::string& name);
 

@@ -60,4 +60,16 @@ void FinishFixedPointResult(const std::vector<FixedPointSample>& samples,
                             SolveStatus status, const std::string& message,
                             const SolverOptions& options, HandEyeResult* result);
 
+// The guard at the single point where results leave the library: every solve function of the
+// registry (Methods()) runs through it, so no method can bypass it. `sample_count` and `input_ids`
+// describe what the solver was given. A usable result must carry a camera and a target mount that
+// are finite rigid transforms (rotation within 1e-6), a camera mount that is not the untouched
+// identity, the setup it was asked for, and residuals as FinishResult / FinishFixedPointResult
+// build them: one per accepted sample, each id from the input, finite and non-negative, with
+// residuals + rejected = samples. A result that is not usable must say why (non-empty message).
+// A failing result becomes kNumericalFailure, its mounts are reset to identity, and the message
+// says what was wrong and what the solver had reported.
+void GuardResult(const std::string& method, Setup setup, const std::vector<std::string>& input_ids,
+                 HandEyeResult* result);
+
 }  // namespace handeye
