@@ -10,3 +10,4 @@ handeye_add_test(NAME solvers/fixed_point_monte_carlo SOURCES fixed_point_monte_
                  DEPS handeye::solvers handeye::sim handeye::evaluation)
 handeye_add_test(NAME solvers/tcp SOURCES tcp_test.cpp DEPS handeye::solvers handeye::sim)
 handeye_add_test(NAME solvers/guard SOURCES guard_test.cpp DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/properties SOURCES properties_test.cpp DEPS handeye::solvers handeye::sim)
