@@ -13,6 +13,8 @@ packages=(
   nlohmann-json3-dev   # result.json
   libcli11-dev         # command-line parsing
   libgtest-dev libgmock-dev googletest  # unit tests through ctest
+  ccache               # faster rebuilds (scripts/build.sh, scripts/sanitize.sh use it when present)
+  clang-14 libclang-rt-14-dev  # libFuzzer targets (scripts/fuzz.sh, docs/reliability.md)
 )
 
 missing=()
