@@ -4,3 +4,6 @@ handeye_add_test(NAME cli/real_datasets SOURCES real_datasets_test.cpp cli_helpe
 handeye_add_test(NAME cli/fixed_point SOURCES fixed_point_test.cpp cli_helpers.cpp DEPS handeye::cli)
 handeye_add_test(NAME cli/fixed_point_bad_input SOURCES fixed_point_bad_input_test.cpp cli_helpers.cpp DEPS handeye::cli)
 handeye_add_test(NAME cli/jin3d SOURCES jin3d_test.cpp cli_helpers.cpp DEPS handeye::cli)
+handeye_add_test(NAME cli/reliability SOURCES reliability_test.cpp cli_helpers.cpp DEPS handeye::cli)
+target_compile_definitions(test_cli_reliability PRIVATE HANDEYE_CLI_BINARY="$<TARGET_FILE:handeye>")
+add_dependencies(test_cli_reliability handeye)

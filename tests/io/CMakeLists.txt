@@ -4,3 +4,5 @@ handeye_add_test(NAME io/truth_manifest SOURCES truth_manifest_test.cpp DEPS han
 handeye_add_test(NAME io/file_util SOURCES file_util_test.cpp DEPS handeye::io)
 handeye_add_test(NAME io/dataset SOURCES dataset_test.cpp DEPS handeye::io)
 handeye_add_test(NAME io/points SOURCES points_test.cpp DEPS handeye::io)
+handeye_add_test(NAME io/plausibility SOURCES plausibility_test.cpp DEPS handeye::io)
+handeye_add_test(NAME io/fuzz_regressions SOURCES fuzz_regressions_test.cpp DEPS handeye::io)

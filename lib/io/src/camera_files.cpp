@@ -373,6 +373,22 @@ void WriteVispCameraXml(const std::string& path, const CameraIntrinsics& camera,
   WriteFileAtomic(path, content);
 }
 
+namespace {
+
+// cv::FileStorage allocates rows x cols before it reads the data: a malformed size would ask for
+// gigabytes (found by tests/fuzz). Camera matrices and distortion vectors are at most 14 long.
+void CheckMatrixSize(const cv::FileNode& n, const std::string& path, const std::string& what) {
+  if (!n.isMap()) return;  // a plain list: its length is that of the text
+  for (const char* key : {"rows", "cols"}) {
+    const cv::FileNode v = n[key];
+    if (v.empty() || !v.isInt() || static_cast<int>(v) < 1 || static_cast<int>(v) > 16) {
+      throw IoError(path, "", what + " '" + key + "' must be an integer from 1 to 16");
+    }
+  }
+}
+
+}  // namespace
+
 CameraIntrinsics ReadOpenCvCameraYaml(const std::string& path) {
   const std::string text = ReadFileToString(path);
   cv::FileStorage fs;
@@ -386,6 +402,7 @@ CameraIntrinsics ReadOpenCvCameraYaml(const std::string& path) {
   try {
     cv::Mat k, d;
     if (fs["camera_matrix"].empty()) throw IoError(path, "", "no 'camera_matrix'");
+    CheckMatrixSize(fs["camera_matrix"], path, "'camera_matrix'");
     fs["camera_matrix"] >> k;
     if (k.rows != 3 || k.cols != 3) {
       throw IoError(path, "", "'camera_matrix' must be 3x3, found " + std::to_string(k.rows) + "x" +
@@ -401,6 +418,7 @@ CameraIntrinsics ReadOpenCvCameraYaml(const std::string& path) {
     c.cx_px = k.at<double>(0, 2);
     c.cy_px = k.at<double>(1, 2);
     if (!fs["distortion_coefficients"].empty()) {
+      CheckMatrixSize(fs["distortion_coefficients"], path, "'distortion_coefficients'");
       fs["distortion_coefficients"] >> d;
       d.convertTo(d, CV_64F);
       const int n = static_cast<int>(d.total());

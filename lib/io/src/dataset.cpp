@@ -1,4 +1,5 @@
 #include "handeye/io/dataset.h"
+#include "handeye/io/plausibility.h"
 
 #include <algorithm>
 #include <cctype>
@@ -190,6 +191,13 @@ BoardFacts ReadChessboardDataTxt(const std::string& path) {
   std::smatch m;
   if (!std::regex_match(lines[1], m, size_re)) {
     throw IoError(path, "", "line 2: expected '<cols> x <rows>' inner corners, found '" + lines[1] + "'");
+  }
+  // At least 2 x 2 inner corners (BoardSpec::IsValid); more than 4 digits is no printed board
+  // (and would overflow std::stoi).
+  for (int k : {1, 2}) {
+    if (m[k].str().size() > 4 || std::stoi(m[k].str()) < 2) {
+      throw IoError(path, "", "line 2: inner corners must be 2 to 9999 per side, found '" + lines[1] + "'");
+    }
   }
   BoardFacts f;
   f.cols = std::stoi(m[1].str());
@@ -511,6 +519,12 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
                          " but the dataset is loaded as " + ToString(ds.setup));
     }
   }
+
+  // ---- Units: magnitudes a robot cell can have (plausibility.h).
+  const bool jin = ds.layout == "jin3d";
+  CheckUnitPlausibility(&ds, jin ? manifest.robot_translation_scale_to_m.value_or(1e-3) : robot_scale,
+                        manifest.robot_translation_scale_to_m ? "dataset.yaml robot_poses.translation_unit"
+                                                              : std::string("the ") + ds.layout + " default");
 
   for (const DatasetSample& s : ds.samples) ds.samples_with_points += s.points.empty() ? 0 : 1;
   std::stable_sort(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& a, const DatasetSample& b) {

@@ -72,7 +72,11 @@ void RejectUnknownKeys(const YAML::Node& node, std::initializer_list<const char*
                        const std::string& file, const std::string& where) {
   if (!node.IsMap()) throw IoError(file, "", where + " must be a map of keys");
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+    // A complex key ("? [a, b]: x") is a list or map: yaml-cpp cannot convert it to text.
+    if (!kv.first.IsScalar()) {
+      throw IoError(file, "", "a key in " + where + " is a list or map, expected a plain name");
+    }
+    const std::string key = kv.first.Scalar();
     bool known = false;
     std::string list;
     for (const char* a : allowed) {

@@ -77,13 +77,19 @@ Truth ReadTruthYaml(const std::string& path) {
                                      "base_from_cam", "flange_from_target", "points_in_base"},
                               path, "truth.yaml");
   Truth truth;
+  // A list or map where text belongs would make yaml-cpp throw its own exception: say it here.
+  for (const char* key : {"setup", "description"}) {
+    if (root[key] && !root[key].IsScalar()) {
+      throw IoError(path, "", std::string("'") + key + "' must be text, found a list or map");
+    }
+  }
   if (root["setup"]) {
-    const std::string s = root["setup"].as<std::string>();
+    const std::string s = root["setup"].Scalar();
     const auto setup = ParseSetup(s);
     if (!setup) throw IoError(path, "", "'setup' must be eye-in-hand or eye-to-hand, found '" + s + "'");
     truth.setup = *setup;
   }
-  if (root["description"]) truth.description = root["description"].as<std::string>();
+  if (root["description"]) truth.description = root["description"].Scalar();
   if (truth.setup == Setup::kEyeInHand) {
     truth.flange_from_cam = ReadPose(root, "flange_from_cam", path);
     truth.base_from_target = ReadPose(root, "base_from_target", path);

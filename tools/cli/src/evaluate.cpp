@@ -16,6 +16,7 @@
 #include "handeye/evaluation/observations.h"
 #include "handeye/io/file_util.h"
 #include "handeye/io/points.h"
+#include "handeye/report/result_read.h"
 #include "handeye/solvers/registry.h"
 
 namespace handeye::cli {
@@ -41,40 +42,17 @@ struct LoadedResult {
   Pose mount = Pose::Identity();
 };
 
-Pose PoseFromJson(const nlohmann::json& j, const std::string& file) {
-  Pose p = Pose::Identity();
-  try {
-    for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) p.matrix()(r, c) = j.at("matrix").at(r).at(c).get<double>();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file + ": malformed pose matrix: " + e.what());
-  }
-  return p;
-}
-
+// The one reader of result.json (lib/report): it rejects a non-finite or non-rigid mount.
 LoadedResult ReadResult(const fs::path& file, Setup setup) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot read");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file.string() + ": not a result.json: " + e.what());
-  }
+  const report::ResultRecord rec =
+      report::ReadResultJson(file.string(), setup, file.parent_path().filename().string());
   LoadedResult r;
   r.dir = file.parent_path().string();
-  r.method = j.value("method", file.parent_path().filename().string());
-  r.status = j.value("status", "");
-  r.message = j.value("message", "");
-  r.usable = j.value("usable", false);
-  if (r.usable) {
-    const char* key = setup == Setup::kEyeInHand ? "flange_from_cam" : "base_from_cam";
-    if (!j.contains(key)) {
-      throw InputError(file.string() + ": no '" + key + "' (the result is for " + j.value("setup", "?") +
-                       ", the dataset is " + ToString(setup) + ")");
-    }
-    r.mount = PoseFromJson(j.at(key), file.string());
-  }
+  r.method = rec.method;
+  r.status = rec.status;
+  r.message = rec.message;
+  r.usable = rec.usable;
+  r.mount = rec.camera_mount;
   return r;
 }
 

@@ -1,0 +1,96 @@
+#include "handeye/io/plausibility.h"
+
+#include <algorithm>
+#include <sstream>
+#include <vector>
+
+#include "handeye/io/error.h"
+
+namespace handeye::io {
+namespace {
+
+std::string Fmt(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+// The file of a pose source "dir/RobotPosesVec.txt row 3" -> "dir/RobotPosesVec.txt".
+std::string FileOf(const std::string& source) {
+  const auto row = source.rfind(" row ");
+  return row == std::string::npos ? source : source.substr(0, row);
+}
+
+struct Median {
+  double value = 0.0;
+  std::size_t index = 0;  // the sample at the median
+};
+
+Median MedianOf(std::vector<std::pair<double, std::size_t>> v) {
+  std::sort(v.begin(), v.end());
+  const auto& m = v[v.size() / 2];
+  return {m.first, m.second};
+}
+
+}  // namespace
+
+void CheckUnitPlausibility(Dataset* ds, double robot_scale_to_m, const std::string& robot_unit_source) {
+  const std::string unit = robot_scale_to_m == 1.0 ? "m" : "mm";
+  if (!ds->samples.empty()) {
+    std::vector<std::pair<double, std::size_t>> d;
+    for (std::size_t i = 0; i < ds->samples.size(); ++i)
+      d.push_back({ds->samples[i].base_from_flange.translation().norm(), i});
+    const Median m = MedianOf(d);
+    const DatasetSample& s = ds->samples[m.index];
+    const std::string file = FileOf(s.pose_source);
+    const std::string what = "robot flange positions: median |t| = " + Fmt(m.value) + " m over " +
+                             std::to_string(d.size()) + " samples (sample " + s.id + " at the median), " +
+                             "read as " + unit + " (" + robot_unit_source + ")";
+    if (m.value > kMaxFlangeDistanceErrorM) {
+      throw IoError(file, "", what + "; a robot flange is 5 cm to 3 m from its base: the file looks like " +
+                                  (unit == "m" ? "millimetres" : "a smaller unit than mm") +
+                                  ". Declare robot_poses: {translation_unit: mm} in dataset.yaml");
+    }
+    if (unit == "mm" && m.value < kMinFlangeDistanceErrorM) {
+      throw IoError(file, "", what + "; a robot flange is 5 cm to 3 m from its base: the file looks like "
+                                     "metres. Declare robot_poses: {translation_unit: m} in dataset.yaml");
+    }
+    if (m.value > kMaxFlangeDistanceM || m.value < kMinFlangeDistanceM) {
+      ds->notes.push_back(file + ": " + what + ", outside the plausible 0.05-3 m of a robot arm: check the unit");
+    }
+  }
+
+  std::vector<std::pair<double, std::size_t>> targets;
+  for (std::size_t i = 0; i < ds->samples.size(); ++i)
+    if (ds->samples[i].cam_from_target) targets.push_back({ds->samples[i].cam_from_target->translation().norm(), i});
+  if (!targets.empty()) {
+    const Median m = MedianOf(targets);
+    const std::string what = "camera-to-target distances: median |t| = " + Fmt(m.value) + " m over " +
+                             std::to_string(targets.size()) + " target pose files (sample " +
+                             ds->samples[m.index].id + " at the median)";
+    const std::string file = ds->dir + " (pose_cPo files)";
+    if (m.value > kMaxTargetDistanceErrorM) {
+      throw IoError(file, "", what + "; a camera sees its target from 5 cm to a few metres: the files look "
+                                     "like millimetres (pose_cPo files are metres)");
+    }
+    if (m.value > kMaxTargetDistanceM || m.value < kMinTargetDistanceM) {
+      ds->notes.push_back(file + ": " + what + ", outside the plausible 0.05-5 m: check the unit");
+    }
+  }
+
+  if (ds->board && ds->board->square_m > 0.0) {
+    const double q = ds->board->square_m;
+    const std::string what = "board square size " + Fmt(q) + " m (from " + ds->board_source + ")";
+    if (q > kMaxSquareErrorM) {
+      throw IoError(ds->dir, "", what + " is larger than any printed board: it looks like mm given "
+                                              "as m (write e.g. 26.2mm or 0.0262)");
+    }
+    if (q < kMinSquareErrorM) {
+      throw IoError(ds->dir, "", what + " is smaller than any printed board: it looks like m given "
+                                              "as mm");
+    }
+  }
+}
+
+}  // namespace handeye::io

@@ -1,0 +1,2 @@
+? htype: # h2dchdescriptionessboard
+  inner_corners:e [eye dataset 9m
