@@ -5,6 +5,8 @@ project(handeye VERSION 0.1.0 LANGUAGES CXX)
 option(HANDEYE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(HANDEYE_BUILD_TOOLS "Build the handeye command-line tool" ON)
 option(HANDEYE_WARNINGS_AS_ERRORS "Treat warnings in our own code as errors" OFF)
+# libFuzzer targets for every file parser (tests/fuzz, scripts/fuzz.sh); needs clang.
+option(HANDEYE_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -32,6 +34,10 @@ if(HANDEYE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(HANDEYE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Package export: find_package(handeye) from an installed tree (tests/install proves it).
