@@ -59,5 +59,11 @@ TEST(FuzzRegressions, OpenCvCameraYamlWithAHugeMatrixSize) {
                 "must be an integer from 1 to 16");
 }
 
+TEST(FuzzRegressions, OpenCvCameraYamlThatMakesOpenCvThrowLengthError) {
+  // OpenCV's YAML reader threw std::length_error (basic_string::_M_create) out of this input.
+  ExpectIoError(Regression("camera_yaml_length_error.yaml"), [](const std::string& p) { ReadOpenCvCameraYaml(p); },
+                "OpenCV");
+}
+
 }  // namespace
 }  // namespace handeye::io

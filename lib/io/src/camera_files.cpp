@@ -8,6 +8,7 @@
 #include <cstring>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "handeye/io/error.h"
@@ -396,6 +397,9 @@ CameraIntrinsics ReadOpenCvCameraYaml(const std::string& path) {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   } catch (const cv::Exception& e) {
     throw IoError(path, "", "malformed OpenCV YAML: " + e.msg);
+  } catch (const std::length_error& e) {
+    // OpenCV 4.6's YAML reader lets this out of some malformed input (found by tests/fuzz).
+    throw IoError(path, "", std::string("malformed OpenCV YAML: OpenCV's parser failed: ") + e.what());
   }
   if (!fs.isOpened()) throw IoError(path, "", "cannot parse as OpenCV FileStorage YAML");
   CameraIntrinsics c;
@@ -447,6 +451,8 @@ CameraIntrinsics ReadOpenCvCameraYaml(const std::string& path) {
     }
   } catch (const cv::Exception& e) {
     throw IoError(path, "", "cannot read intrinsics: " + e.msg);
+  } catch (const std::length_error& e) {
+    throw IoError(path, "", std::string("cannot read intrinsics: OpenCV's parser failed: ") + e.what());
   }
   CheckIntrinsics(c, path);
   return c;
