@@ -16,6 +16,8 @@ packages=(
   gnuplot-nox          # the comparison report's plots (SVG terminal)
   chromium chromium-driver  # the report's browser test (headless screenshot)
   libbenchmark-dev     # tools/bench: Google Benchmark suite (docs/benchmarks.md)
+  ccache               # faster rebuilds (scripts/build.sh, scripts/sanitize.sh use it when present)
+  clang-14 libclang-rt-14-dev  # libFuzzer targets (scripts/fuzz.sh, docs/reliability.md)
 )
 
 missing=()

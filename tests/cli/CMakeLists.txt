@@ -8,3 +8,6 @@ handeye_add_test(NAME cli/compare SOURCES compare_test.cpp cli_helpers.cpp DEPS 
 handeye_add_test(NAME cli/grid SOURCES grid_test.cpp cli_helpers.cpp DEPS handeye::cli)
 handeye_add_test(NAME cli/detect SOURCES detect_test.cpp cli_helpers.cpp DEPS handeye::cli)
 handeye_add_test(NAME cli/reprojection SOURCES reprojection_cli_test.cpp cli_helpers.cpp DEPS handeye::cli)
+handeye_add_test(NAME cli/reliability SOURCES reliability_test.cpp cli_helpers.cpp DEPS handeye::cli)
+target_compile_definitions(test_cli_reliability PRIVATE HANDEYE_CLI_BINARY="$<TARGET_FILE:handeye>")
+add_dependencies(test_cli_reliability handeye)

@@ -16,3 +16,5 @@ handeye_add_test(NAME solvers/linear_tsai_park SOURCES linear_tsai_park_test.cpp
                  DEPS handeye::solvers handeye::sim)
 handeye_add_test(NAME solvers/reprojection_monte_carlo SOURCES reprojection_monte_carlo_test.cpp
                  DEPS handeye::solvers handeye::sim handeye::evaluation)
+handeye_add_test(NAME solvers/guard SOURCES guard_test.cpp DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/properties SOURCES properties_test.cpp DEPS handeye::solvers handeye::sim)

@@ -37,10 +37,15 @@ MethodInfo OpenCv(const char* name, const char* description, OpenCvMethod method
           nullptr, nullptr};
 }
 
+std::vector<MethodInfo> GuardAll(std::vector<MethodInfo> methods) {
+  for (MethodInfo& m : methods) m = GuardedMethod(std::move(m));
+  return methods;
+}
+
 }  // namespace
 
 const std::vector<MethodInfo>& Methods() {
-  static const std::vector<MethodInfo> methods = {
+  static const std::vector<MethodInfo> methods = GuardAll({
       OpenCv("opencv-tsai", "Tsai-Lenz 1989 (OpenCV 4.6 cv::calibrateHandEye)", OpenCvMethod::kTsai),
       OpenCv("opencv-park", "Park-Martin 1994, Lie-group least squares (OpenCV)", OpenCvMethod::kPark),
       OpenCv("opencv-horaud", "Horaud-Dornaika 1995, quaternion rotation (OpenCV)",
@@ -98,7 +103,7 @@ const std::vector<MethodInfo>& Methods() {
        "needs the images: not available from pose_cPo files alone (docs/METHOD_REPROJECTION.md)",
        MethodInput::kCorners, true, nullptr, nullptr,
        [](const CornerDataset& d, const SolverOptions& o) { return SolveReprojection(d, o); }},
-  };
+  });
   return methods;
 }
 
