@@ -383,12 +383,12 @@ std::vector<std::string> IdsOf(const std::vector<Sample>& samples) {
 }
 
 // Runs `solve`; an exception becomes a kNumericalFailure result naming it. Then the guard.
-template <typename Sample, typename Solve>
-HandEyeResult RunGuarded(const std::string& name, const Solve& solve,
-                         const std::vector<Sample>& samples, const SolverOptions& options) {
+template <typename Input, typename Solve>
+HandEyeResult RunGuarded(const std::string& name, const Solve& solve, const Input& input,
+                         const std::vector<std::string>& ids, const SolverOptions& options) {
   HandEyeResult result;
   try {
-    result = solve(samples, options);
+    result = solve(input, options);
   } catch (const std::exception& e) {
     result = HandEyeResult();
     result.method = name;
@@ -397,7 +397,7 @@ HandEyeResult RunGuarded(const std::string& name, const Solve& solve,
     result.message = std::string("the solver failed with an exception: ") + e.what();
     return result;
   }
-  GuardResult(name, options.setup, IdsOf(samples), &result);
+  GuardResult(name, options.setup, ids, &result);
   return result;
 }
 
@@ -408,13 +408,19 @@ MethodInfo GuardedMethod(MethodInfo method) {
   if (method.solve) {
     auto inner = std::move(method.solve);
     method.solve = [name, inner](const std::vector<PoseSample>& s, const SolverOptions& o) {
-      return RunGuarded(name, inner, s, o);
+      return RunGuarded(name, inner, s, IdsOf(s), o);
     };
   }
   if (method.solve_points) {
     auto inner = std::move(method.solve_points);
     method.solve_points = [name, inner](const std::vector<FixedPointSample>& s, const SolverOptions& o) {
-      return RunGuarded(name, inner, s, o);
+      return RunGuarded(name, inner, s, IdsOf(s), o);
+    };
+  }
+  if (method.solve_corners) {
+    auto inner = std::move(method.solve_corners);
+    method.solve_corners = [name, inner](const CornerDataset& d, const SolverOptions& o) {
+      return RunGuarded(name, inner, d, IdsOf(d.samples), o);
     };
   }
   return method;
