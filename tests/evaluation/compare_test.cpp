@@ -14,8 +14,9 @@ namespace {
 
 std::vector<const MethodInfo*> AllMethods() {
   std::vector<const MethodInfo*> m;
+  // Not the grid methods (planned motions only) nor the corner method (images only).
   for (const MethodInfo& info : Methods())
-    if (!info.needs_plan) m.push_back(&info);  // the grid methods need planned motions
+    if (!info.needs_plan && info.input != MethodInput::kCorners) m.push_back(&info);
   return m;
 }
 
@@ -44,13 +45,14 @@ io::Dataset NoiseFreeDataset(std::uint64_t seed) {
 TEST(CompareOnDataset, NoiseFreeEveryMethodRecoversTheTruthAndTheyAgree) {
   const io::Dataset d = NoiseFreeDataset(test::TestSeed());
   int calls = 0, last_done = 0;
-  const DatasetComparison c = CompareOnDataset(d, AllMethods(), SolverOptions{}, CompareOptions{},
-                                               [&](const Progress& p) { ++calls; last_done = p.done; EXPECT_EQ(p.total, static_cast<int>(Methods().size())); });
-  EXPECT_EQ(calls, static_cast<int>(Methods().size()));
+  const std::vector<const MethodInfo*> methods = AllMethods();
+  const DatasetComparison c = CompareOnDataset(d, methods, SolverOptions{}, CompareOptions{},
+                                               [&](const Progress& p) { ++calls; last_done = p.done; EXPECT_EQ(p.total, static_cast<int>(methods.size())); });
+  EXPECT_EQ(calls, static_cast<int>(methods.size()));
   EXPECT_EQ(last_done, calls);
   EXPECT_EQ(c.name, "noise-free");
   EXPECT_EQ(c.truth_points_source, "truth.yaml target pose and the board corners");
-  ASSERT_EQ(c.runs.size(), Methods().size());
+  ASSERT_EQ(c.runs.size(), methods.size());
   for (const MethodRun& run : c.runs) {
     SCOPED_TRACE("method=" + run.method);
     ASSERT_TRUE(run.ran) << run.not_run_reason;

@@ -184,10 +184,13 @@ TEST(GuardRegistry, EveryMethodAnswersBadInputWithAStatus) {
   for (const MethodInfo& m : Methods()) {
     SCOPED_TRACE(m.name);
     HandEyeResult r;
-    ASSERT_NO_THROW(r = m.input == MethodInput::kTargetPoses ? m.solve(poses, {}) : m.solve_points(points, {}));
+    // The corner method gets a dataset without a single image.
+    ASSERT_NO_THROW(r = m.input == MethodInput::kTargetPoses ? m.solve(poses, {})
+                        : m.input == MethodInput::kCorners   ? m.solve_corners(CornerDataset{}, {})
+                                                             : m.solve_points(points, {}));
     EXPECT_EQ(r.method, m.name);
     EXPECT_FALSE(r.message.empty());
-    if (m.input == MethodInput::kFixedPoints) {
+    if (m.input != MethodInput::kTargetPoses) {
       EXPECT_FALSE(r.usable());
     }
   }

@@ -51,7 +51,7 @@ std::string TestName(const ::testing::TestParamInfo<std::string>& info) {
 std::vector<std::string> NamesOf(MethodInput input) {
   std::vector<std::string> names;
   for (const MethodInfo& m : Methods())
-    if (m.input == input) names.push_back(m.name);
+    if (m.input == input && !m.needs_plan) names.push_back(m.name);
   return names;
 }
 
@@ -336,13 +336,19 @@ TEST_F(FixedPointScene, OneGrossOutlierMovesARobustAnswerLessThanTheNoise) {
 INSTANTIATE_TEST_SUITE_P(Registry, FixedPointMethodProperties,
                          ::testing::ValuesIn(NamesOf(MethodInput::kFixedPoints)), TestName);
 
-// Every method is in one of the two suites above: a method of a new input kind must get its own
-// version of these properties before it can be registered.
+// Every method is in one of the two suites above, except the two kinds that random stations cannot
+// feed: the grid methods (planned motions only; their order, frame and unit checks are in
+// solvers/grid) and the corner method (images; solvers/reprojection). These are listed here by
+// name, so a new method of any other kind must get its own version of these properties before it
+// can be registered.
 TEST(Properties, EveryRegisteredMethodIsCovered) {
-  for (const MethodInfo& m : Methods()) {
-    SCOPED_TRACE(m.name);
-    EXPECT_TRUE(m.input == MethodInput::kTargetPoses || m.input == MethodInput::kFixedPoints);
-  }
+  std::vector<std::string> uncovered;
+  for (const MethodInfo& m : Methods())
+    if (m.needs_plan || m.input == MethodInput::kCorners) uncovered.push_back(m.name);
+    else EXPECT_TRUE(m.input == MethodInput::kTargetPoses || m.input == MethodInput::kFixedPoints) << m.name;
+  EXPECT_EQ(uncovered, (std::vector<std::string>{"grid", "grid-directions-circle", "grid-directions-two-point",
+                                                  "grid-registration-circle", "grid-registration-two-point",
+                                                  "grid-sphere", "grid-linear", "reprojection"}));
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <set>
 
 namespace handeye::evaluation {
 namespace {
@@ -67,8 +68,6 @@ DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions
     } catch (const ObservationError& e) {
       in.no_corners = e.what();
     }
-  } else {
-    in.no_corners = in.no_poses.empty() ? "no target poses were built" : in.no_poses;
   }
   in.summary = dataset.layout + ", " + ToString(dataset.setup) + ": " +
                std::to_string(dataset.samples.size()) + " samples";
@@ -98,7 +97,8 @@ std::string WhyNotRun(const MethodInfo& m, const DatasetInputs& in, const Solver
   }
   if (m.input == MethodInput::kCorners) {
     if (!m.solve_corners) return "the registry entry has no corner solver";
-    if (!in.corners) return "needs the corner pixels of chessboard images: " + in.no_corners;
+    if (!in.poses) return "needs target poses from chessboard images (corner pixels): " + in.no_poses;
+    if (!in.corners) return in.no_corners;
     if (static_cast<int>(in.corners->data.samples.size()) < options.min_samples)
       return "only " + std::to_string(in.corners->data.samples.size()) + " samples have detected corners; at least " + min_text + " are needed";
     return "";
@@ -165,7 +165,9 @@ DatasetComparison CompareOnDataset(const io::Dataset& dataset,
       run.result = RunMethod(*m, in, solver_options);
       run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       run.ran = true;
-      run.dropped_before_solving = m->input == MethodInput::kTargetPoses ? in.poses->dropped : in.points->dropped;
+      run.dropped_before_solving = m->input == MethodInput::kTargetPoses ? in.poses->dropped
+                                   : m->input == MethodInput::kCorners   ? in.corners->dropped
+                                                                         : in.points->dropped;
       const HandEyeResult& r = run.result;
       if (r.usable()) {
         if (dataset.truth) run.truth_error = CompareToTruth(r, *dataset.truth);
@@ -186,6 +188,18 @@ DatasetComparison CompareOnDataset(const io::Dataset& dataset,
             PointSolver solve;
             if (m->input == MethodInput::kFixedPoints) {
               solve = m->solve_points;
+            } else if (m->input == MethodInput::kCorners) {
+              // The corner images of the training samples, by id.
+              const CornerDataset& all = in.corners->data;
+              solve = [m, &all](const std::vector<FixedPointSample>& train, const SolverOptions& o) {
+                std::set<std::string> ids;
+                for (const FixedPointSample& s : train) ids.insert(s.id);
+                CornerDataset d = all;
+                d.samples.clear();
+                for (const CornerSample& s : all.samples)
+                  if (ids.count(s.id)) d.samples.push_back(s);
+                return m->solve_corners(d, o);
+              };
             } else if (PoseSamplesOf(in.points->samples)) {
               solve = [m](const std::vector<FixedPointSample>& train, const SolverOptions& o) {
                 return m->solve(*PoseSamplesOf(train), o);
