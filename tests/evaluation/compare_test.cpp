@@ -131,13 +131,15 @@ TEST(RunMonteCarlo, DeterministicBoundScalesWithNoiseAndStatisticsAreOrdered) {
   o.noise_levels = {0.5, 1.0};
   o.scene.outlier_count = 0;
   o.seed = test::TestSeed();
-  const std::vector<const MethodInfo*> methods = {FindMethod("opencv-park"), FindMethod("method-b")};
+  // One method of each input kind: target poses, fixed points, corner pixels.
+  const std::vector<const MethodInfo*> methods = {FindMethod("opencv-park"), FindMethod("method-b"),
+                                                  FindMethod("reprojection")};
   int calls = 0;
   const MonteCarloResult r = RunMonteCarlo(methods, o, [&](const Progress& p) { ++calls; EXPECT_EQ(p.total, 8); });
   EXPECT_EQ(calls, 8);
-  ASSERT_EQ(r.methods.size(), 2u);
+  ASSERT_EQ(r.methods.size(), 3u);
   ASSERT_EQ(r.levels.size(), 2u);
-  ASSERT_EQ(r.cells.size(), 4u);
+  ASSERT_EQ(r.cells.size(), 6u);
   for (const MonteCarloCell& c : r.cells) {
     SCOPED_TRACE(c.method + " at " + std::to_string(c.noise_level));
     EXPECT_EQ(c.trials, 4);

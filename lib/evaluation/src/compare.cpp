@@ -98,7 +98,8 @@ std::string WhyNotRun(const MethodInfo& m, const DatasetInputs& in, const Solver
   if (m.input == MethodInput::kCorners) {
     if (!m.solve_corners) return "the registry entry has no corner solver";
     if (!in.poses) return "needs target poses from chessboard images (corner pixels): " + in.no_poses;
-    if (!in.corners) return in.no_corners;
+    if (!in.corners)
+      return in.no_corners.empty() ? std::string("needs the corner pixels of chessboard images") : in.no_corners;
     if (static_cast<int>(in.corners->data.samples.size()) < options.min_samples)
       return "only " + std::to_string(in.corners->data.samples.size()) + " samples have detected corners; at least " + min_text + " are needed";
     return "";

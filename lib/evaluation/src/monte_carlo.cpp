@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "handeye/evaluation/crb.h"
+#include "handeye/sim/corners.h"
 
 namespace handeye::evaluation {
 namespace {
@@ -74,6 +75,7 @@ MonteCarloResult RunMonteCarlo(const std::vector<const MethodInfo*>& methods,
     shape.points = FixedPointObservations{scene.train, {}, "simulation", true};
     shape.poses = Observations{};
     shape.poses->samples = *PoseSamplesOf(scene.train);
+    shape.corners = CornerObservations{sim::Yang2025Corners(scene), {}};
   }
   std::vector<const MethodInfo*> runnable;
   SolverOptions base_options;
@@ -116,6 +118,7 @@ MonteCarloResult RunMonteCarlo(const std::vector<const MethodInfo*>& methods,
       in.points = FixedPointObservations{scene.train, {}, "simulation", true};
       in.poses = Observations{};
       in.poses->samples = *PoseSamplesOf(scene.train);
+      in.corners = CornerObservations{sim::Yang2025Corners(scene), {}};
       const FixedPointCrb crb = FixedPointCramerRao(scene.train_true, scene.flange_from_cam, solver_options);
       if (crb.ok) {
         lv.crb_rotation_deg += crb.rotation_rms_deg;
