@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: compare every method on every bundled dataset, on seed 000's simulated experiment
 # (with its 20 test images, for Table 2), and in a 200-trial Monte Carlo of that experiment at three
-# noise levels; write one report folder and say where it is (docs/REPORT.md tells how to read it).
+# noise levels, and seed 002's repeatability (200 runs of its jia2024 scenario); write one report
+# folder and say where it is (docs/REPORT.md tells how to read it).
 # Needs only this repository (datasets/ is made by `handeye simulate`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,5 +15,5 @@ args=()
 for d in datasets/*/; do args+=(--dataset "${d%/}"); done
 args+=(--dataset "$out/sim-yang2025")
 "$he" compare "${args[@]}" --methods all \
-  --scenario yang2025 --trials 200 --noise 0.5,1,2 --seed 1 --out "$out/report"
+  --scenario yang2025 --trials 200 --noise 0.5,1,2 --seed 1 --repeatability-runs 200 --out "$out/report"
 echo "main job done: open $(pwd)/$out/report/index.html"

@@ -13,6 +13,7 @@
 #include "handeye/cli/cli.h"
 #include "handeye/evaluation/compare.h"
 #include "handeye/evaluation/monte_carlo.h"
+#include "handeye/evaluation/repeatability.h"
 #include "handeye/report/compare_report.h"
 
 namespace handeye::cli {
@@ -37,6 +38,8 @@ struct CompareArgs {
   std::string points = "0";
   int outliers = 2;
   bool progress = false, no_progress = false;
+  // Seed 002 repeatability (jia2024 scenario): runs, 0 for none.
+  int repeatability_runs = 0;
 };
 
 std::vector<double> ParseList(const std::string& text, const std::string& flag) {
@@ -129,6 +132,19 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
     rep.monte_carlo = evaluation::RunMonteCarlo(methods, mc, ProgressPrinter(err, show, "monte carlo"));
   }
 
+  if (args.repeatability_runs < 0) throw InputError("--repeatability-runs must be >= 0, got " + std::to_string(args.repeatability_runs));
+  if (args.repeatability_runs > 0) {
+    evaluation::RepeatabilityOptions ro;
+    ro.runs = args.repeatability_runs;
+    ro.seed = args.seed;
+    const std::string source = "handeye repeatability --scenario jia2024 --runs " + std::to_string(ro.runs) +
+                               " --seed " + std::to_string(ro.seed) + " (the same run, inside compare)";
+    const evaluation::RepeatabilityResult rr = evaluation::RunRepeatability(ro);
+    rep.repeatability = report::RepeatabilityTables(rr, source);
+    rep.touch_points = report::TouchPointErrorsOf(rr, source);
+    out << "repeatability jia2024: " << ro.methods.size() << " methods x " << ro.runs << " runs\n";
+  }
+
   StagedDir staged(args.out);
   report::WriteCompareReport(rep, staged.path());
   staged.Commit();
@@ -175,6 +191,9 @@ Runner AddCompare(CLI::App& app) {
   sub->add_option("--samples", args->samples, "Monte Carlo training samples per trial (default 20)");
   sub->add_option("--points", args->points, "Monte Carlo corner ids measured per sample: one id (default 0, the paper's P) or 'all'");
   sub->add_option("--outliers", args->outliers, "Monte Carlo outlier samples per trial (default 2, as in the paper)");
+  sub->add_option("--repeatability-runs", args->repeatability_runs,
+                  "Seed 002 Tables 1-2: this many repeated calibrations of the jia2024 scenario (grid, "
+                  "opencv-tsai, opencv-park; default 0: none)");
   sub->add_flag("--progress", args->progress, "Show progress on stderr even when it is not a terminal");
   sub->add_flag("--no-progress", args->no_progress, "Never show progress");
   return [args](std::ostream& out, std::ostream& err) { return Run(*args, out, err); };

@@ -24,6 +24,7 @@
 
 #include "handeye/evaluation/compare.h"
 #include "handeye/evaluation/monte_carlo.h"
+#include "handeye/evaluation/repeatability.h"
 #include "handeye/report/plots.h"
 
 namespace handeye::report {
@@ -59,6 +60,16 @@ struct CompareReport {
   std::vector<RepeatabilityTable> repeatability;
   std::vector<TouchPointErrors> touch_points;
 };
+
+// Seed 002's Tables 1-2 from a repeatability run: one table per method and motion set, the first
+// `first_runs` runs, then the mean and std rows (x, y, z in mm; Rx, Ry, Rz in deg). `source` is
+// the command that made it.
+std::vector<RepeatabilityTable> RepeatabilityTables(const evaluation::RepeatabilityResult& result,
+                                                    const std::string& source, int first_runs = 5);
+// The touch-point errors of a repeatability run (seed 002 section 2.2 / Fig. 8): per method and
+// motion set, the mean error over the touched points of every run.
+std::vector<TouchPointErrors> TouchPointErrorsOf(const evaluation::RepeatabilityResult& result,
+                                                 const std::string& source);
 
 // Throws PlotError when a table is malformed (row width differs from the columns).
 void CheckExtras(const CompareReport& report);
