@@ -220,9 +220,7 @@ Runner AddCalibrate(CLI::App& app) {
   sub->add_option("--dataset", args->data.dataset, "Dataset folder (ViSP, ViSP 2025, RWHE, point files or jin3d layout)")->required();
   sub->add_option("--out", args->out, "Output folder: OUT/<method>/result.json and eMc.yaml")->required();
   sub->add_option("--method", args->method, "Method name, comma-separated list, or 'all' (see 'handeye methods')");
-  sub->add_option("--setup", args->data.setup, "eye-in-hand | eye-to-hand (default: dataset.yaml, else eye-in-hand)");
-  sub->add_option("--board", args->data.board, "Chessboard inner corners COLSxROWS, e.g. 9x6");
-  sub->add_option("--square", args->data.square, "Chessboard square size, metres (0.0262) or with unit (26.2mm)");
+  args->data.Register(sub);
   sub->add_option("--intrinsics", args->intrinsics, "Camera intrinsics file (camera.xml or OpenCV YAML)");
   sub->add_flag("--calibrate-intrinsics", args->calibrate_intrinsics, "Calibrate the intrinsics from the dataset's images first");
   sub->add_flag("--from-images", args->from_images, "Detect the target in the images even where pose_cPo files exist");

@@ -97,6 +97,12 @@ void StagedDir::Commit() {
   committed_ = true;
 }
 
+void DatasetFlags::Register(CLI::App* sub) {
+  sub->add_option("--setup", setup, "eye-in-hand | eye-to-hand (default: dataset.yaml, else eye-in-hand)");
+  sub->add_option("--board", board, "Chessboard inner corners COLSxROWS, e.g. 9x6");
+  sub->add_option("--square", square, "Chessboard square size, metres (0.0262) or with unit (26.2mm)");
+}
+
 void PointNoiseFlags::Register(CLI::App* sub) {
   sub->add_option("--depth-sigma-1m", depth_sigma_at_1m_m,
                   "Fixed-point methods: depth noise sigma at 1 m [m], grows with range squared (default 0.01)");

@@ -40,6 +40,8 @@ struct DatasetFlags {
   std::string square;  // "0.0262" or "26.2mm"
   std::string setup;   // eye-in-hand | eye-to-hand
   io::LoadOptions ToLoadOptions() const;
+  // --setup, --board and --square (--dataset is each command's own: its help says what it reads).
+  void Register(CLI::App* sub);
 };
 
 // Writes a whole output folder at once: files go into a hidden sibling folder, and Commit()

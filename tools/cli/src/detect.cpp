@@ -227,9 +227,7 @@ Runner AddDetect(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("detect", "Detect the chessboard (and read depth) in every image; write observations");
   sub->add_option("--dataset", args->data.dataset, "Dataset folder with images (and depth-<i>[_<k>].png depth images)")->required();
   sub->add_option("--out", args->out, "Output folder: pose_fPe/pose_cPo/corners/points files, detections.json, camera, dataset.yaml")->required();
-  sub->add_option("--board", args->data.board, "Chessboard inner corners COLSxROWS, e.g. 9x6");
-  sub->add_option("--square", args->data.square, "Chessboard square size, metres (0.0262) or with unit (26.2mm)");
-  sub->add_option("--setup", args->data.setup, "eye-in-hand | eye-to-hand (default: dataset.yaml, else eye-in-hand)");
+  args->data.Register(sub);
   sub->add_option("--intrinsics", args->intrinsics, "Camera intrinsics file (camera.xml or OpenCV YAML)");
   sub->add_flag("--calibrate-intrinsics", args->calibrate_intrinsics, "Calibrate the intrinsics from the dataset's images first");
   sub->add_option("--detector", args->detector, "Chessboard detector for the corner ids: auto | classic | sb");

@@ -235,9 +235,7 @@ Runner AddEvaluate(CLI::App& app) {
   sub->add_option("--out", args->out, "evaluation.json to write (default RESULT/evaluation.json)");
   sub->add_option("--folds", args->folds, "Folds of the cross-validation (default 5)");
   sub->add_flag("--ground-truth-free", args->ground_truth_free, "Without a true point: spread and cross-validation only");
-  sub->add_option("--board", args->data.board, "Chessboard inner corners COLSxROWS, e.g. 9x6");
-  sub->add_option("--square", args->data.square, "Chessboard square size, metres (0.0262) or with unit (26.2mm)");
-  sub->add_option("--setup", args->data.setup, "eye-in-hand | eye-to-hand");
+  args->data.Register(sub);
   args->noise.Register(sub);
   return [args](std::ostream& out, std::ostream&) { return Run(*args, out); };
 }
