@@ -195,8 +195,7 @@ DatasetComparison CompareOnDataset(const io::Dataset& dataset,
               solve = [m, &all](const std::vector<FixedPointSample>& train, const SolverOptions& o) {
                 std::set<std::string> ids;
                 for (const FixedPointSample& s : train) ids.insert(s.id);
-                CornerDataset d = all;
-                d.samples.clear();
+                CornerDataset d{all.camera, all.points_in_target, {}};
                 for (const CornerSample& s : all.samples)
                   if (ids.count(s.id)) d.samples.push_back(s);
                 return m->solve_corners(d, o);
