@@ -5,8 +5,10 @@
 
 #include <fstream>
 #include <functional>
+#include <random>
 #include <string>
 
+#include "handeye/geometry/pose.h"
 #include "handeye/io/error.h"
 
 namespace handeye::io::test {
@@ -15,6 +17,16 @@ inline void WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   ASSERT_TRUE(out) << "cannot write " << path;
   out << text;
+}
+
+// A pose with a random axis, an angle up to 3.1 rad (near pi, where conversions are most fragile)
+// and a translation in the unit cube.
+inline Pose RandomPose(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+  axis.normalize();
+  const double angle = 3.1 * std::abs(u(rng));
+  return MakePose(ExpSO3(angle * axis), Eigen::Vector3d(u(rng), u(rng), u(rng)));
 }
 
 inline std::string ReadText(const std::string& path) {

@@ -20,16 +20,9 @@ using handeye::test::IsNearPose;
 using handeye::test::ScratchDir;
 using test::CatchIoError;
 using test::MessageNames;
+using test::RandomPose;
 using test::ReadText;
 using test::WriteText;
-
-Pose RandomPose(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::Vector3d axis(u(rng), u(rng), u(rng));
-  axis.normalize();
-  const double angle = 3.1 * std::abs(u(rng));
-  return MakePose(ExpSO3(angle * axis), Eigen::Vector3d(u(rng), u(rng), u(rng)));
-}
 
 TEST(PoseYaml, ReadsTheVispTutorialFile) {
   HANDEYE_REQUIRE_SHARED_DATASET(dir, "visp-panda-d435-2022");

@@ -16,14 +16,8 @@ using handeye::test::IsNearPose;
 using handeye::test::ScratchDir;
 using test::CatchIoError;
 using test::MessageNames;
+using test::RandomPose;
 using test::WriteText;
-
-Pose RandomPose(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::Vector3d axis(u(rng), u(rng), u(rng));
-  axis.normalize();
-  return MakePose(ExpSO3(3.0 * std::abs(u(rng)) * axis), Eigen::Vector3d(u(rng), u(rng), u(rng)));
-}
 
 TEST(TruthYaml, RoundTripsEyeInHandExactly) {
   std::mt19937_64 rng(handeye::test::TestSeed());

@@ -17,6 +17,20 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
+// Synthesises the scenario with every corner as a fixed point and no outliers, and calls
+// visit(measured, true) for each training point's position in the camera frame.
+template <typename Visit>
+Yang2025Scene ForEachTrainingPoint(Yang2025Options o, Visit visit) {
+  std::mt19937_64 rng(test::TestSeed());
+  o.point_ids = AllCornerIds(o.board);
+  o.outlier_count = 0;
+  Yang2025Scene scene = SynthesizeYang2025(o, rng);
+  for (std::size_t i = 0; i < scene.train.size(); ++i)
+    for (std::size_t k = 0; k < scene.train[i].points.size(); ++k)
+      visit(scene.train[i].points[k].p_in_cam, scene.train_true[i].points[k].p_in_cam);
+  return scene;
+}
+
 TEST(Yang2025Scenario, GroundTruthIsExact) {
   std::mt19937_64 rng(test::TestSeed());
   Yang2025Options o;
@@ -84,49 +98,36 @@ TEST(Yang2025Scenario, ViewsComeFromOverheadAndTheFourSides) {
 }
 
 TEST(Yang2025Scenario, DepthNoiseGrowsWithTheRangeSquared) {
-  std::mt19937_64 rng(test::TestSeed());
   Yang2025Options o;
-  o.point_ids = AllCornerIds(o.board);
   o.pixel_sigma_px = 0.0;
-  o.outlier_count = 0;
-  const Yang2025Scene scene = SynthesizeYang2025(o, rng);
   double sum_sq = 0.0;
   int n = 0;
-  for (std::size_t i = 0; i < scene.train.size(); ++i)
-    for (std::size_t k = 0; k < scene.train[i].points.size(); ++k) {
-      const Eigen::Vector3d& meas = scene.train[i].points[k].p_in_cam;
-      const Eigen::Vector3d& truth = scene.train_true[i].points[k].p_in_cam;
-      const double sigma = o.depth_noise_fraction * truth.z() * truth.z() / 0.5;
-      const double u = (meas.z() - truth.z()) / sigma;
-      sum_sq += u * u;
-      ++n;
-      // The lateral components follow the depth along the ray (eq. 2 with the true pixel).
-      EXPECT_LT((meas - truth * (meas.z() / truth.z())).norm(), 1e-12);
-    }
+  ForEachTrainingPoint(o, [&](const Eigen::Vector3d& meas, const Eigen::Vector3d& truth) {
+    const double sigma = o.depth_noise_fraction * truth.z() * truth.z() / 0.5;
+    const double u = (meas.z() - truth.z()) / sigma;
+    sum_sq += u * u;
+    ++n;
+    // The lateral components follow the depth along the ray (eq. 2 with the true pixel).
+    EXPECT_LT((meas - truth * (meas.z() / truth.z())).norm(), 1e-12);
+  });
   // 1760 normalised errors: the sample variance is 1 +- 3.4 % (1 sigma).
   EXPECT_NEAR(sum_sq / n, 1.0, 0.12);
   EXPECT_NEAR(o.depth_noise_fraction * 0.5 * 0.5 / 0.5, 0.0025, 1e-15);  // 2.5 mm at 0.5 m
 }
 
 TEST(Yang2025Scenario, PixelNoiseEntersThroughTheDeprojection) {
-  std::mt19937_64 rng(test::TestSeed());
   Yang2025Options o;
-  o.point_ids = AllCornerIds(o.board);
   o.depth_noise_fraction = 0.0;
-  o.outlier_count = 0;
-  const Yang2025Scene scene = SynthesizeYang2025(o, rng);
   double sum_sq = 0.0;
   int n = 0;
-  for (std::size_t i = 0; i < scene.train.size(); ++i)
-    for (std::size_t k = 0; k < scene.train[i].points.size(); ++k) {
-      const Eigen::Vector3d& meas = scene.train[i].points[k].p_in_cam;
-      const Eigen::Vector3d& truth = scene.train_true[i].points[k].p_in_cam;
-      EXPECT_EQ(meas.z(), truth.z());
-      const double du = (meas.x() - truth.x()) * o.camera.fx_px / truth.z();
-      const double dv = (meas.y() - truth.y()) * o.camera.fy_px / truth.z();
-      sum_sq += du * du + dv * dv;
-      n += 2;
-    }
+  const Yang2025Scene scene =
+      ForEachTrainingPoint(o, [&](const Eigen::Vector3d& meas, const Eigen::Vector3d& truth) {
+        EXPECT_EQ(meas.z(), truth.z());
+        const double du = (meas.x() - truth.x()) * o.camera.fx_px / truth.z();
+        const double dv = (meas.y() - truth.y()) * o.camera.fy_px / truth.z();
+        sum_sq += du * du + dv * dv;
+        n += 2;
+      });
   EXPECT_NEAR(std::sqrt(sum_sq / n), o.pixel_sigma_px, 0.03);
   // The target pose of a first-order PnP on 88 corners at 0.3 px is good to a few hundredths of a
   // degree and a fraction of a millimetre.
