@@ -101,6 +101,8 @@ TEST(GridCli, RepeatabilityWritesTablesAndRejectsBadMethods) {
   // truth + grid (plan) + Tsai (plan, spread) = 4 rows per run.
   EXPECT_EQ(CountLines(test::ReadText(root + "/r/runs.csv")), 1 + 5 * 4);
   EXPECT_EQ(CountLines(test::ReadText(root + "/r/summary.csv")), 1 + 4);
+  // Every touched point (50 per run, jia2024 default) of every successful row.
+  EXPECT_EQ(CountLines(test::ReadText(root + "/r/touch.csv")), 1 + 5 * 4 * 50);
   EXPECT_NE(test::ReadText(root + "/r/summary.md").find("| std (5 runs) |"), std::string::npos);
   const test::CliRun bad = RunCli({"repeatability", "--runs", "5", "--methods", "grid,nope", "--out", root + "/b"});
   EXPECT_EQ(bad.code, 2);

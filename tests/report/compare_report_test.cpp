@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -56,8 +57,9 @@ void WritesEveryFileAndEveryPlot(const std::string* dir_) {
                         "rejected.csv", "montecarlo.csv", "repeatability.csv"})
     EXPECT_TRUE(fs::is_regular_file(fs::path(*dir_) / f)) << f;
   const std::vector<Plot> plots = ReportPlots(test::SmallReport());
-  // overview, timing, Fig. 6 (yang2025), Fig. 8, Fig. 9, two Monte Carlo curves, one touch histogram.
-  ASSERT_EQ(plots.size(), 8u);
+  // overview, timing, Fig. 6 (yang2025), Fig. 8, Fig. 9, two Monte Carlo curves, the touch-point
+  // box plot and one touch histogram.
+  ASSERT_EQ(plots.size(), 9u);
   for (const Plot& p : plots) {
     const std::string svg = Read(fs::path(*dir_) / "plots" / (p.name + ".svg"));
     EXPECT_NE(svg.find("<svg"), std::string::npos) << p.name;
@@ -112,6 +114,95 @@ void Table2CsvHasEveryTestSampleOfEveryMethod(const std::string* dir_) {
   ASSERT_EQ(rows[0].at("method"), "opencv-park");
   EXPECT_EQ(rows[0].at("sample"), samples[0].at("id").get<std::string>());
   EXPECT_NEAR(std::stod(rows[0].at("distance_mm")), 1000.0 * samples[0].at("distance_m").get<double>(), 5.1e-7);
+}
+
+// The cells of the HTML table with id `id`: one vector of cell texts per <tr>, header rows too.
+std::vector<std::vector<std::string>> HtmlTable(const std::string& html, const std::string& id) {
+  std::vector<std::vector<std::string>> rows;
+  const std::size_t start = html.find("id=\"" + id + "\"");
+  if (start == std::string::npos) return rows;
+  const std::size_t end = html.find("</table>", start);
+  for (std::size_t tr = html.find("<tr>", start); tr < end; tr = html.find("<tr>", tr + 1)) {
+    std::vector<std::string> cells;
+    const std::size_t tr_end = html.find("</tr>", tr);
+    for (std::size_t c = html.find("<t", tr + 4); c < tr_end; c = html.find("<t", c + 1)) {
+      const std::size_t open = html.find('>', c) + 1;
+      cells.push_back(html.substr(open, html.find("</t", open) - open));
+    }
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// Seed 000 Table 2 (HTML, table2.csv) and Fig. 9 (the plot's data) are the same rows: each test
+// sample's distance of P_B to the true point in each method's result.json.
+void Table2AndFig9AreTheSameRowsAsResultJson(const std::string* dir_) {
+  const std::vector<Plot> plots = ReportPlots(test::SmallReport());
+  const auto fig9 = std::find_if(plots.begin(), plots.end(), [](const Plot& p) { return p.name == "sim-eye-in-hand-fig9"; });
+  ASSERT_NE(fig9, plots.end());
+  std::istringstream data(fig9->data_files.at("d.dat"));
+  std::string line;
+  std::getline(data, line);
+  std::istringstream head(line);
+  std::vector<std::string> methods;
+  std::string word;
+  head >> word;  // "#"
+  head >> word;  // "sample"
+  while (head >> word) methods.push_back(word);
+  ASSERT_EQ(methods, (std::vector<std::string>{"opencv-park", "yang2025", "method-a"}));  // not the not-run one
+  std::vector<std::vector<std::string>> bars;  // id, then one value per method
+  while (std::getline(data, line)) {
+    std::istringstream ls(line);
+    std::vector<std::string> row;
+    while (ls >> word) row.push_back(word);
+    bars.push_back(row);
+  }
+  const auto table = HtmlTable(Read(fs::path(*dir_) / "index.html"), "table2-sim-eye-in-hand");
+  ASSERT_EQ(bars.size(), 20u);       // the 20 test images
+  ASSERT_EQ(table.size(), 1u + 20u + 2u);  // header, samples, average, variance
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    SCOPED_TRACE(methods[m]);
+    EXPECT_EQ(table[0][m + 1], methods[m]);
+    const nlohmann::json pa = nlohmann::json::parse(Read(fs::path(*dir_) / "sim-eye-in-hand" / methods[m] / "result.json"))
+                                  .at("point_accuracy");
+    const auto& samples = pa.at("samples");
+    ASSERT_EQ(samples.size(), 20u);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const double mm = 1000.0 * samples[i].at("distance_m").get<double>();
+      ASSERT_EQ(bars[i].size(), methods.size() + 1);
+      EXPECT_EQ(bars[i][0], samples[i].at("id").get<std::string>());
+      EXPECT_NEAR(std::stod(bars[i][m + 1]), mm, 5.1e-7);   // the plot data: 6 decimals
+      EXPECT_EQ(table[i + 1][0], samples[i].at("id").get<std::string>());
+      EXPECT_NEAR(std::stod(table[i + 1][m + 1]), mm, 5.1e-4);  // the HTML table: 3 decimals
+    }
+    EXPECT_NEAR(std::stod(table[21][m + 1]), 1000.0 * pa.at("mean_distance_m").get<double>(), 5.1e-4);
+    EXPECT_NEAR(std::stod(table[22][m + 1]), 1e6 * pa.at("variance_m2").get<double>(), 5.1e-5);
+  }
+  // The rendered figure carries every method's name (legend) and the last test image's tick.
+  const std::string svg = Read(fs::path(*dir_) / "plots" / "sim-eye-in-hand-fig9.svg");
+  for (const std::string& m : methods) EXPECT_NE(svg.find(">" + m + "<"), std::string::npos) << m;
+  EXPECT_NE(svg.find("test image"), std::string::npos);
+  EXPECT_NE(svg.find("[mm]"), std::string::npos);  // the axis has its unit
+}
+
+// Seed 002 Fig. 8: the touch-point section's statistics, touch_points.csv and summary.json are the
+// errors of the report model, point by point.
+void TouchPointErrorsAreEveryPointInEveryFormat(const std::string* dir_) {
+  const TouchPointErrors& t = test::SmallReport().touch_points.at(0);
+  const auto rows = ReadCsv(fs::path(*dir_) / "touch_points.csv");
+  ASSERT_EQ(rows.size(), t.errors_m.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].at("point"), std::to_string(i + 1));
+    EXPECT_NEAR(std::stod(rows[i].at("error_mm")), 1000.0 * t.errors_m[i], 5.1e-7);
+  }
+  const nlohmann::json j = nlohmann::json::parse(Read(fs::path(*dir_) / "summary.json")).at("touch_points").at(0);
+  // Fixture: 0.4 mm + 0.02 mm k, k = 0..49: mean 0.89 mm, max 1.38 mm, median 0.89 mm.
+  EXPECT_NEAR(j.at("stats_mm").at("mean").get<double>(), 0.89, 1e-9);
+  EXPECT_NEAR(j.at("stats_mm").at("max").get<double>(), 1.38, 1e-9);
+  EXPECT_NEAR(j.at("stats_mm").at("median").get<double>(), 0.89, 1e-9);
+  const std::string html = Read(fs::path(*dir_) / "index.html");
+  EXPECT_NE(html.find("<td>50</td><td>0.890</td><td>0.890</td>"), std::string::npos);
+  EXPECT_NE(html.find("fig-touch-box"), std::string::npos);
 }
 
 void AMethodThatCannotRunSaysWhyInEveryFormat(const std::string* dir_) {
@@ -188,6 +279,14 @@ TEST(CompareReportFiles, OneRunWritesEveryFileConsistentAndSelfContained) {
   {
     SCOPED_TRACE("Table2CsvHasEveryTestSampleOfEveryMethod");
     Table2CsvHasEveryTestSampleOfEveryMethod(&dir);
+  }
+  {
+    SCOPED_TRACE("Table2AndFig9AreTheSameRowsAsResultJson");
+    Table2AndFig9AreTheSameRowsAsResultJson(&dir);
+  }
+  {
+    SCOPED_TRACE("TouchPointErrorsAreEveryPointInEveryFormat");
+    TouchPointErrorsAreEveryPointInEveryFormat(&dir);
   }
   {
     SCOPED_TRACE("AMethodThatCannotRunSaysWhyInEveryFormat");
@@ -269,7 +368,7 @@ TEST_F(GnuplotEnv, MissingGnuplotIsAClearError) {
   }
   const std::string out = test::ScratchDir("compare_report_no_gnuplot");
   CompareReport one_plot;  // a touch-point histogram only: cheap to build
-  one_plot.touch_points.push_back({"touch", "m", "test", {0.001, 0.002}});
+  one_plot.touch_points.push_back({"touch", "m", "test", {0.001, 0.002}, {}, {}});
   EXPECT_THROW(WriteCompareReport(one_plot, out), PlotError);
   EXPECT_FALSE(fs::exists(fs::path(out) / "index.html"));
 }

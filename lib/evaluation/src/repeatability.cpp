@@ -34,9 +34,11 @@ void Fill(const sim::Jia2024Scene& scene, const Pose& x, RepeatabilityRow* row) 
   row->translation_error_mm = TranslationDistanceM(x, scene.flange_from_cam) * 1e3;
   // Touch: the robot is sent to the predicted point and arrives with its absolute error.
   double sum = 0, mx = 0, mn = 1e300;
+  row->touch_errors_mm.clear();
   for (const sim::TouchPoint& t : scene.touch) {
     const Eigen::Vector3d predicted = scene.view_base_from_flange * x * t.p_in_cam;
     const double err = (predicted + scene.AbsoluteError(predicted) - t.p_in_base_true).norm() * 1e3;
+    row->touch_errors_mm.push_back(err);
     sum += err;
     mx = std::max(mx, err);
     mn = std::min(mn, err);
@@ -200,6 +202,16 @@ std::string RepeatabilityRowsCsv(const RepeatabilityResult& result) {
        << r.rz_deg << "," << r.rotation_error_deg << "," << r.translation_error_mm << ","
        << r.touch_mean_mm << "," << r.touch_max_mm << "," << r.touch_min_mm << ",\"" << msg << "\"\n";
   }
+  return os.str();
+}
+
+std::string RepeatabilityTouchCsv(const RepeatabilityResult& result) {
+  std::ostringstream os;
+  os.precision(10);
+  os << "run,method,motions,point,error_mm\n";
+  for (const auto& r : result.rows)
+    for (std::size_t k = 0; k < r.touch_errors_mm.size(); ++k)
+      os << r.run << "," << r.method << "," << r.motions << "," << k + 1 << "," << r.touch_errors_mm[k] << "\n";
   return os.str();
 }
 

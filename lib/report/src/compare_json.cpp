@@ -12,6 +12,20 @@ nlohmann::json StatsJson(const evaluation::ErrorStats& s) {
   return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"p95", s.p95}, {"max", s.max}};
 }
 
+// One PointAccuracy; `true_p_in_world_m` is the reference point (the true point, or the mean of
+// the predictions for point_fluctuation).
+nlohmann::json PointJson(const evaluation::PointAccuracy& a) {
+  nlohmann::json samples = nlohmann::json::array();
+  for (const evaluation::PointPrediction& p : a.samples)
+    samples.push_back({{"id", p.id}, {"p_in_world_m", Vec(p.p_in_world_m)}, {"distance_m", p.distance_m}});
+  return {{"point_id", a.point_id}, {"true_p_in_world_m", Vec(a.true_p_in_world_m)},
+          {"samples", samples}, {"mean_distance_m", a.mean_distance_m},
+          {"variance_m2", a.variance_m2}, {"max_distance_m", a.max_distance_m},
+          {"p_mean_m", Vec(a.mean_m)}, {"p_std_m", Vec(a.std_m)}, {"p_range_m", Vec(a.range_m)},
+          {"all_points_mean_distance_m", a.all_points_mean_distance_m},
+          {"all_points_count", a.all_points_count}};
+}
+
 }  // namespace
 
 nlohmann::json RunToJson(const evaluation::MethodRun& run, const evaluation::DatasetComparison& d,
@@ -47,18 +61,13 @@ nlohmann::json RunToJson(const evaluation::MethodRun& run, const evaluation::Dat
                              {"mean_m", cv.mean_m}, {"rms_m", cv.rms_m}, {"max_m", cv.max_m}};
   }
   if (run.point_accuracy) {
-    const evaluation::PointAccuracy& a = *run.point_accuracy;
-    nlohmann::json samples = nlohmann::json::array();
-    for (const evaluation::PointPrediction& p : a.samples)
-      samples.push_back({{"id", p.id}, {"p_in_world_m", Vec(p.p_in_world_m)}, {"distance_m", p.distance_m}});
-    j["point_accuracy"] = {{"point_id", a.point_id}, {"true_p_in_world_m", Vec(a.true_p_in_world_m)},
-                           {"true_points", d.truth_points_source}, {"test_samples", d.test_source},
-                           {"samples", samples}, {"mean_distance_m", a.mean_distance_m},
-                           {"variance_m2", a.variance_m2}, {"max_distance_m", a.max_distance_m},
-                           {"p_mean_m", Vec(a.mean_m)}, {"p_std_m", Vec(a.std_m)}, {"p_range_m", Vec(a.range_m)},
-                           {"all_points_mean_distance_m", a.all_points_mean_distance_m},
-                           {"all_points_count", a.all_points_count}};
+    j["point_accuracy"] = PointJson(*run.point_accuracy);
+    j["point_accuracy"]["true_points"] = d.truth_points_source;
+    j["point_accuracy"]["test_samples"] = d.test_source;
   }
+  // Without true points: P_B over the calibration samples against the mean of its predictions
+  // (what the report's Table 2 and Fig. 8-9 show for such a dataset).
+  if (run.point_fluctuation) j["point_fluctuation"] = PointJson(*run.point_fluctuation);
   return j;
 }
 
@@ -108,8 +117,15 @@ nlohmann::json SummaryJson(const CompareReport& report) {
   }
   j["repeatability"] = rep;
   nlohmann::json touch = nlohmann::json::array();
-  for (const TouchPointErrors& t : report.touch_points)
-    touch.push_back({{"title", t.title}, {"method", t.method}, {"source", t.source}, {"errors_m", t.errors_m}});
+  for (const TouchPointErrors& t : report.touch_points) {
+    std::vector<double> mm;
+    for (double e : t.errors_m) mm.push_back(1000.0 * e);
+    nlohmann::json one = {{"title", t.title}, {"method", t.method}, {"source", t.source},
+                          {"errors_m", t.errors_m}, {"stats_mm", StatsJson(evaluation::StatsOf(mm))}};
+    if (!t.runs.empty()) one["runs"] = t.runs;
+    if (!t.points.empty()) one["points"] = t.points;
+    touch.push_back(one);
+  }
   j["touch_points"] = touch;
   return j;
 }

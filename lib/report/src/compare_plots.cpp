@@ -1,6 +1,7 @@
 // The gnuplot scripts of the comparison report (rendered by plots.cpp).
 #include <algorithm>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "handeye/report/compare_report.h"
@@ -11,6 +12,7 @@ namespace {
 
 using internal::MethodRow;
 using internal::Num;
+using internal::PointOf;
 
 // gnuplot word list of method names ("a" "b"), for word(names, i).
 std::string Words(const std::vector<std::string>& names) {
@@ -115,12 +117,6 @@ Plot ScreeningPlot(const evaluation::DatasetComparison& d, const evaluation::Met
   return p;
 }
 
-const evaluation::PointAccuracy* PointOf(const evaluation::MethodRun& run) {
-  if (run.point_accuracy && !run.point_accuracy->samples.empty()) return &*run.point_accuracy;
-  if (run.point_fluctuation && !run.point_fluctuation->samples.empty()) return &*run.point_fluctuation;
-  return nullptr;
-}
-
 // Seed 000 Fig. 8: coordinates of P_B per sample and method, relative to the true point.
 Plot FluctuationPlot(const evaluation::DatasetComparison& d, const std::string& stem, bool truth) {
   Plot p;
@@ -159,23 +155,41 @@ Plot FluctuationPlot(const evaluation::DatasetComparison& d, const std::string& 
   return p;
 }
 
-// Seed 000 Fig. 9: mean distance of P_B to the reference per method, with its standard deviation.
-Plot DistancePlot(const evaluation::DatasetComparison& d, const std::string& stem, bool truth) {
+// Seed 000 Fig. 9: the distance of each evaluation sample's P_B to the reference point, one bar
+// per sample and method (clustered by sample), from the rows of Table 2 (internal::DistanceTable).
+Plot DistancePlot(const evaluation::DatasetComparison& d, const std::string& stem) {
+  const internal::DistanceTable t = internal::DistanceTableOf(d);
   std::ostringstream data;
-  for (const evaluation::MethodRun& run : d.runs) {
-    const evaluation::PointAccuracy* a = PointOf(run);
-    if (a) data << run.method << " " << Num(1000.0 * a->mean_distance_m, 6) << " " << Num(1000.0 * std::sqrt(a->variance_m2), 6) << "\n";
+  data << "# sample";
+  std::vector<std::string> names;
+  for (const evaluation::MethodRun* run : t.runs) {
+    names.push_back(run->method);
+    data << " " << run->method;
   }
+  data << "\n";
+  for (std::size_t i = 0; i < t.sample_ids.size(); ++i) {
+    data << internal::Stem(t.sample_ids[i]);
+    for (const std::optional<double>& v : t.distance_mm[i]) data << " " << OptCell(v);
+    data << "\n";
+  }
+  const std::string ref = t.truth ? "true point" : "mean of the predictions";
   Plot p;
   p.name = stem + "-fig9";
-  p.title = d.name + ": seed 000 Fig. 9, mean distance of P_B to the " + (truth ? "true point" : "mean of the predictions") +
-            " per method (bars), one standard deviation (whiskers)";
-  p.script = std::string(kCommon) +
-             "set style data histogram\nset style histogram errorbars gap 2 lw 1.5\n"
-             "set style fill solid 0.85 border -1\nset xtics rotate by -35 noenhanced\nunset key\n"
-             "set ylabel 'distance [mm]'\nset yrange [0:*]\nset xlabel 'method'\n"
-             "plot 'd.dat' using 2:3:xtic(1) lc rgb '#228833'\n";
+  p.title = d.name + ": seed 000 Fig. 9, distance of P_B (point " + std::to_string(t.point_id) + ") to the " + ref +
+            " per " + (t.truth ? "test image (" + d.test_source + ")" : "calibration sample") +
+            " and method; the same rows as Table 2 (table2.csv)";
+  std::ostringstream s;
+  s << "names = '" << Words(names) << "'\n" << kCommon
+    << "set key outside top center horizontal Left reverse noenhanced maxrows " << (names.size() > 6 ? 2 : 1) << "\n"
+    << "set datafile missing '-'\nset style data histogram\nset style histogram cluster gap 1\n"
+    << "set style fill solid 0.9 noborder\nset boxwidth 0.95\nset xtics rotate by -45 noenhanced\n"
+    << "set ylabel 'distance of P_B to the " << ref << " [mm]'\nset yrange [0:*]\n"
+    << "set xlabel '" << (t.truth ? "test image" : "calibration sample") << " (id)'\n"
+    << "plot for [i=1:words(names)] 'd.dat' using (column(i+1)):xtic(1) title word(names, i)\n";
+  p.script = s.str();
   p.data_files["d.dat"] = data.str();
+  p.width_px = 1100;
+  p.height_px = 460;
   return p;
 }
 
@@ -238,15 +252,48 @@ Plot TouchPlot(const TouchPointErrors& t, std::size_t k) {
     data << Num(1000.0 * e, 6) << "\n";
     max_mm = std::max(max_mm, 1000.0 * e);
   }
-  const double w = std::max(max_mm / 12.0, 1e-3);
+  const double w = std::max(max_mm / 30.0, 1e-3);
+  std::set<int> runs(t.runs.begin(), t.runs.end());
   Plot p;
   p.name = "touch-" + std::to_string(k + 1);
-  p.title = t.title + " (" + t.method + "): histogram of the errors at " + std::to_string(t.errors_m.size()) + " touched points";
+  p.title = t.title + ": histogram of the errors at " + std::to_string(t.errors_m.size()) + " touched points" +
+            (runs.empty() ? "" : " (" + std::to_string(runs.size()) + " calibrations)");
   p.script = std::string(kCommon) + "w = " + Num(w, 6) +
              "\nbin(x) = w * floor(x / w) + w / 2\nset boxwidth w\nset style fill solid 0.85 border -1\nunset key\n"
-             "set xlabel 'error at the touched point [mm]'\nset ylabel 'touched points [count]'\nset yrange [0:*]\n"
+             "set xlabel 'error at the touched point [mm]'\nset ylabel 'touched points [count]'\nset yrange [0:*]\nset xrange [0:*]\n"
              "plot 'e.dat' using (bin($1)):(1.0) smooth frequency with boxes lc rgb '#aa3377'\n";
   p.data_files["e.dat"] = data.str();
+  return p;
+}
+
+// Seed 002 Fig. 8 side by side: one box (quartiles, whiskers at 1.5 IQR, points beyond) of the
+// touch-point errors per method and motion set.
+Plot TouchBoxPlot(const std::vector<TouchPointErrors>& lists) {
+  std::ostringstream data, xtics;
+  std::size_t total = 0;
+  int n = 0;
+  for (const TouchPointErrors& t : lists) {
+    if (t.errors_m.empty()) continue;
+    if (n) data << "\n\n";
+    for (double e : t.errors_m) data << Num(1000.0 * e, 6) << "\n";
+    xtics << (n ? ", " : "") << "'" << GnuplotQuote(t.method) << "' " << n + 1;
+    total += t.errors_m.size();
+    ++n;
+  }
+  Plot p;
+  p.name = "touch-box";
+  p.title = "Seed 002 Fig. 8: distribution of the error at every touched point (" + std::to_string(total) +
+            " touches), per method and motion set: box = quartiles, line = median, whiskers = 1.5 IQR, dots beyond";
+  std::ostringstream s;
+  s << kCommon << "unset key\nset style fill solid 0.35 border -1\nset style boxplot outliers pointtype 7\n"
+    << "set style data boxplot\nset boxwidth 0.5\nset pointsize 0.25\nset xtics (" << xtics.str()
+    << ") rotate by -25 noenhanced\nset xrange [0.3:" << n + 0.7 << "]\nset yrange [0:*]\n"
+    << "set ylabel 'error at the touched point [mm]'\nset xlabel 'method (motion set)'\n"
+    << "plot for [i=0:" << n - 1 << "] 'e.dat' index i using (i+1):1 lc (i+1)\n";
+  p.script = s.str();
+  p.data_files["e.dat"] = data.str();
+  p.width_px = 900;
+  p.height_px = 440;
   return p;
 }
 
@@ -276,7 +323,7 @@ std::vector<Plot> ReportPlots(const CompareReport& report) {
         plots.push_back(ScreeningPlot(d, run, stem));
     if (any_point) {
       plots.push_back(FluctuationPlot(d, stem, truth));
-      plots.push_back(DistancePlot(d, stem, truth));
+      plots.push_back(DistancePlot(d, stem));
     }
     for (std::size_t k = first; k < plots.size(); ++k) plots[k].section = stem;
   }
@@ -284,6 +331,12 @@ std::vector<Plot> ReportPlots(const CompareReport& report) {
     plots.push_back(MonteCarloPlot(*report.monte_carlo, true));
     plots.push_back(MonteCarloPlot(*report.monte_carlo, false));
     plots[plots.size() - 2].section = plots.back().section = "mc";
+  }
+  bool any_touch = false;
+  for (const TouchPointErrors& t : report.touch_points) any_touch = any_touch || !t.errors_m.empty();
+  if (any_touch) {
+    plots.push_back(TouchBoxPlot(report.touch_points));
+    plots.back().section = "touch";
   }
   for (std::size_t k = 0; k < report.touch_points.size(); ++k)
     if (!report.touch_points[k].errors_m.empty()) {

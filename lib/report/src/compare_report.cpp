@@ -38,6 +38,7 @@ void WriteCompareReport(const CompareReport& report, const std::string& dir) {
   io::WriteFileAtomic((root / "rejected.csv").string(), RejectedCsv(report));
   if (report.monte_carlo) io::WriteFileAtomic((root / "montecarlo.csv").string(), MonteCarloCsv(*report.monte_carlo));
   if (!report.repeatability.empty()) io::WriteFileAtomic((root / "repeatability.csv").string(), RepeatabilityCsv(report));
+  if (!report.touch_points.empty()) io::WriteFileAtomic((root / "touch_points.csv").string(), TouchPointsCsv(report));
   io::WriteFileAtomic((root / "report.md").string(), MarkdownReport(report, plots));
   io::WriteFileAtomic((root / "index.html").string(), HtmlReport(report, plots, svgs));
 }

@@ -28,6 +28,10 @@ std::string MdCell(const std::string& s) {
 }  // namespace
 
 void CheckExtras(const CompareReport& report) {
+  for (const TouchPointErrors& t : report.touch_points)
+    if ((!t.runs.empty() && t.runs.size() != t.errors_m.size()) || (!t.points.empty() && t.points.size() != t.errors_m.size()))
+      throw PlotError("touch-point errors '" + t.title + "': runs/points must be empty or one per error (" +
+                      std::to_string(t.errors_m.size()) + " errors)");
   for (const RepeatabilityTable& t : report.repeatability)
     for (const auto& r : t.rows)
       if (r.values.size() != t.columns.size())
@@ -57,14 +61,18 @@ std::string MethodsCsv(const CompareReport& report) {
 
 std::string Table2Csv(const CompareReport& report) {
   std::ostringstream out;
-  out << "dataset,method,point_id,sample,x_mm,y_mm,z_mm,distance_mm\n";
-  for (const evaluation::DatasetComparison& d : report.datasets)
-    for (const evaluation::MethodRun& run : d.runs)
-      if (run.point_accuracy)
-        for (const evaluation::PointPrediction& p : run.point_accuracy->samples)
-          out << Csv(d.name) << "," << run.method << "," << run.point_accuracy->point_id << "," << Csv(p.id) << ","
-              << Num(1000.0 * p.p_in_world_m.x(), 6) << "," << Num(1000.0 * p.p_in_world_m.y(), 6) << ","
-              << Num(1000.0 * p.p_in_world_m.z(), 6) << "," << Num(1000.0 * p.distance_m, 6) << "\n";
+  out << "dataset,method,reference,point_id,sample,x_mm,y_mm,z_mm,distance_mm\n";
+  for (const evaluation::DatasetComparison& d : report.datasets) {
+    const internal::DistanceTable t = internal::DistanceTableOf(d);
+    for (const evaluation::MethodRun* run : t.runs) {
+      const evaluation::PointAccuracy& a = *internal::PointOf(*run);
+      for (const evaluation::PointPrediction& p : a.samples)
+        out << Csv(d.name) << "," << run->method << "," << (t.truth ? "true point" : "mean of predictions") << ","
+            << a.point_id << "," << Csv(p.id) << "," << Num(1000.0 * p.p_in_world_m.x(), 6) << ","
+            << Num(1000.0 * p.p_in_world_m.y(), 6) << "," << Num(1000.0 * p.p_in_world_m.z(), 6) << ","
+            << Num(1000.0 * p.distance_m, 6) << "\n";
+    }
+  }
   return out.str();
 }
 
@@ -118,6 +126,18 @@ std::string RepeatabilityCsv(const CompareReport& report) {
   return out.str();
 }
 
+std::string TouchPointsCsv(const CompareReport& report) {
+  std::ostringstream out;
+  out << "list,method,run,point,error_mm\n";
+  for (std::size_t k = 0; k < report.touch_points.size(); ++k) {
+    const TouchPointErrors& t = report.touch_points[k];
+    for (std::size_t i = 0; i < t.errors_m.size(); ++i)
+      out << k + 1 << "," << Csv(t.method) << "," << (t.runs.empty() ? "" : std::to_string(t.runs[i])) << ","
+          << (t.points.empty() ? std::to_string(i + 1) : std::to_string(t.points[i])) << "," << Num(1000.0 * t.errors_m[i], 6) << "\n";
+  }
+  return out.str();
+}
+
 std::string MarkdownReport(const CompareReport& report, const std::vector<Plot>& plots) {
   std::ostringstream md;
   md << "# " << report.title << "\n\n";
@@ -144,13 +164,25 @@ std::string MarkdownReport(const CompareReport& report, const std::vector<Plot>&
       }
     }
     md << "\n";
-    bool any_t2 = false;
-    for (const MethodRow& r : internal::MethodRows(d)) any_t2 = any_t2 || r.table2_mean_mm.has_value();
-    if (any_t2) {
-      md << "Seed 000 Table 2 (distance of each test sample's P_B to the true point, mm):\n\n| method | average [mm] | variance [mm^2] |\n|---|---|---|\n";
-      for (const MethodRow& r : internal::MethodRows(d))
-        if (r.table2_mean_mm) md << "| " << r.method << " | " << Num(*r.table2_mean_mm, 3) << " | " << Num(*r.table2_variance_mm2, 4) << " |\n";
-      md << "\nPer test sample: table2.csv.\n\n";
+    const internal::DistanceTable t2 = internal::DistanceTableOf(d);
+    if (!t2.empty()) {
+      md << (t2.truth ? "Seed 000 Table 2: distance of each test sample's P_B to the true point [mm]"
+                      : "Seed 000 Table 2 without truth: distance of each calibration sample's P_B to the mean of the predictions [mm]")
+         << " (point " << t2.point_id << "; Fig. 9 draws these rows; also table2.csv):\n\n| sample |";
+      for (const auto* run : t2.runs) md << " " << run->method << " |";
+      md << "\n|---|";
+      for (std::size_t m = 0; m < t2.runs.size(); ++m) md << "---|";
+      md << "\n";
+      for (std::size_t i = 0; i < t2.sample_ids.size(); ++i) {
+        md << "| " << MdCell(t2.sample_ids[i]) << " |";
+        for (const std::optional<double>& v : t2.distance_mm[i]) md << " " << (v ? Num(*v, 3) : "") << " |";
+        md << "\n";
+      }
+      md << "| average |";
+      for (double v : t2.average_mm) md << " " << Num(v, 3) << " |";
+      md << "\n| variance [mm^2] |";
+      for (double v : t2.variance_mm2) md << " " << Num(v, 4) << " |";
+      md << "\n\n";
     }
   }
   if (report.monte_carlo) {
@@ -177,6 +209,18 @@ std::string MarkdownReport(const CompareReport& report, const std::vector<Plot>&
       md << "| " << MdCell(r.label) << " |";
       for (double v : r.values) md << " " << Num(v, 4) << " |";
       md << "\n";
+    }
+    md << "\n";
+  }
+  if (!report.touch_points.empty()) {
+    md << "## Seed 002 Fig. 8: error at the touched points\n\n" << report.touch_points.front().source
+       << " (every touched point of every run; touch_points.csv)\n\n| method | touched points | mean [mm] | median [mm] | p95 [mm] | max [mm] |\n|---|---|---|---|---|---|\n";
+    for (const TouchPointErrors& t : report.touch_points) {
+      std::vector<double> mm;
+      for (double e : t.errors_m) mm.push_back(1000.0 * e);
+      const evaluation::ErrorStats st = evaluation::StatsOf(mm);
+      md << "| " << MdCell(t.method) << " | " << st.count << " | " << Num(st.mean, 3) << " | " << Num(st.median, 3) << " | "
+         << Num(st.p95, 3) << " | " << Num(st.max, 3) << " |\n";
     }
     md << "\n";
   }

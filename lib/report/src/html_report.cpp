@@ -151,31 +151,29 @@ void DatasetSection(std::ostringstream& h, const evaluation::DatasetComparison& 
     h << "</table>\n";
   }
 
-  // Seed 000 Table 2.
-  bool any_t2 = false;
-  for (const MethodRow& r : rows) any_t2 = any_t2 || r.table2_mean_mm.has_value();
-  if (any_t2) {
-    std::vector<const evaluation::MethodRun*> runs;
-    std::size_t n = 0;
-    for (const evaluation::MethodRun& run : d.runs)
-      if (run.point_accuracy && !run.point_accuracy->samples.empty()) {
-        runs.push_back(&run);
-        n = std::max(n, run.point_accuracy->samples.size());
-      }
-    h << "<h3>Seed 000 Table 2: distance of P_B to the true point [mm]</h3>\n<p class=\"note\">Point id "
-      << runs.front()->point_accuracy->point_id << ", test samples: " << Esc(d.test_source) << ".</p>\n<table><tr><th class=\"l\">sample</th>";
-    for (const auto* run : runs) h << "<th>" << Esc(run->method) << "</th>";
+  // Seed 000 Table 2 (against the true point), or the same table against the mean of the
+  // predictions without truth: the rows Fig. 9 draws.
+  const internal::DistanceTable t2 = internal::DistanceTableOf(d);
+  if (!t2.empty()) {
+    if (t2.truth)
+      h << "<h3>Seed 000 Table 2: distance of P_B to the true point [mm]</h3>\n<p class=\"note\">Point id " << t2.point_id
+        << ", test samples: " << Esc(d.test_source) << ". Fig. 9 below draws these rows.</p>\n";
+    else
+      h << "<h3>Seed 000 Table 2 without truth: distance of P_B to the mean of its predictions [mm]</h3>\n<p class=\"note\">"
+           "Point id " << t2.point_id << ", over the calibration samples (no true point: this is the fluctuation of "
+           "Fig. 8 as a distance, not an accuracy). Fig. 9 below draws these rows.</p>\n";
+    h << "<table class=\"table2\" id=\"table2-" << stem << "\"><tr><th class=\"l\">sample</th>";
+    for (const auto* run : t2.runs) h << "<th>" << Esc(run->method) << "</th>";
     h << "</tr>\n";
-    for (std::size_t i = 0; i < n; ++i) {
-      h << "<tr><td class=\"l\">" << Esc(runs.front()->point_accuracy->samples.size() > i ? runs.front()->point_accuracy->samples[i].id : "") << "</td>";
-      for (const auto* run : runs)
-        h << "<td>" << (i < run->point_accuracy->samples.size() ? Num(1000.0 * run->point_accuracy->samples[i].distance_m, 3) : "") << "</td>";
+    for (std::size_t i = 0; i < t2.sample_ids.size(); ++i) {
+      h << "<tr><td class=\"l\">" << Esc(t2.sample_ids[i]) << "</td>";
+      for (const std::optional<double>& v : t2.distance_mm[i]) h << "<td>" << (v ? Num(*v, 3) : "") << "</td>";
       h << "</tr>\n";
     }
     h << "<tr><th class=\"l\">average</th>";
-    for (const auto* run : runs) h << "<th>" << Num(1000.0 * run->point_accuracy->mean_distance_m, 3) << "</th>";
+    for (double v : t2.average_mm) h << "<th>" << Num(v, 3) << "</th>";
     h << "</tr>\n<tr><th class=\"l\">variance [mm^2]</th>";
-    for (const auto* run : runs) h << "<th>" << Num(1e6 * run->point_accuracy->variance_m2, 4) << "</th>";
+    for (double v : t2.variance_mm2) h << "<th>" << Num(v, 4) << "</th>";
     h << "</tr></table>\n";
   }
   h << "<h3>Figures</h3>\n";
@@ -236,8 +234,21 @@ std::string HtmlReport(const CompareReport& report, const std::vector<Plot>& plo
       }
       h << "</table>\n";
     }
-    for (const TouchPointErrors& t : report.touch_points)
-      h << "<p class=\"note\">" << Esc(t.title) << ": " << Esc(t.source) << "</p>\n";
+    if (!report.touch_points.empty()) {
+      h << "<h3>Seed 002 Fig. 8: error at the touched points</h3>\n<p class=\"note\">Every touched point of every "
+           "calibration (the robot is sent to the point its camera predicts and arrives with its own absolute error): "
+        << Esc(report.touch_points.front().source) << ". Also touch_points.csv; the figures below draw the same errors.</p>\n"
+        << "<table class=\"touch\"><tr><th class=\"l\">method</th><th>touched points</th><th>mean [mm]</th>"
+           "<th>median [mm]</th><th>p95 [mm]</th><th>max [mm]</th></tr>\n";
+      for (const TouchPointErrors& t : report.touch_points) {
+        std::vector<double> mm;
+        for (double e : t.errors_m) mm.push_back(1000.0 * e);
+        const evaluation::ErrorStats st = evaluation::StatsOf(mm);
+        h << "<tr><td class=\"l\">" << Esc(t.method) << "</td><td>" << st.count << "</td><td>" << Num(st.mean, 3)
+          << "</td><td>" << Num(st.median, 3) << "</td><td>" << Num(st.p95, 3) << "</td><td>" << Num(st.max, 3) << "</td></tr>\n";
+      }
+      h << "</table>\n";
+    }
     Figures(h, plots, svgs, "touch", &placed);
   }
   // Anything not placed above (should not happen) still shows.

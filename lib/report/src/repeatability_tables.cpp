@@ -30,11 +30,18 @@ std::vector<TouchPointErrors> TouchPointErrorsOf(const evaluation::Repeatability
   std::vector<TouchPointErrors> out;
   for (const evaluation::RepeatabilitySummary& s : result.summary) {
     TouchPointErrors e;
-    e.title = "Seed 002 section 2.2: mean touch-point error per run, " + s.method + " (" + s.motions + ")";
-    e.method = s.method;
+    const bool truth = s.motions == "-";
+    e.method = truth ? s.method + " (true mount)" : s.method + " (" + s.motions + ")";
+    e.title = "Seed 002 Fig. 8: error at every touched point, " + e.method;
     e.source = source;
-    for (const evaluation::RepeatabilityRow& r : result.rows)
-      if (r.method == s.method && r.motions == s.motions && r.ok) e.errors_m.push_back(1e-3 * r.touch_mean_mm);
+    for (const evaluation::RepeatabilityRow& r : result.rows) {
+      if (r.method != s.method || r.motions != s.motions || !r.ok) continue;
+      for (std::size_t k = 0; k < r.touch_errors_mm.size(); ++k) {
+        e.errors_m.push_back(1e-3 * r.touch_errors_mm[k]);
+        e.runs.push_back(r.run);
+        e.points.push_back(static_cast<int>(k) + 1);
+      }
+    }
     if (!e.errors_m.empty()) out.push_back(std::move(e));
   }
   return out;

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <algorithm>
 #include <map>
 
 namespace handeye::report::internal {
@@ -85,6 +86,42 @@ std::vector<MethodRow> MethodRows(const evaluation::DatasetComparison& d) {
     rows.push_back(row);
   }
   return rows;
+}
+
+const evaluation::PointAccuracy* PointOf(const evaluation::MethodRun& run) {
+  if (run.point_accuracy && !run.point_accuracy->samples.empty()) return &*run.point_accuracy;
+  if (run.point_fluctuation && !run.point_fluctuation->samples.empty()) return &*run.point_fluctuation;
+  return nullptr;
+}
+
+DistanceTable DistanceTableOf(const evaluation::DatasetComparison& d) {
+  DistanceTable t;
+  for (const evaluation::MethodRun& run : d.runs)
+    t.truth = t.truth || (run.point_accuracy && !run.point_accuracy->samples.empty());
+  std::vector<const evaluation::PointAccuracy*> stats;
+  for (const evaluation::MethodRun& run : d.runs) {
+    const evaluation::PointAccuracy* a = PointOf(run);
+    // With truth, a method without true-point statistics is left out rather than mixed in with
+    // distances to another reference.
+    if (!a || (t.truth && !(run.point_accuracy && a == &*run.point_accuracy))) continue;
+    t.runs.push_back(&run);
+    stats.push_back(a);
+    for (const evaluation::PointPrediction& p : a->samples)
+      if (std::find(t.sample_ids.begin(), t.sample_ids.end(), p.id) == t.sample_ids.end()) t.sample_ids.push_back(p.id);
+  }
+  if (t.runs.empty()) return t;
+  t.point_id = stats.front()->point_id;
+  t.distance_mm.assign(t.sample_ids.size(), std::vector<std::optional<double>>(t.runs.size()));
+  for (std::size_t m = 0; m < stats.size(); ++m) {
+    for (const evaluation::PointPrediction& p : stats[m]->samples) {
+      const std::size_t i = static_cast<std::size_t>(
+          std::find(t.sample_ids.begin(), t.sample_ids.end(), p.id) - t.sample_ids.begin());
+      t.distance_mm[i][m] = 1000.0 * p.distance_m;
+    }
+    t.average_mm.push_back(1000.0 * stats[m]->mean_distance_m);
+    t.variance_mm2.push_back(1e6 * stats[m]->variance_m2);
+  }
+  return t;
 }
 
 }  // namespace handeye::report::internal

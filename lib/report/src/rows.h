@@ -27,6 +27,26 @@ struct MethodRow {
 };
 
 std::vector<MethodRow> MethodRows(const evaluation::DatasetComparison& d);
+
+// The P_B statistics a run carries: point_accuracy (against the true point) when there is one,
+// else point_fluctuation (against the mean of the predictions); nullptr when neither has samples.
+const evaluation::PointAccuracy* PointOf(const evaluation::MethodRun& run);
+
+// Seed 000 Table 2 and Fig. 9 from the same rows: the distance of each evaluation sample's P_B to
+// the reference point, per sample (row) and method (column), then the average and variance per
+// method. Every writer (HTML, Markdown, table2.csv, the Fig. 9 data) prints this struct.
+struct DistanceTable {
+  bool truth = false;                        // distances to the true point (else to the mean)
+  int point_id = 0;
+  std::vector<const evaluation::MethodRun*> runs;  // methods with P_B statistics, registry order
+  std::vector<std::string> sample_ids;       // every evaluation sample, first-seen order
+  // distance_mm[i][m]: sample i, method m; empty when method m has no prediction for sample i.
+  std::vector<std::vector<std::optional<double>>> distance_mm;
+  std::vector<double> average_mm, variance_mm2;  // per method: PointAccuracy's own statistics
+  bool empty() const { return runs.empty(); }
+};
+// Methods with point_accuracy when any has one (truth), else those with point_fluctuation.
+DistanceTable DistanceTableOf(const evaluation::DatasetComparison& d);
 // "%.*f" of a value, or "-" when absent.
 std::string Num(double v, int digits);
 std::string Opt(const std::optional<double>& v, int digits);

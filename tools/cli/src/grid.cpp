@@ -147,6 +147,7 @@ int RunRepeatabilityCommand(const RepeatabilityArgs& a, std::ostream& out) {
   const std::string md = "# Repeatability on jia2024\n\nmade by: `" + cmd.str() + "`\n\n" +
                          evaluation::RepeatabilityMarkdown(r);
   io::WriteFileAtomic((dir / "runs.csv").string(), evaluation::RepeatabilityRowsCsv(r));
+  io::WriteFileAtomic((dir / "touch.csv").string(), evaluation::RepeatabilityTouchCsv(r));
   io::WriteFileAtomic((dir / "summary.csv").string(), evaluation::RepeatabilitySummaryCsv(r));
   io::WriteFileAtomic((dir / "summary.md").string(), md);
   staged.Commit();
@@ -238,7 +239,7 @@ Runner AddRepeatability(CLI::App& app) {
   sub->add_option("--methods", args->methods, "Comma-separated registry names (default grid,opencv-tsai,opencv-park)");
   sub->add_option("--seed", args->seed, "Run k uses seed + k (default 1)");
   sub->add_option("--noise-px", args->noise_px, "Corner pixel noise sigma [px] (default 0.1)");
-  sub->add_option("--out", args->out, "Output folder: runs.csv, summary.csv, summary.md")->required();
+  sub->add_option("--out", args->out, "Output folder: runs.csv, touch.csv, summary.csv, summary.md")->required();
   sub->add_flag("--force", args->force, "Replace a non-empty output folder");
   return [args](std::ostream& out, std::ostream&) { return RunRepeatabilityCommand(*args, out); };
 }

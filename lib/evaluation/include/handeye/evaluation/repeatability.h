@@ -34,6 +34,10 @@ struct RepeatabilityRow {
   double x_mm = 0, y_mm = 0, z_mm = 0, rx_deg = 0, ry_deg = 0, rz_deg = 0;
   double rotation_error_deg = 0, translation_error_mm = 0;  // against the truth
   double touch_mean_mm = 0, touch_max_mm = 0, touch_min_mm = 0;
+  // The error at every touched point of this run (scenario.touch order; seed 002 Fig. 8): the
+  // distance between where the robot arrives when sent to the predicted point and the true point.
+  // touch_mean/max/min_mm are their mean, max and min. Empty when !ok.
+  std::vector<double> touch_errors_mm;
   int samples = 0;
 };
 
@@ -62,6 +66,8 @@ struct RepeatabilityResult {
 RepeatabilityResult RunRepeatability(const RepeatabilityOptions& options);
 
 std::string RepeatabilityRowsCsv(const RepeatabilityResult& result);
+// One line per touched point of every successful run: run, method, motions, point, error_mm.
+std::string RepeatabilityTouchCsv(const RepeatabilityResult& result);
 std::string RepeatabilitySummaryCsv(const RepeatabilityResult& result);
 // Tables 1-2 layout: one table per (method, motions) with the first `first_runs` runs and the
 // std row, then one comparison table of every summary.

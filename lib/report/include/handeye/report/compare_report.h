@@ -13,6 +13,7 @@
 //   rejected.csv          every rejected sample with its stage and reason
 //   montecarlo.csv        Monte Carlo statistics per method and noise level (when run)
 //   repeatability.csv     repeatability tables (when given)
+//   touch_points.csv      every touch-point error (when given): list, method, run, point, error
 //   plots/<name>.svg      every plot
 //   <dataset>/<method>/result.json   each method's record (same format as handeye calibrate)
 #pragma once
@@ -46,9 +47,12 @@ struct RepeatabilityTable {
 // Errors at touched points (seed 002 Fig. 8): one distance per touched point, metres.
 struct TouchPointErrors {
   std::string title;   // e.g. "Fig. 8: error at 50 touched points"
-  std::string method;
+  std::string method;  // e.g. "opencv-park (plan)"
   std::string source;
   std::vector<double> errors_m;
+  // Optional, parallel to errors_m: the repeated calibration (run) and the touched point (1-based)
+  // each error belongs to. Empty when the errors are not from a repeatability run.
+  std::vector<int> runs, points;
 };
 
 struct CompareReport {
@@ -67,7 +71,8 @@ struct CompareReport {
 std::vector<RepeatabilityTable> RepeatabilityTables(const evaluation::RepeatabilityResult& result,
                                                     const std::string& source, int first_runs = 5);
 // The touch-point errors of a repeatability run (seed 002 section 2.2 / Fig. 8): per method and
-// motion set, the mean error over the touched points of every run.
+// motion set (and the true mount, the floor), the error at every touched point of every
+// successful run, with its run and point number: RepeatabilityRow::touch_errors_mm, unchanged.
 std::vector<TouchPointErrors> TouchPointErrorsOf(const evaluation::RepeatabilityResult& result,
                                                  const std::string& source);
 
@@ -83,7 +88,7 @@ nlohmann::json SummaryJson(const CompareReport& report);
 
 // The plots of the report (not rendered): per dataset the method overview, timing, seed 000
 // Fig. 6 (per screening method), Fig. 8 and Fig. 9; the Monte Carlo error-vs-noise curves with
-// the bound; the touch-point histograms.
+// the bound; the touch-point errors (one box plot of every list, then one histogram per list).
 std::vector<Plot> ReportPlots(const CompareReport& report);
 
 // Writes the whole report folder into `dir` (which must exist and should be empty: the CLI passes
@@ -98,6 +103,7 @@ std::string AgreementCsv(const CompareReport& report);
 std::string RejectedCsv(const CompareReport& report);
 std::string MonteCarloCsv(const evaluation::MonteCarloResult& mc);
 std::string RepeatabilityCsv(const CompareReport& report);
+std::string TouchPointsCsv(const CompareReport& report);
 std::string MarkdownReport(const CompareReport& report, const std::vector<Plot>& plots);
 std::string HtmlReport(const CompareReport& report, const std::vector<Plot>& plots,
                        const std::vector<std::string>& svgs);
