@@ -4,8 +4,11 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <sstream>
 
 #include "cli_helpers.h"
+#include "handeye/solvers/registry.h"
 #include "handeye/test/datasets.h"
 
 namespace handeye {
@@ -86,6 +89,10 @@ TEST_F(CompareRejects, BadFlagsAndDatasetsExitTwoAndWriteNothing) {
   ExpectRejected({"compare", "--scenario", "yang2025", "--trials", "0", "--out", out_}, {"trials must be at least 1"});
   ExpectRejected({"compare", "--scenario", "moon", "--out", out_}, {"unknown scenario 'moon'"});
   ExpectRejected({"compare", "--dataset", bundled, "--folds", "1", "--out", out_}, {"--folds"});
+  ExpectRejected({"compare", "--dataset", root_ + "/missing,board=9x6", "--out", out_}, {root_ + "/missing"});
+  ExpectRejected({"compare", "--dataset", bundled + ",bord=9x6", "--out", out_}, {"unknown dataset option 'bord=9x6'", "board="});
+  ExpectRejected({"compare", "--dataset", bundled + ",square", "--out", out_}, {"'square' needs a value"});
+  ExpectRejected({"compare", "--dataset", bundled + ",skip=nope", "--out", out_}, {"skip: unknown method 'nope'"});
 }
 
 TEST_F(CompareRejects, MissingGnuplotIsAnInternalErrorThatSaysWhatToInstall) {
@@ -96,43 +103,148 @@ TEST_F(CompareRejects, MissingGnuplotIsAnInternalErrorThatSaysWhatToInstall) {
   EXPECT_EQ(test::ListFiles(out_), std::vector<std::string>{"earlier.txt"});
 }
 
-// The real recordings: ViSP's Franka (target poses from images; its chessboard-data.txt gives the
-// board) and Jin et al.'s D415 point dataset (fixed points only, no ground truth).
-TEST(CompareRealDatasets, FrankaAndJin3dReportGroundTruthFreeMetrics) {
+// Rows of a CSV file whose fields compared here hold no comma (the quoted message comes last).
+std::vector<std::map<std::string, std::string>> CsvRows(const std::string& path) {
+  std::istringstream in(test::ReadText(path));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::map<std::string, std::string> row;
+    std::stringstream ls(line);
+    std::size_t k = 0;
+    for (std::string f; k < header.size() && std::getline(ls, f, ','); ++k) row[header[k]] = f;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The four real recordings in one report (docs/RESULTS.md tells how each is calibrated): ViSP's
+// Franka (its chessboard-data.txt gives the board), Jin et al.'s D415 point dataset (fixed points
+// only), ViSP's Panda (board 9x6 of 26.2 mm, which its files do not say) and the rwhe KUKA
+// recording (board 28x17, no intrinsics: calibrated from its own 27 images). closed-loop is
+// skipped on rwhe-kuka1: 27 samples x 476 corners take it about six minutes (measured:
+// `handeye calibrate --dataset ../shared/datasets/rwhe-kuka1 --board 28x17 --calibrate-intrinsics`
+// printed 368433 ms for closed-loop), far beyond a test's budget; the report says so.
+TEST(CompareRealDatasets, AllFourRecordingsInOneReport) {
   HANDEYE_REQUIRE_SHARED_DATASET(franka, "visp-franka-d435-2025");
   HANDEYE_REQUIRE_SHARED_DATASET(jin3d, "jin3d-eyeinhand-d415");
+  HANDEYE_REQUIRE_SHARED_DATASET(panda, "visp-panda-d435-2022");
+  HANDEYE_REQUIRE_SHARED_DATASET(kuka, "rwhe-kuka1");
   const std::string out = test::ScratchDir("cli_compare_real") + "/report";
-  const test::CliRun r = RunCli({"compare", "--dataset", franka, "--dataset", jin3d, "--out", out});
+  const test::CliRun r = RunCli({"compare", "--dataset", franka, "--dataset", jin3d, "--dataset",
+                                 panda + ",board=9x6,square=0.0262", "--dataset",
+                                 kuka + ",board=28x17,calibrate-intrinsics,skip=closed-loop", "--out", out});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json s = ReadJson(out + "/summary.json");
+  ASSERT_EQ(s.at("datasets").size(), 4u);
   const nlohmann::json& f = s.at("datasets").at(0);
   const nlohmann::json& j = s.at("datasets").at(1);
-  EXPECT_FALSE(f.at("truth").get<bool>());
+  const nlohmann::json& p = s.at("datasets").at(2);
+  const nlohmann::json& k = s.at("datasets").at(3);
+  // "all": every registered method except those that need planned motions (the grid family).
+  std::size_t registry = 0;
+  for (const MethodInfo& m : handeye::Methods()) registry += !m.needs_plan;
+  const auto csv = CsvRows(out + "/methods.csv");
+  const auto table2 = CsvRows(out + "/table2.csv");
+  ASSERT_EQ(csv.size(), 4 * registry);
+  std::size_t row = 0, t2 = 0;
+  for (const nlohmann::json& d : s.at("datasets")) {
+    const std::string name = d.at("name");
+    SCOPED_TRACE(name);
+    EXPECT_FALSE(d.at("truth").get<bool>());
+    // Every method of the registry ran, or says why it did not.
+    ASSERT_EQ(d.at("methods").size(), registry);
+    for (const nlohmann::json& m : d.at("methods")) {
+      const std::string method = m.at("method");
+      SCOPED_TRACE(method);
+      const std::string msg = m.at("message");
+      if (m.at("status") == "not-run") {
+        EXPECT_GT(msg.size(), std::string("not run: ").size() + 10) << msg;
+      } else {
+        EXPECT_TRUE(m.at("usable").get<bool>()) << msg;  // no method fails on these recordings
+      }
+      // One source of truth: result.json is the summary record, methods.csv prints its numbers.
+      EXPECT_EQ(ReadJson(out + "/" + name + "/" + method + "/result.json"), m);
+      ASSERT_EQ(csv[row].at("dataset"), name);
+      ASSERT_EQ(csv[row].at("method"), method);
+      EXPECT_EQ(csv[row].at("status"), m.at("status").get<std::string>());
+      if (m.contains("point_spread")) {  // 6 decimals of millimetres
+        EXPECT_NEAR(std::stod(csv[row].at("point_spread_mm")),
+                    1000.0 * m.at("point_spread").at("mean_distance_m").get<double>(), 5.1e-7);
+        EXPECT_TRUE(m.at("cross_validation").at("ok").get<bool>()) << m.at("cross_validation");
+        EXPECT_NEAR(std::stod(csv[row].at("crossval_mm")), 1000.0 * m.at("cross_validation").at("mean_m").get<double>(), 5.1e-7);
+        // Without truth, Table 2 and Fig. 9 are P_B's distances to the mean of its predictions,
+        // the point_fluctuation of result.json, sample by sample.
+        for (const nlohmann::json& sample : m.at("point_fluctuation").at("samples")) {
+          ASSERT_LT(t2, table2.size());
+          EXPECT_EQ(table2[t2].at("method"), method);
+          EXPECT_EQ(table2[t2].at("reference"), "mean of predictions");
+          EXPECT_EQ(table2[t2].at("sample"), sample.at("id").get<std::string>());
+          EXPECT_NEAR(std::stod(table2[t2].at("distance_mm")), 1000.0 * sample.at("distance_m").get<double>(), 5.1e-7);
+          ++t2;
+        }
+      }
+      ++row;
+    }
+    // Every figure of a dataset with usable fixed-point predictions, rendered and on the page.
+    const std::string html = test::ReadText(out + "/index.html");
+    const std::vector<std::string> figures = {"overview", "timing", "fig6-yang2025", "fig8", "fig9"};
+    for (const std::string& fig : figures) {
+      const std::string svg = test::ReadText(out + "/plots/" + name + "-" + fig + ".svg");
+      EXPECT_NE(svg.find("<path"), std::string::npos) << fig;
+      const std::string unit = fig == "timing" ? "[ms]" : fig == "fig6-yang2025" ? "[1]" : "[mm]";
+      EXPECT_NE(svg.find(unit), std::string::npos) << fig;  // the axes carry their units
+      EXPECT_NE(html.find("id=\"fig-" + name + "-" + fig + "\""), std::string::npos) << fig;
+    }
+  }
+  EXPECT_EQ(t2, table2.size());
+
+  // Franka: PROVENANCE.md, the board corners scatter by about a millimetre in the base... and the
+  // pose-pair methods' P_B by about 5 mm (the recording's robot): under 8 mm. Park and ViSP's own
+  // solver agree to 0.4 deg / 2 mm (tests/cli/real_datasets_test.cpp holds both to ViSP's reference).
   for (const char* m : {"opencv-park", "visp", "closed-loop"}) {
     SCOPED_TRACE(m);
-    const nlohmann::json& run = MethodIn(f, m);
-    ASSERT_TRUE(run.at("usable").get<bool>()) << run.at("message");
-    EXPECT_FALSE(run.contains("error_vs_truth"));
-    EXPECT_TRUE(run.at("cross_validation").at("ok").get<bool>()) << run.at("cross_validation");
-    // PROVENANCE.md: the board corners of this recording scatter by about a millimetre in the base.
-    EXPECT_LT(run.at("point_spread").at("mean_distance_m").get<double>(), 0.005);
+    EXPECT_LT(MethodIn(f, m).at("point_spread").at("mean_distance_m").get<double>(), 0.008);
+    EXPECT_FALSE(MethodIn(f, m).contains("error_vs_truth"));
   }
-  // Park and ViSP's own solver agree to 0.2 deg / 1 mm on this recording (both within that of
-  // ViSP's reference, tests/cli/real_datasets_test.cpp).
-  bool found = false;
-  for (const nlohmann::json& a : f.at("agreement"))
-    if (a.at("a") == "opencv-park" && a.at("b") == "visp") {
-      found = true;
-      EXPECT_LT(a.at("rotation_deg").get<double>(), 0.4);
-      EXPECT_LT(a.at("translation_m").get<double>(), 0.002);
+  auto agreement = [](const nlohmann::json& d, const std::string& a, const std::string& b) {
+    for (const nlohmann::json& x : d.at("agreement"))
+      if (x.at("a") == a && x.at("b") == b) return x;
+    throw std::runtime_error("no agreement " + a + " / " + b);
+  };
+  EXPECT_LT(agreement(f, "opencv-park", "visp").at("rotation_deg").get<double>(), 0.4);
+  EXPECT_LT(agreement(f, "opencv-park", "visp").at("translation_m").get<double>(), 0.002);
+  // Jin3d: points only, no target poses: the AX = XB methods say so; the point methods run.
+  EXPECT_NE(MethodIn(j, "opencv-park").at("message").get<std::string>().find("needs target poses"), std::string::npos);
+  for (const char* m : {"yang2025", "method-b", "closed-loop"}) EXPECT_TRUE(MethodIn(j, m).at("usable").get<bool>()) << m;
+  // Panda, with the board given on the command line: every method ran; Park is within 1 mm of
+  // ViSP's reference mount t = (-36.095, -58.724, 30.310) mm (PROVENANCE.md, docs/RESULTS.md).
+  for (const nlohmann::json& m : p.at("methods")) EXPECT_NE(m.at("status"), "not-run") << m.at("method");
+  const Pose panda_park = test::PoseFromJson(MethodIn(p, "opencv-park").at("flange_from_cam"));
+  EXPECT_LT((panda_park.translation() - Eigen::Vector3d(-0.036095, -0.058724, 0.030310)).norm(), 0.001);
+  // rwhe-kuka1, board and intrinsics from the command line: everything but the skipped method ran;
+  // Park lands within 5 mm of PROVENANCE.md's t = (259.3, 32.6, -103.6) mm with a target spread
+  // under 3 mm, and the three stations without an image are rejected by id at the input stage.
+  for (const nlohmann::json& m : k.at("methods")) {
+    if (m.at("method") == "closed-loop") {
+      EXPECT_EQ(m.at("status"), "not-run");
+      EXPECT_NE(m.at("message").get<std::string>().find("skip=closed-loop"), std::string::npos) << m.at("message");
+    } else {
+      EXPECT_TRUE(m.at("usable").get<bool>()) << m.at("method") << ": " << m.at("message");
     }
-  EXPECT_TRUE(found);
-  EXPECT_EQ(MethodIn(j, "opencv-park").at("status"), "not-run");
-  const nlohmann::json& cl = MethodIn(j, "closed-loop");
-  ASSERT_TRUE(cl.at("usable").get<bool>()) << cl.at("message");
-  EXPECT_TRUE(cl.at("cross_validation").at("ok").get<bool>());
-  EXPECT_TRUE(fs::is_regular_file(out + "/plots/jin3d-eyeinhand-d415-fig8.svg"));
-  EXPECT_TRUE(fs::is_regular_file(out + "/plots/visp-franka-d435-2025-overview.svg"));
+  }
+  const nlohmann::json& kuka_park = MethodIn(k, "opencv-park");
+  EXPECT_LT((test::PoseFromJson(kuka_park.at("flange_from_cam")).translation() - Eigen::Vector3d(0.2593, 0.0326, -0.1036)).norm(), 0.005);
+  EXPECT_LT(kuka_park.at("target_spread").at("mean_translation_m").get<double>(), 0.003);
+  std::vector<std::string> rejected;
+  for (const nlohmann::json& x : kuka_park.at("rejected")) rejected.push_back(x.at("id"));
+  EXPECT_EQ(rejected, (std::vector<std::string>{"10", "19", "30"}));
+  const std::string rej = test::ReadText(out + "/rejected.csv");
+  EXPECT_NE(rej.find("rwhe-kuka1,opencv-park,10,input,"), std::string::npos) << rej.substr(0, 400);
 }
 
 }  // namespace

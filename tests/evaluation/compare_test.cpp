@@ -96,6 +96,21 @@ TEST(CompareOnDataset, WithoutTruthTheReferencePointFluctuatesAroundItsMean) {
   EXPECT_LT(run.point_fluctuation->max_distance_m, 1e-9);
 }
 
+TEST(CompareOnDataset, ASkippedMethodIsNotRunWithTheGivenReasonAndTheOthersStillRun) {
+  const io::Dataset d = NoiseFreeDataset(test::TestSeed());
+  CompareOptions o;
+  o.run_crossval = false;
+  o.skip["opencv-tsai"] = "skipped for the test";
+  const DatasetComparison c = CompareOnDataset(d, {FindMethod("opencv-tsai"), FindMethod("opencv-park")}, SolverOptions{}, o);
+  ASSERT_EQ(c.runs.size(), 2u);
+  EXPECT_FALSE(c.runs[0].ran);
+  EXPECT_EQ(c.runs[0].not_run_reason, "skipped for the test");
+  EXPECT_EQ(c.runs[0].method, "opencv-tsai");  // registry order kept
+  EXPECT_TRUE(c.runs[1].ran);
+  EXPECT_TRUE(c.runs[1].result.usable());
+  EXPECT_TRUE(c.agreement.empty());  // only one method ran
+}
+
 TEST(WhyNotRun, NamesTheMissingInput) {
   DatasetInputs in;
   in.no_poses = "the dataset has no target poses (no pose_cPo files, no images)";

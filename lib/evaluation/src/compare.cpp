@@ -160,7 +160,8 @@ DatasetComparison CompareOnDataset(const io::Dataset& dataset,
     MethodRun run;
     run.method = m->name;
     run.input = InputName(*m);
-    run.not_run_reason = WhyNotRun(*m, in, solver_options);
+    const auto skipped = options.skip.find(m->name);
+    run.not_run_reason = skipped != options.skip.end() ? skipped->second : WhyNotRun(*m, in, solver_options);
     if (run.not_run_reason.empty()) {
       const auto t0 = std::chrono::steady_clock::now();
       run.result = RunMethod(*m, in, solver_options);

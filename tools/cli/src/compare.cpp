@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <iomanip>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -26,7 +27,7 @@ struct CompareArgs {
   std::string methods = "all";
   std::string out;
   std::string board, square, setup;
-  bool from_images = false;
+  bool from_images = false, calibrate_intrinsics = false;
   int folds = 5;
   PointNoiseFlags noise;
   // Monte Carlo.
@@ -69,6 +70,55 @@ evaluation::ProgressCallback ProgressPrinter(std::ostream& err, bool enabled, co
   };
 }
 
+// One --dataset value: DIR, or DIR,key=value,... with options for that dataset only (datasets
+// with different boards in one report). A value that is an existing folder is always a plain DIR.
+struct DatasetSpec {
+  std::string dir;
+  DatasetFlags flags;
+  bool from_images = false, calibrate_intrinsics = false;
+  std::map<std::string, std::string> skip;  // method -> reason
+};
+
+DatasetSpec ParseDatasetSpec(const std::string& text, const CompareArgs& a) {
+  DatasetSpec spec;
+  spec.flags.board = a.board;
+  spec.flags.square = a.square;
+  spec.flags.setup = a.setup;
+  spec.from_images = a.from_images;
+  spec.calibrate_intrinsics = a.calibrate_intrinsics;
+  std::vector<std::string> items;
+  if (fs::is_directory(text)) {
+    items = {text};
+  } else {
+    std::stringstream ss(text);
+    for (std::string item; std::getline(ss, item, ',');) items.push_back(item);
+  }
+  spec.dir = items.empty() ? text : items.front();
+  const std::string where = "--dataset '" + text + "': ";
+  for (std::size_t k = 1; k < items.size(); ++k) {
+    const std::string& item = items[k];
+    const std::size_t eq = item.find('=');
+    const std::string key = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
+    const bool has_value = eq != std::string::npos && !value.empty();
+    if ((key == "board" || key == "square" || key == "setup" || key == "skip") && !has_value)
+      throw InputError(where + "'" + key + "' needs a value (" + key + "=...)");
+    if (key == "board") spec.flags.board = value;
+    else if (key == "square") spec.flags.square = value;
+    else if (key == "setup") spec.flags.setup = value;
+    else if (key == "calibrate-intrinsics" && eq == std::string::npos) spec.calibrate_intrinsics = true;
+    else if (key == "from-images" && eq == std::string::npos) spec.from_images = true;
+    else if (key == "skip") {
+      if (!FindMethod(value)) throw InputError(where + "skip: unknown method '" + value + "' (handeye methods lists them)");
+      spec.skip[value] = "skipped on this dataset by the command line (--dataset ...,skip=" + value + ")";
+    } else {
+      throw InputError(where + "unknown dataset option '" + item +
+                       "' (known: board=COLSxROWS, square=LENGTH, setup=eye-in-hand|eye-to-hand, calibrate-intrinsics, "
+                       "from-images, skip=METHOD)");
+    }
+  }
+  return spec;
+}
+
 std::string CommandLine(const CompareArgs& a) {
   std::ostringstream c;
   c << "handeye compare";
@@ -97,17 +147,20 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
   options.observations.from_images = args.from_images;
   options.crossval.folds = args.folds;
   if (!options.crossval.IsValid(&why)) throw InputError("--folds: " + why);
-  DatasetFlags flags;
-  flags.board = args.board;
-  flags.square = args.square;
-  flags.setup = args.setup;
-  for (const std::string& dir : args.datasets) {
-    flags.dataset = dir;
-    const io::Dataset dataset = io::LoadDataset(dir, flags.ToLoadOptions());
+  std::vector<DatasetSpec> specs;  // all parsed first: a bad option fails before any work
+  for (const std::string& text : args.datasets) specs.push_back(ParseDatasetSpec(text, args));
+  for (const DatasetSpec& spec : specs) {
+    DatasetFlags flags = spec.flags;
+    flags.dataset = spec.dir;
+    const io::Dataset dataset = io::LoadDataset(spec.dir, flags.ToLoadOptions());
     SolverOptions solver_options;
     args.noise.Apply(dataset.camera, &solver_options);
+    evaluation::CompareOptions one = options;
+    one.observations.from_images = spec.from_images;
+    one.observations.calibrate_intrinsics = spec.calibrate_intrinsics;
+    one.skip = spec.skip;
     try {
-      rep.datasets.push_back(evaluation::CompareOnDataset(dataset, methods, solver_options, options,
+      rep.datasets.push_back(evaluation::CompareOnDataset(dataset, methods, solver_options, one,
                                                           ProgressPrinter(err, show, "compare")));
     } catch (const evaluation::ObservationError& e) {
       throw InputError(e.what());
@@ -174,13 +227,17 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
 Runner AddCompare(CLI::App& app) {
   auto args = std::make_shared<CompareArgs>();
   CLI::App* sub = app.add_subcommand("compare", "Compare every method on datasets and/or a Monte Carlo scenario: HTML report");
-  sub->add_option("--dataset", args->datasets, "Dataset folder (repeatable)");
+  sub->add_option("--dataset", args->datasets,
+                  "Dataset folder (repeatable); DIR,board=9x6,square=26.2mm,setup=...,calibrate-intrinsics,from-images,"
+                  "skip=METHOD sets options for that dataset only");
   sub->add_option("--out", args->out, "Report folder: index.html, report.md, summary.json, CSV, plots/")->required();
   sub->add_option("--methods,--method", args->methods, "Comma-separated method names or 'all' (default)");
   sub->add_option("--board", args->board, "Chessboard inner corners COLSxROWS for every dataset, e.g. 9x6");
   sub->add_option("--square", args->square, "Chessboard square size for every dataset, metres or with unit");
   sub->add_option("--setup", args->setup, "eye-in-hand | eye-to-hand for every dataset");
   sub->add_flag("--from-images", args->from_images, "Detect the target in the images even where pose_cPo files exist");
+  sub->add_flag("--calibrate-intrinsics", args->calibrate_intrinsics,
+                "Calibrate the intrinsics from each dataset's images first (datasets without a camera file)");
   sub->add_option("--folds", args->folds, "Folds of the k-fold prediction error (default 5)");
   args->noise.Register(sub);
   sub->add_option("--scenario", args->scenario, "Monte Carlo on a simulated scenario: yang2025 (seed 000)");

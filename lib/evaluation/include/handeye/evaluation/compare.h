@@ -10,6 +10,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -91,6 +92,9 @@ struct CompareOptions {
   bool run_crossval = true;
   // Point id of seed 000's P for Table 2 and Fig. 8 (corner 0 of a board).
   int reference_point_id = 0;
+  // Methods not to run on this dataset, with the reason the report gives (e.g. the user skipped a
+  // method that takes minutes on a large board). They get a not-run row like an inapplicable one.
+  std::map<std::string, std::string> skip;
 };
 
 struct DatasetComparison {
