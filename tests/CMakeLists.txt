@@ -1,5 +1,5 @@
 # Shared matchers and dataset locations (tests/support), then one folder per library layer.
-add_library(handeye_test_support STATIC support/test_main.cpp support/datasets.cpp)
+add_library(handeye_test_support STATIC support/test_main.cpp support/datasets.cpp support/csv.cpp)
 target_include_directories(handeye_test_support PUBLIC support/include)
 target_link_libraries(handeye_test_support PUBLIC handeye::geometry GTest::gtest)
 target_compile_definitions(handeye_test_support PUBLIC

@@ -9,6 +9,7 @@
 
 #include "cli_helpers.h"
 #include "handeye/solvers/registry.h"
+#include "handeye/test/csv.h"
 #include "handeye/test/datasets.h"
 
 namespace handeye {
@@ -103,25 +104,6 @@ TEST_F(CompareRejects, MissingGnuplotIsAnInternalErrorThatSaysWhatToInstall) {
   EXPECT_EQ(test::ListFiles(out_), std::vector<std::string>{"earlier.txt"});
 }
 
-// Rows of a CSV file whose fields compared here hold no comma (the quoted message comes last).
-std::vector<std::map<std::string, std::string>> CsvRows(const std::string& path) {
-  std::istringstream in(test::ReadText(path));
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    std::map<std::string, std::string> row;
-    std::stringstream ls(line);
-    std::size_t k = 0;
-    for (std::string f; k < header.size() && std::getline(ls, f, ','); ++k) row[header[k]] = f;
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 // The four real recordings in one report (docs/RESULTS.md tells how each is calibrated): ViSP's
 // Franka (its chessboard-data.txt gives the board), Jin et al.'s D415 point dataset (fixed points
 // only), ViSP's Panda (board 9x6 of 26.2 mm, which its files do not say) and the rwhe KUKA
@@ -148,8 +130,8 @@ TEST(CompareRealDatasets, AllFourRecordingsInOneReport) {
   // "all": every registered method except those that need planned motions (the grid family).
   std::size_t registry = 0;
   for (const MethodInfo& m : handeye::Methods()) registry += !m.needs_plan;
-  const auto csv = CsvRows(out + "/methods.csv");
-  const auto table2 = CsvRows(out + "/table2.csv");
+  const auto csv = test::ReadCsvRows(out + "/methods.csv");
+  const auto table2 = test::ReadCsvRows(out + "/table2.csv");
   ASSERT_EQ(csv.size(), 4 * registry);
   std::size_t row = 0, t2 = 0;
   for (const nlohmann::json& d : s.at("datasets")) {

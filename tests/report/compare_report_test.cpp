@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 
+#include "handeye/test/csv.h"
 #include "handeye/test/datasets.h"
 #include "report_fixture.h"
 
@@ -27,24 +28,7 @@ std::string Read(const fs::path& p) {
   return ss.str();
 }
 
-std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream hs(line);
-  for (std::string h; std::getline(hs, h, ',');) header.push_back(h);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    std::map<std::string, std::string> row;
-    std::stringstream ls(line);
-    std::size_t k = 0;
-    // The fields compared here come before the quoted message column.
-    for (std::string f; k < header.size() && std::getline(ls, f, ','); ++k) row[header[k]] = f;
-    rows.push_back(row);
-  }
-  return rows;
-}
+std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& p) { return test::ReadCsvRows(p.string()); }
 
 std::size_t Count(const std::string& text, const std::string& needle) {
   std::size_t n = 0;
@@ -181,7 +165,7 @@ void Table2AndFig9AreTheSameRowsAsResultJson(const std::string* dir_) {
   // The rendered figure carries every method's name (legend) and the last test image's tick.
   const std::string svg = Read(fs::path(*dir_) / "plots" / "sim-eye-in-hand-fig9.svg");
   for (const std::string& m : methods) EXPECT_NE(svg.find(">" + m + "<"), std::string::npos) << m;
-  EXPECT_NE(svg.find("test image"), std::string::npos);
+  EXPECT_NE(svg.find("evaluation sample (id)"), std::string::npos);
   EXPECT_NE(svg.find("[mm]"), std::string::npos);  // the axis has its unit
 }
 

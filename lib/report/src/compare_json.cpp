@@ -118,10 +118,8 @@ nlohmann::json SummaryJson(const CompareReport& report) {
   j["repeatability"] = rep;
   nlohmann::json touch = nlohmann::json::array();
   for (const TouchPointErrors& t : report.touch_points) {
-    std::vector<double> mm;
-    for (double e : t.errors_m) mm.push_back(1000.0 * e);
     nlohmann::json one = {{"title", t.title}, {"method", t.method}, {"source", t.source},
-                          {"errors_m", t.errors_m}, {"stats_mm", StatsJson(evaluation::StatsOf(mm))}};
+                          {"errors_m", t.errors_m}, {"stats_mm", StatsJson(internal::TouchStatsMm(t))}};
     if (!t.runs.empty()) one["runs"] = t.runs;
     if (!t.points.empty()) one["points"] = t.points;
     touch.push_back(one);

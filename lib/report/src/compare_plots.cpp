@@ -176,7 +176,7 @@ Plot DistancePlot(const evaluation::DatasetComparison& d, const std::string& ste
   Plot p;
   p.name = stem + "-fig9";
   p.title = d.name + ": seed 000 Fig. 9, distance of P_B (point " + std::to_string(t.point_id) + ") to the " + ref +
-            " per " + (t.truth ? "test image (" + d.test_source + ")" : "calibration sample") +
+            " per " + (t.truth ? "evaluation sample (" + d.test_source + ")" : "calibration sample") +
             " and method; the same rows as Table 2 (table2.csv)";
   std::ostringstream s;
   s << "names = '" << Words(names) << "'\n" << kCommon
@@ -184,7 +184,7 @@ Plot DistancePlot(const evaluation::DatasetComparison& d, const std::string& ste
     << "set datafile missing '-'\nset style data histogram\nset style histogram cluster gap 1\n"
     << "set style fill solid 0.9 noborder\nset boxwidth 0.95\nset xtics rotate by -45 noenhanced\n"
     << "set ylabel 'distance of P_B to the " << ref << " [mm]'\nset yrange [0:*]\n"
-    << "set xlabel '" << (t.truth ? "test image" : "calibration sample") << " (id)'\n"
+    << "set xlabel '" << (t.truth ? "evaluation sample" : "calibration sample") << " (id)'\n"
     << "plot for [i=1:words(names)] 'd.dat' using (column(i+1)):xtic(1) title word(names, i)\n";
   p.script = s.str();
   p.data_files["d.dat"] = data.str();

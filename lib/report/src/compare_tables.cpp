@@ -216,9 +216,7 @@ std::string MarkdownReport(const CompareReport& report, const std::vector<Plot>&
     md << "## Seed 002 Fig. 8: error at the touched points\n\n" << report.touch_points.front().source
        << " (every touched point of every run; touch_points.csv)\n\n| method | touched points | mean [mm] | median [mm] | p95 [mm] | max [mm] |\n|---|---|---|---|---|---|\n";
     for (const TouchPointErrors& t : report.touch_points) {
-      std::vector<double> mm;
-      for (double e : t.errors_m) mm.push_back(1000.0 * e);
-      const evaluation::ErrorStats st = evaluation::StatsOf(mm);
+      const evaluation::ErrorStats st = internal::TouchStatsMm(t);
       md << "| " << MdCell(t.method) << " | " << st.count << " | " << Num(st.mean, 3) << " | " << Num(st.median, 3) << " | "
          << Num(st.p95, 3) << " | " << Num(st.max, 3) << " |\n";
     }

@@ -241,9 +241,7 @@ std::string HtmlReport(const CompareReport& report, const std::vector<Plot>& plo
         << "<table class=\"touch\"><tr><th class=\"l\">method</th><th>touched points</th><th>mean [mm]</th>"
            "<th>median [mm]</th><th>p95 [mm]</th><th>max [mm]</th></tr>\n";
       for (const TouchPointErrors& t : report.touch_points) {
-        std::vector<double> mm;
-        for (double e : t.errors_m) mm.push_back(1000.0 * e);
-        const evaluation::ErrorStats st = evaluation::StatsOf(mm);
+        const evaluation::ErrorStats st = internal::TouchStatsMm(t);
         h << "<tr><td class=\"l\">" << Esc(t.method) << "</td><td>" << st.count << "</td><td>" << Num(st.mean, 3)
           << "</td><td>" << Num(st.median, 3) << "</td><td>" << Num(st.p95, 3) << "</td><td>" << Num(st.max, 3) << "</td></tr>\n";
       }

@@ -94,6 +94,13 @@ const evaluation::PointAccuracy* PointOf(const evaluation::MethodRun& run) {
   return nullptr;
 }
 
+evaluation::ErrorStats TouchStatsMm(const TouchPointErrors& t) {
+  std::vector<double> mm;
+  mm.reserve(t.errors_m.size());
+  for (double e : t.errors_m) mm.push_back(1000.0 * e);
+  return evaluation::StatsOf(std::move(mm));
+}
+
 DistanceTable DistanceTableOf(const evaluation::DatasetComparison& d) {
   DistanceTable t;
   for (const evaluation::MethodRun& run : d.runs)

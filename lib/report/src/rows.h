@@ -47,6 +47,9 @@ struct DistanceTable {
 };
 // Methods with point_accuracy when any has one (truth), else those with point_fluctuation.
 DistanceTable DistanceTableOf(const evaluation::DatasetComparison& d);
+
+// Count, mean, median, p95 and max of one touch-point list, in millimetres (every writer's numbers).
+evaluation::ErrorStats TouchStatsMm(const TouchPointErrors& t);
 // "%.*f" of a value, or "-" when absent.
 std::string Num(double v, int digits);
 std::string Opt(const std::optional<double>& v, int digits);
