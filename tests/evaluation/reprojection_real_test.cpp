@@ -2,8 +2,8 @@
 // prediction error (lib/evaluation/crossval.h: calibrate on 4/5 of the images, predict every board
 // corner of the held-out images in the world frame, distance to the mean of the training
 // predictions) against that of the best pose-based baseline (OpenCV's five, ViSP, our tsai and
-// park) on the same folds. Issue 7 asks for "no worse": met on the Panda recording, not on the
-// Franka and RWHE ones (margins below). Every method sees the same detections: the corners of the
+// park) on the same folds. Issue 7 asks for "no worse": met on the Panda and Franka recordings,
+// not on the RWHE one (margins below). Every method sees the same detections: the corners of the
 // images (reprojection) and the PnP poses of the same corners (every other method and the metric).
 // The printed table is quoted in docs/METHOD_REPROJECTION.md with this command:
 //   build/tests/evaluation/test_evaluation_reprojection_real
@@ -67,8 +67,12 @@ void CheckDataset(const std::string& dir, const Case& c, double margin) {
     }
     cv[m.name] = evaluation::CrossValidate(fp.samples, solve, options);
     if (m.input == MethodInput::kCorners) {
-      // Variants, reported for the docs: refined intrinsics, and a Huber loss.
+      // Variants, reported for the docs: the robot poses taken as exact (pixel noise only),
+      // refined intrinsics, and a Huber loss.
       SolverOptions variant = options;
+      variant.reprojection.robot_noise = false;
+      cv["reprojection-exact-robot"] = evaluation::CrossValidate(fp.samples, solve, variant);
+      variant = options;
       variant.reprojection.refine_intrinsics = true;
       cv["reprojection+intrinsics"] = evaluation::CrossValidate(fp.samples, solve, variant);
       variant = options;
@@ -110,27 +114,29 @@ TEST(ReprojectionRealData, VispPanda2022PredictsAsWellAsTheBestBaseline) {
   load.board_cols = 9;
   load.board_rows = 6;
   load.square_m = 0.0262;
-  // Met: 1.2 mm RMS against 2.6 mm for the best baseline (opencv-daniilidis) in the recorded run.
+  // Met: 1.68 mm RMS against 2.57 mm for the best baseline (opencv-daniilidis) in the recorded
+  // run (1.20 mm with the robot poses taken as exact).
   CheckDataset(dir, {"visp-panda-d435-2022", load, false}, 1.0);
 }
 
-// Not met (docs/METHOD_REPROJECTION.md, "Real data"): 6.5 mm RMS against 5.9 mm (opencv-horaud) in
-// the recorded run. The reprojection model takes the robot poses as exact; on this recording the
-// robot's own error dominates the 0.5 px corner noise, and weighting every corner equally then
-// follows the robot error of the images with the largest board. The test holds the recorded
-// margin (+11 %, allowed 15 %) so that a regression shows.
-TEST(ReprojectionRealData, VispFranka2025WithinFifteenPercentOfTheBestBaseline) {
+// Met, by a hair: 5.871 mm RMS against 5.873 mm (opencv-horaud) in the recorded run (6.52 mm,
+// +11 %, with the robot poses taken as exact). With the robot's pose noise in the model the fit
+// no longer follows the robot error of the images with the largest board. The data and the
+// methods are deterministic, so the test asserts the criterion itself.
+TEST(ReprojectionRealData, VispFranka2025PredictsAsWellAsTheBestBaseline) {
   HANDEYE_REQUIRE_SHARED_DATASET(dir, "visp-franka-d435-2025");
-  CheckDataset(dir, {"visp-franka-d435-2025", {}, false}, 1.15);
+  CheckDataset(dir, {"visp-franka-d435-2025", {}, false}, 1.0);
 }
 
-// Not met either: 2.00 mm RMS against 1.87 mm (opencv-park / park), +7 %, allowed 15 %.
-TEST(ReprojectionRealData, RwheKuka1WithinFifteenPercentOfTheBestBaseline) {
+// Not met: 1.931 mm RMS against 1.868 mm (opencv-park / park), +3.4 % (2.004 mm, +7 %, with the
+// robot poses taken as exact); docs/METHOD_REPROJECTION.md, "Real data". The test holds the
+// recorded margin (allowed +5 %) so that a regression shows.
+TEST(ReprojectionRealData, RwheKuka1WithinFivePercentOfTheBestBaseline) {
   HANDEYE_REQUIRE_SHARED_DATASET(dir, "rwhe-kuka1");
   io::LoadOptions load;
   load.board_cols = 28;
   load.board_rows = 17;
-  CheckDataset(dir, {"rwhe-kuka1", load, true}, 1.15);
+  CheckDataset(dir, {"rwhe-kuka1", load, true}, 1.05);
 }
 
 }  // namespace

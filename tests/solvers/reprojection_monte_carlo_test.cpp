@@ -1,7 +1,8 @@
 // Monte Carlo on the seed 000 set-up (sim::SynthesizeYang2025: 20 views from five directions,
 // D405 colour camera, 11x8-corner board, 0.3 px corner noise; no depth outliers, which do not
 // touch the pixels), 200 seeded trials: the reprojection method against the full-board
-// reprojection Cramer-Rao bound, against OpenCV's Park-Martin on the same trials (on the
+// reprojection Cramer-Rao bound (the default, robot pose noise estimated, and the variant with the
+// robot poses taken as exact), against OpenCV's Park-Martin on the same trials (on the
 // first-order PnP poses of the same pixels), and its reported 1-sigma against the empirical
 // spread. docs/METHOD_REPROJECTION.md quotes the printed table with this command:
 //   build/tests/solvers/test_solvers_reprojection_monte_carlo
@@ -51,7 +52,7 @@ TEST(ReprojectionMonteCarlo, ReachesTheFullBoardBoundAndReportsItsSpread) {
   sim::Yang2025Options scene_options;
   scene_options.outlier_count = 0;
   scene_options.test_samples = 0;
-  Accumulator ml, park, bound, reported;
+  Accumulator ml, park, bound, reported, ml_exact, reported_exact;
   for (int trial = 0; trial < kTrials; ++trial) {
     const sim::Yang2025Scene scene = sim::SynthesizeYang2025(scene_options, rng);
     const CornerDataset data = sim::Yang2025Corners(scene);
@@ -69,6 +70,18 @@ TEST(ReprojectionMonteCarlo, ReachesTheFullBoardBoundAndReportsItsSpread) {
     reported.Add(r.uncertainty.rotation_sigma_deg * r.uncertainty.rotation_sigma_deg,
                  r.uncertainty.translation_sigma_m * r.uncertainty.translation_sigma_m);
 
+    // The same with the robot poses taken as exact (no robot pose noise in the model), which is
+    // the exact likelihood of this simulation.
+    SolverOptions exact;
+    exact.reprojection.robot_noise = false;
+    const HandEyeResult re = SolveReprojection(data, exact);
+    ASSERT_TRUE(re.usable()) << "trial " << trial << ": " << re.message;
+    ASSERT_TRUE(re.uncertainty.available) << re.uncertainty.message;
+    AddError(re.flange_from_cam, scene.flange_from_cam, &ml_exact);
+    reported_exact.Add(re.uncertainty.rotation_sigma_deg * re.uncertainty.rotation_sigma_deg,
+                       re.uncertainty.translation_sigma_m * re.uncertainty.translation_sigma_m);
+    if (trial == 0) std::cout << "trial 0: " << r.uncertainty.message << "\n";
+
     std::vector<PoseSample> poses;
     for (const CornerSample& s : data.samples)
       poses.push_back({s.id, s.base_from_flange, s.cam_from_target});
@@ -84,6 +97,10 @@ TEST(ReprojectionMonteCarlo, ReachesTheFullBoardBoundAndReportsItsSpread) {
             << "CRB (full board)     " << bound.RotRmsDeg() << "        " << 1e3 * bound.TransRmsM() << "\n"
             << "reprojection         " << ml.RotRmsDeg() << "        " << 1e3 * ml.TransRmsM() << "\n"
             << "reported 1-sigma     " << reported.RotRmsDeg() << "        " << 1e3 * reported.TransRmsM() << "\n"
+            << "exact-robot variant  " << ml_exact.RotRmsDeg() << "        " << 1e3 * ml_exact.TransRmsM() << "\n"
+            << "its reported 1-sigma " << reported_exact.RotRmsDeg() << "        " << 1e3 * reported_exact.TransRmsM() << "\n"
+            << "park / CRB           " << park.RotRmsDeg() / bound.RotRmsDeg() << "x       " << park.TransRmsM() / bound.TransRmsM() << "x\n"
+            << "park / reprojection  " << park.RotRmsDeg() / ml.RotRmsDeg() << "x       " << park.TransRmsM() / ml.TransRmsM() << "x\n"
             << "opencv-park          " << park.RotRmsDeg() << "        " << 1e3 * park.TransRmsM() << "\n";
   RecordProperty("ml_rot_rms_deg", std::to_string(ml.RotRmsDeg()));
   RecordProperty("ml_trans_rms_mm", std::to_string(1e3 * ml.TransRmsM()));
@@ -109,6 +126,11 @@ TEST(ReprojectionMonteCarlo, ReachesTheFullBoardBoundAndReportsItsSpread) {
   // 3 % (above), so 25 % is a test of the covariance formula, not of luck.
   EXPECT_NEAR(reported.RotRmsDeg() / ml.RotRmsDeg(), 1.0, 0.25);
   EXPECT_NEAR(reported.TransRmsM() / ml.TransRmsM(), 1.0, 0.25);
+  // The exact-robot variant (the plain pixel likelihood) meets the same criteria.
+  EXPECT_LE(ml_exact.RotRmsDeg(), 1.2 * bound.RotRmsDeg());
+  EXPECT_LE(ml_exact.TransRmsM(), 1.2 * bound.TransRmsM());
+  EXPECT_NEAR(reported_exact.RotRmsDeg() / ml_exact.RotRmsDeg(), 1.0, 0.25);
+  EXPECT_NEAR(reported_exact.TransRmsM() / ml_exact.TransRmsM(), 1.0, 0.25);
 }
 
 }  // namespace

@@ -121,7 +121,10 @@ TEST(Reprojection, NoiseEstimateAndUncertaintyFollowTheInjectedNoise) {
   // 1/sqrt(2 * 2148) = 1.5 %; 10 % is more than 6 of those.
   EXPECT_NEAR(r.uncertainty.noise_sigma, 0.5, 0.05);
   EXPECT_EQ(r.uncertainty.noise_unit, "px");
-  EXPECT_EQ(r.uncertainty.dof, 2 * 20 * 54 - 12);
+  // With the robot's pose noise in the model, the pixel residuals' degrees of freedom are 2N minus
+  // the parameters the pixels determine: between 12 (robot exact) and 12 + 6 per image.
+  EXPECT_LE(r.uncertainty.dof, 2 * 20 * 54 - 12);
+  EXPECT_GE(r.uncertainty.dof, 2 * 20 * 54 - 12 - 6 * 20);
   // The error is a draw from N(0, covariance): its Mahalanobis norm squared is chi-square with 6
   // dof, below 22.5 with probability 0.999.
   Eigen::Matrix<double, 6, 1> e;
@@ -135,6 +138,49 @@ TEST(Reprojection, NoiseEstimateAndUncertaintyFollowTheInjectedNoise) {
   ASSERT_TRUE(r2.usable()) << r2.message;
   EXPECT_NEAR(r2.uncertainty.rotation_sigma_deg / r.uncertainty.rotation_sigma_deg, 2.0, 0.05);
   EXPECT_NEAR(r2.uncertainty.translation_sigma_m / r.uncertainty.translation_sigma_m, 2.0, 0.05);
+}
+
+// Robot pose noise (sim::NoiseOptions, the model of docs/METHOD_REPROJECTION.md: R = R_true Exp(w),
+// t = t_true + dt): the default estimates it and is more accurate than the pixel-only likelihood,
+// whose 1-sigma (pixel noise only) is then far too small, while the default's covers the error.
+TEST(Reprojection, RobotPoseNoiseIsEstimatedAndCoveredByTheReportedSigma) {
+  std::mt19937_64 rng(test::TestSeed());
+  constexpr int kTrials = 30;
+  double sq_default = 0.0, sq_exact = 0.0, sigma_default = 0.0, sigma_exact = 0.0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng);
+    sim::NoiseOptions noise;
+    noise.pixel_sigma_px = 0.3;
+    noise.robot_rotation_sigma_deg = 0.05;
+    noise.robot_translation_sigma_m = 0.0005;
+    sim::AddNoise(noise, rng, &scene);
+    const CornerDataset data = sim::SceneCorners(scene);
+    SolverOptions exact;
+    exact.reprojection.robot_noise = false;
+    const HandEyeResult d = SolveReprojection(data, {});
+    const HandEyeResult e = SolveReprojection(data, exact);
+    ASSERT_TRUE(d.usable() && d.uncertainty.available) << d.message << d.uncertainty.message;
+    ASSERT_TRUE(e.usable() && e.uncertainty.available) << e.message << e.uncertainty.message;
+    const Pose truth = test::TrueCameraMount(scene);
+    const double td = TranslationDistanceM(d.flange_from_cam, truth);
+    const double te = TranslationDistanceM(e.flange_from_cam, truth);
+    sq_default += td * td;
+    sq_exact += te * te;
+    sigma_default += d.uncertainty.translation_sigma_m * d.uncertainty.translation_sigma_m;
+    sigma_exact += e.uncertainty.translation_sigma_m * e.uncertainty.translation_sigma_m;
+  }
+  const double rms_default = std::sqrt(sq_default / kTrials), rms_exact = std::sqrt(sq_exact / kTrials);
+  const double rep_default = std::sqrt(sigma_default / kTrials), rep_exact = std::sqrt(sigma_exact / kTrials);
+  RecordProperty("rms_default_mm", std::to_string(1e3 * rms_default));
+  RecordProperty("rms_exact_mm", std::to_string(1e3 * rms_exact));
+  RecordProperty("sigma_default_mm", std::to_string(1e3 * rep_default));
+  RecordProperty("sigma_exact_mm", std::to_string(1e3 * rep_exact));
+  // The RMS of 30 trials of a 3-dof error has a relative standard error of 1/sqrt(2 * 90) = 7.5 %:
+  // the reported 1-sigma within 30 % (4 of those) of the empirical RMS.
+  EXPECT_LT(rms_default, rms_exact);
+  EXPECT_NEAR(rep_default / rms_default, 1.0, 0.3);
+  // The pixel-only 1-sigma ignores the robot's error: well below its own empirical RMS.
+  EXPECT_LT(rep_exact, 0.5 * rms_exact);
 }
 
 TEST(Reprojection, RobustLossesResistGrossCornerErrors) {

@@ -111,6 +111,14 @@ void DatasetSection(std::ostringstream& h, const evaluation::DatasetComparison& 
     << " frame. k-fold: calibrate on 4/5 of the samples, predict the fixed points of the rest. Green: best of the column.</p>\n";
   for (const MethodRow& r : rows)
     for (const std::string& w : r.warnings) h << "<p class=\"note\">warning (" << Esc(r.method) << "): " << Esc(w) << "</p>\n";
+  // Uncertainty (issue 7): the methods that report a covariance, their 1-sigma of the camera mount.
+  for (const evaluation::MethodRun& run : d.runs) {
+    const MountUncertainty& u = run.result.uncertainty;
+    if (!run.result.usable() || !u.available) continue;
+    h << "<p class=\"note\">1-sigma (" << Esc(run.method) << "): rotation " << Num(u.rotation_sigma_deg, 4)
+      << " deg, translation " << Num(1000.0 * u.translation_sigma_m, 3) << " mm (noise " << Num(u.noise_sigma, 3)
+      << " " << Esc(u.noise_unit) << ", " << u.dof << " dof; " << Esc(u.message) << ")</p>\n";
+  }
 
   // Rejected samples.
   std::ostringstream rej;

@@ -60,6 +60,8 @@ struct CornerJacobian {
   Eigen::Vector2d px;
   Eigen::Matrix<double, 2, 12> d_pose;
   Eigen::Matrix<double, 2, 6> d_intrinsics;
+  Eigen::Matrix<double, 2, 3> d_cam_point;  // d pixel / d p_cam
+  Eigen::Vector3d p_cam;
   bool in_front = true;
 };
 
@@ -76,6 +78,8 @@ CornerJacobian CornerModel(const CameraIntrinsics& camera, const Pose& world_fro
   const Projected proj = ProjectWithJacobian(camera, p_cam);
   out.px = proj.px;
   out.d_intrinsics = proj.d_intrinsics;
+  out.d_cam_point = proj.d_point;
+  out.p_cam = p_cam;
   Eigen::Matrix<double, 3, 12> d_cam;
   // X = (R Exp(w), t + dt): p_cam = Exp(-w) R^T (p_hand - t) -> d/dw = [p_cam]x, d/dt = -R^T.
   d_cam.block<3, 3>(0, 0) = Skew(p_cam);
@@ -103,10 +107,40 @@ CameraIntrinsics RetractCamera(const CameraIntrinsics& c, const Eigen::Matrix<do
   return out;
 }
 
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+// Right Jacobian of SO(3): Exp(a + d) = Exp(a) Exp(Jr(a) d) to first order.
+Eigen::Matrix3d RightJacobianSO3(const Eigen::Vector3d& a) {
+  const double theta = a.norm();
+  const Eigen::Matrix3d k = Skew(a);
+  if (theta < 1e-8) return Eigen::Matrix3d::Identity() - 0.5 * k;
+  const double t2 = theta * theta;
+  return Eigen::Matrix3d::Identity() - (1.0 - std::cos(theta)) / t2 * k +
+         (theta - std::sin(theta)) / (t2 * theta) * k * k;
+}
+
+// The unknowns. `station` (robot pose noise model only): per image, the correction
+// (a [rad], b [m]) of its robot pose, world_from_hand_i -> world_from_hand_i * (Exp(a), b).
 struct State {
   Pose x, w;
   CameraIntrinsics camera;
+  std::vector<Vector6d> station;
 };
+
+// Gaussian prior on the station corrections in cost units (px^2): cost += rotation * |a|^2 +
+// translation * |b|^2, i.e. sigma_px^2 / sigma_r^2 and sigma_px^2 / sigma_t^2.
+struct StationPrior {
+  double rotation = 0.0;
+  double translation = 0.0;
+  Vector6d Diagonal() const {
+    Vector6d d;
+    d << rotation, rotation, rotation, translation, translation, translation;
+    return d;
+  }
+};
+
+Pose StationCorrection(const Vector6d& d) { return MakePose(ExpSO3(d.head<3>()), d.tail<3>()); }
 
 // IRLS weight of a corner with squared pixel error s, and its robust cost rho(s).
 void Robust(const ReprojectionOptions& o, double s, double* weight, double* rho) {
@@ -129,30 +163,62 @@ void Robust(const ReprojectionOptions& o, double s, double* weight, double* rho)
   }
 }
 
+// Cost, and (half) gradient and Gauss-Newton matrix of the global parameters (X, W, intrinsics),
+// with, when the stations are modelled, the per-image blocks that the Schur complement needs:
+// cross = sum w J_g^T J_s, local = sum w J_s^T J_s + prior, local_gradient = sum w J_s^T e + prior.
 struct Evaluation {
   bool ok = true;        // every corner in front of the camera
-  double cost = 0.0;     // sum of rho
+  double cost = 0.0;     // sum of rho, plus the station prior
   double sum_sq = 0.0;   // sum of squared pixel errors (unweighted)
   double weighted_sq = 0.0;  // sum of weight * squared error
+  double station_rotation_sq = 0.0, station_translation_sq = 0.0;  // sum |a|^2, sum |b|^2
   std::size_t corners = 0;
   Eigen::MatrixXd normal;  // sum w J^T J
   Eigen::VectorXd gradient;  // sum w J^T e
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 6>> cross;
+  std::vector<Matrix6d> local;
+  std::vector<Vector6d> local_gradient;
 };
 
 Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_from_hand,
-                    const State& s, const ReprojectionOptions& o, bool jacobians) {
+                    const State& s, const ReprojectionOptions& o, const StationPrior& prior,
+                    bool jacobians) {
   const int n = kReprojectionPoseParams + (o.refine_intrinsics ? kReprojectionIntrinsicParams : 0);
+  const bool stations = !s.station.empty();
   Evaluation ev;
   if (jacobians) {
     ev.normal = Eigen::MatrixXd::Zero(n, n);
     ev.gradient = Eigen::VectorXd::Zero(n);
+    if (stations) {
+      ev.cross.assign(data.samples.size(), Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(n, 6));
+      ev.local.assign(data.samples.size(), Matrix6d::Zero());
+      ev.local_gradient.assign(data.samples.size(), Vector6d::Zero());
+    }
   }
   Eigen::Matrix<double, 2, Eigen::Dynamic> j(2, n);
+  Eigen::Matrix<double, 2, 6> js;
+  const Eigen::Matrix3d r_x_t = s.x.linear().transpose();
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
     const CornerSample& sample = data.samples[i];
+    Pose hand = world_from_hand[i];
+    Eigen::Matrix3d jr = Eigen::Matrix3d::Identity(), r_d_t = Eigen::Matrix3d::Identity();
+    if (stations) {
+      const Pose d = StationCorrection(s.station[i]);
+      hand = hand * d;
+      jr = RightJacobianSO3(s.station[i].head<3>());
+      r_d_t = d.linear().transpose();
+      const Vector6d& st = s.station[i];
+      ev.station_rotation_sq += st.head<3>().squaredNorm();
+      ev.station_translation_sq += st.tail<3>().squaredNorm();
+      ev.cost += prior.rotation * st.head<3>().squaredNorm() +
+                 prior.translation * st.tail<3>().squaredNorm();
+      if (jacobians) {
+        ev.local[i] = prior.Diagonal().asDiagonal();
+        ev.local_gradient[i] = prior.Diagonal().cwiseProduct(st);
+      }
+    }
     for (std::size_t k = 0; k < data.points_in_target.size(); ++k) {
-      const CornerJacobian c =
-          CornerModel(s.camera, world_from_hand[i], s.x, s.w, data.points_in_target[k]);
+      const CornerJacobian c = CornerModel(s.camera, hand, s.x, s.w, data.points_in_target[k]);
       if (!c.in_front) {
         ev.ok = false;
         return ev;
@@ -170,17 +236,102 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
       if (o.refine_intrinsics) j.rightCols<6>() = c.d_intrinsics;
       ev.normal.noalias() += weight * j.transpose() * j;
       ev.gradient.noalias() += weight * j.transpose() * e;
+      if (!stations) continue;
+      // Station correction: p_hand' = Exp(-a') R_D^T (p_hand - b), p_cam = R_x^T (p_hand' - t_x),
+      // with R_D <- R_D Exp(a') and Exp(a + da) = Exp(a) Exp(Jr(a) da).
+      const Eigen::Matrix<double, 2, 3> d_hand = c.d_cam_point * r_x_t;
+      js.leftCols<3>() = d_hand * Skew(s.x * c.p_cam) * jr;
+      js.rightCols<3>() = -d_hand * r_d_t;
+      ev.cross[i].noalias() += weight * j.transpose() * js;
+      ev.local[i].noalias() += weight * js.transpose() * js;
+      ev.local_gradient[i].noalias() += weight * js.transpose() * e;
     }
   }
   return ev;
 }
 
-State Step(const State& s, const Eigen::VectorXd& d, bool refine_intrinsics) {
+// The Gauss-Newton matrix of the global parameters with the stations eliminated (Schur
+// complement): normal - sum cross local^-1 cross^T, and the matching gradient. `damping`
+// (Marquardt, relative to the diagonal) is applied to both blocks before the elimination.
+struct Reduced {
+  Eigen::MatrixXd normal;
+  Eigen::VectorXd gradient;
+  std::vector<Matrix6d> local_inverse;
+};
+
+void Damp(double lambda, Eigen::Ref<Eigen::MatrixXd> m, double max_diag) {
+  for (Eigen::Index p = 0; p < m.rows(); ++p)
+    m(p, p) += lambda * std::max(m(p, p), 1e-12 * max_diag);
+}
+
+Reduced Reduce(const Evaluation& ev, double lambda) {
+  Reduced r;
+  r.normal = ev.normal;
+  r.gradient = ev.gradient;
+  const double max_diag = ev.normal.diagonal().maxCoeff();
+  if (lambda > 0.0) Damp(lambda, r.normal, max_diag);
+  for (std::size_t i = 0; i < ev.local.size(); ++i) {
+    Eigen::MatrixXd local = ev.local[i];
+    if (lambda > 0.0) Damp(lambda, local, local.diagonal().maxCoeff());
+    const Matrix6d inv = local.ldlt().solve(Eigen::MatrixXd::Identity(6, 6));
+    r.local_inverse.push_back(inv);
+    r.normal.noalias() -= ev.cross[i] * inv * ev.cross[i].transpose();
+    r.gradient.noalias() -= ev.cross[i] * (inv * ev.local_gradient[i]);
+  }
+  return r;
+}
+
+// The state after the global step `dg`, the stations following by back-substitution.
+State Step(const State& s, const Eigen::VectorXd& dg, const Evaluation& ev, const Reduced& reduced,
+           bool refine_intrinsics) {
   State out;
-  out.x = Retract(s.x, d.segment<3>(0), d.segment<3>(3));
-  out.w = Retract(s.w, d.segment<3>(6), d.segment<3>(9));
-  out.camera = refine_intrinsics ? RetractCamera(s.camera, d.segment<6>(12)) : s.camera;
+  out.x = Retract(s.x, dg.segment<3>(0), dg.segment<3>(3));
+  out.w = Retract(s.w, dg.segment<3>(6), dg.segment<3>(9));
+  out.camera = refine_intrinsics ? RetractCamera(s.camera, dg.segment<6>(12)) : s.camera;
+  out.station = s.station;
+  for (std::size_t i = 0; i < out.station.size(); ++i)
+    out.station[i] -= reduced.local_inverse[i] *
+                      (ev.local_gradient[i] + ev.cross[i].transpose() * dg);
   return out;
+}
+
+// Levenberg-Marquardt from `state` (updated) to the minimum of the cost under `prior`; `ev` is
+// the evaluation at the returned state. Returns whether it converged (else max_iterations).
+bool Fit(const CornerDataset& data, const std::vector<Pose>& world_from_hand,
+         const ReprojectionOptions& o, const StationPrior& prior, State* state, Evaluation* ev,
+         int* iterations) {
+  *ev = Evaluate(data, world_from_hand, *state, o, prior, true);
+  double lambda = 1e-4;
+  bool converged = false;
+  int iteration = 0;
+  for (; iteration < o.max_iterations && !converged; ++iteration) {
+    bool accepted = false;
+    while (!accepted && lambda < 1e12) {
+      const Reduced reduced = Reduce(*ev, lambda);
+      const Eigen::VectorXd delta = reduced.normal.ldlt().solve(-reduced.gradient);
+      if (!delta.allFinite()) break;
+      const State trial = Step(*state, delta, *ev, reduced, o.refine_intrinsics);
+      Evaluation trial_ev = Evaluate(data, world_from_hand, trial, o, prior, true);
+      if (trial_ev.ok && trial_ev.cost <= ev->cost) {
+        // Converged when the step no longer moves the pose (radians and metres at the scale of a
+        // hand-eye set-up) or the cost stops decreasing in the last digits.
+        converged = delta.head<12>().lpNorm<Eigen::Infinity>() < o.step_tolerance ||
+                    ev->cost - trial_ev.cost <= 1e-15 * ev->cost;
+        *state = trial;
+        *ev = std::move(trial_ev);
+        lambda = std::max(lambda * 0.3, 1e-12);
+        accepted = true;
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!accepted) {
+      converged = true;  // no decrease possible: at the minimum to rounding
+      break;
+    }
+  }
+  *iterations += iteration;
+  return converged;
 }
 
 InputCheck CheckCorners(const CornerDataset& data, const std::vector<PoseSample>& poses,
@@ -261,6 +412,10 @@ bool ReprojectionOptions::IsValid(std::string* why) const {
     os << "loss_scale_px must be finite and > 0, got " << loss_scale_px;
   else if (max_iterations < 1)
     os << "max_iterations must be at least 1, got " << max_iterations;
+  else if (max_noise_iterations < 1)
+    os << "max_noise_iterations must be at least 1, got " << max_noise_iterations;
+  else if (!(noise_tolerance > 0.0) || !std::isfinite(noise_tolerance))
+    os << "noise_tolerance must be finite and > 0, got " << noise_tolerance;
   else if (!(step_tolerance > 0.0))
     os << "step_tolerance must be > 0, got " << step_tolerance;
   else
@@ -320,8 +475,8 @@ HandEyeResult SolveReprojection(const CornerDataset& data, const SolverOptions& 
       init_failures += init.method + ": " + init.message + "; ";
       continue;
     }
-    State candidate{init.camera_mount(), init.target_mount(), data.camera};
-    const Evaluation ev = Evaluate(data, world_from_hand, candidate, o, false);
+    State candidate{init.camera_mount(), init.target_mount(), data.camera, {}};
+    const Evaluation ev = Evaluate(data, world_from_hand, candidate, o, {}, false);
     if (ev.ok && ev.cost < best_cost) {
       best_cost = ev.cost;
       state = candidate;
@@ -337,43 +492,84 @@ HandEyeResult SolveReprojection(const CornerDataset& data, const SolverOptions& 
 
   const bool intr = o.refine_intrinsics;
   const int n = kReprojectionPoseParams + (intr ? kReprojectionIntrinsicParams : 0);
-  Evaluation ev = Evaluate(data, world_from_hand, state, o, true);
-  double lambda = 1e-4;
-  bool converged = false;
+  const int m = static_cast<int>(data.samples.size());
+  Evaluation ev;
   int iteration = 0;
-  for (; iteration < o.max_iterations && !converged; ++iteration) {
-    Eigen::MatrixXd damped = ev.normal;
-    const double max_diag = ev.normal.diagonal().maxCoeff();
-    bool accepted = false;
-    while (!accepted && lambda < 1e12) {
-      for (int p = 0; p < n; ++p)
-        damped(p, p) = ev.normal(p, p) + lambda * std::max(ev.normal(p, p), 1e-12 * max_diag);
-      const Eigen::VectorXd delta = damped.ldlt().solve(-ev.gradient);
-      if (!delta.allFinite()) break;
-      const State trial = Step(state, delta, intr);
-      Evaluation trial_ev = Evaluate(data, world_from_hand, trial, o, true);
-      if (trial_ev.ok && trial_ev.cost <= ev.cost) {
-        // Converged when the step no longer moves the pose (radians and metres at the scale of a
-        // hand-eye set-up) or the cost stops decreasing in the last digits.
-        converged = delta.head<12>().lpNorm<Eigen::Infinity>() < o.step_tolerance ||
-                    ev.cost - trial_ev.cost <= 1e-15 * ev.cost;
-        state = trial;
-        ev = std::move(trial_ev);
-        lambda = std::max(lambda * 0.3, 1e-12);
-        accepted = true;
-      } else {
-        lambda *= 10.0;
+  bool converged = Fit(data, world_from_hand, o, {}, &state, &ev, &iteration);
+
+  // Robot pose noise: estimate the pixel variance s2 and the station variances r2, t2 by the
+  // fixed point s2 = sum w|e|^2 / (2N - gamma_px), r2 = sum |a|^2 / gamma_r, t2 = sum |b|^2 /
+  // gamma_t, where the gammas are the numbers of parameters each part of the data determines
+  // (gamma_r = 3m - tr(P_r H^-1), ...; they add up to the number of unknowns): the empirical-Bayes
+  // (type-II maximum likelihood) estimate. Started from the spread of the per-image PnP poses
+  // about the pixel-only fit, which is an upper bound on the robot's error.
+  double s2 = ev.weighted_sq / std::max(1.0, 2.0 * static_cast<double>(ev.corners) - n);
+  double r2 = 0.0, t2 = 0.0, pixel_dof = 2.0 * static_cast<double>(ev.corners) - n;
+  StationPrior prior;
+  int noise_iterations = 0;
+  bool noise_converged = !o.robot_noise;
+  // Floors keep the prior finite when a variance vanishes (noise-free data): far below any
+  // real robot's error, and the noise-free optimum (every correction zero) does not depend on them.
+  constexpr double kMinVariance = 1e-30;
+  if (o.robot_noise && converged) {
+    for (std::size_t i = 0; i < data.samples.size(); ++i) {
+      const Pose d = world_from_hand[i].inverse() * state.w *
+                     (state.x * data.samples[i].cam_from_target).inverse();
+      r2 += LogSO3(d.linear()).squaredNorm();
+      t2 += d.translation().squaredNorm();
+    }
+    r2 = std::max(r2 / (3.0 * m), kMinVariance);
+    t2 = std::max(t2 / (3.0 * m), kMinVariance);
+    s2 = std::max(s2, kMinVariance);
+    state.station.assign(data.samples.size(), Vector6d::Zero());
+    for (; noise_iterations < o.max_noise_iterations && !noise_converged && converged;
+         ++noise_iterations) {
+      prior.rotation = s2 / r2;
+      prior.translation = s2 / t2;
+      const Pose x_before = state.x;
+      converged = Fit(data, world_from_hand, o, prior, &state, &ev, &iteration);
+      const Reduced h = Reduce(ev, 0.0);
+      const Eigen::MatrixXd h_inv = h.normal.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
+      double tr_r = 0.0, tr_t = 0.0;  // tr(P H^-1) over the station blocks
+      for (int i = 0; i < m; ++i) {
+        const Matrix6d li = h.local_inverse[i];
+        const Matrix6d block =
+            li + li * ev.cross[i].transpose() * h_inv * ev.cross[i] * li;
+        tr_r += prior.rotation * block.topLeftCorner<3, 3>().trace();
+        tr_t += prior.translation * block.bottomRightCorner<3, 3>().trace();
       }
+      const double gamma_r = std::max(3.0 * m - tr_r, 1e-9), gamma_t = std::max(3.0 * m - tr_t, 1e-9);
+      const double gamma_px = n + 6.0 * m - (3.0 * m - gamma_r) - (3.0 * m - gamma_t);
+      pixel_dof = std::max(1.0, 2.0 * static_cast<double>(ev.corners) - gamma_px);
+      const double s2_new = std::max(ev.weighted_sq / pixel_dof, kMinVariance);
+      const double r2_new = std::max(ev.station_rotation_sq / gamma_r, kMinVariance);
+      const double t2_new = std::max(ev.station_translation_sq / gamma_t, kMinVariance);
+      const auto changed = [&](double a, double b) {
+        return std::abs(a - b) > o.noise_tolerance * std::max(a, b) && std::max(a, b) > 1e3 * kMinVariance;
+      };
+      // Also done when the refit moved X by less than 1e-2 of its 1-sigma: a variance that keeps
+      // shrinking towards zero (an exact robot) changes nothing that is reported any more.
+      Vector6d dx;
+      dx << LogSO3(x_before.linear().transpose() * state.x.linear()),
+          state.x.translation() - x_before.translation();
+      const Matrix6d cov_x = s2 * h_inv.topLeftCorner<6, 6>();
+      const bool x_settled = noise_iterations > 0 && dx.dot(cov_x.ldlt().solve(dx)) < 1e-4;
+      noise_converged = x_settled || (!changed(s2, s2_new) && !changed(r2, r2_new) &&
+                                      !changed(t2, t2_new));
+      s2 = s2_new;
+      r2 = r2_new;
+      t2 = t2_new;
     }
-    if (!accepted) {
-      converged = true;  // no decrease possible: at the minimum to rounding
-      break;
-    }
+    // The final fit under the final estimates.
+    prior.rotation = s2 / r2;
+    prior.translation = s2 / t2;
+    if (converged) converged = Fit(data, world_from_hand, o, prior, &state, &ev, &iteration);
   }
 
   std::ostringstream msg;
   msg << "maximum-likelihood reprojection fit over " << ev.corners << " corners (loss "
-      << ToString(o.loss) << ", initialised by " << init_name << "), RMS "
+      << ToString(o.loss) << (o.robot_noise ? ", robot pose noise modelled" : "")
+      << ", initialised by " << init_name << "), RMS "
       << std::sqrt(ev.sum_sq / static_cast<double>(ev.corners)) << " px";
   if (intr) {
     msg << "; refined intrinsics fx " << state.camera.fx_px << " fy " << state.camera.fy_px
@@ -390,23 +586,35 @@ HandEyeResult SolveReprojection(const CornerDataset& data, const SolverOptions& 
   result.iterations = iteration;
   result.reprojection_rms_px = std::sqrt(ev.sum_sq / static_cast<double>(ev.corners));
 
-  // Uncertainty: sigma^2 (J^T W J)^-1 at the optimum, sigma^2 from the (weighted) residuals.
+  // Uncertainty: sigma^2 (J^T W J)^-1 at the optimum (the stations eliminated), sigma^2 from the
+  // (weighted) residuals; with robot pose noise, the noise levels estimated above.
   MountUncertainty& u = result.uncertainty;
-  u.dof = static_cast<int>(2 * ev.corners) - n;
+  u.dof = static_cast<int>(std::lround(pixel_dof));
   if (u.dof <= 0) {
     u.message = "too few corners for a noise estimate";
   } else {
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(ev.normal);
+    const Eigen::MatrixXd information = Reduce(ev, 0.0).normal;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(information);
     const double min_eig = eig.eigenvalues().minCoeff(), max_eig = eig.eigenvalues().maxCoeff();
     if (eig.info() != Eigen::Success || !(min_eig > 1e-14 * max_eig)) {
       u.message = "the information matrix is singular (a parameter is not observable)";
     } else {
-      const double sigma2 = ev.weighted_sq / u.dof;
+      const double sigma2 = o.robot_noise ? s2 : ev.weighted_sq / u.dof;
       const Eigen::MatrixXd cov = sigma2 * eig.eigenvectors() *
                                   eig.eigenvalues().cwiseInverse().asDiagonal() *
                                   eig.eigenvectors().transpose();
       u.available = true;
-      u.message = "sigma^2 (J^T J)^-1 at the optimum, sigma from the residuals";
+      std::ostringstream um;
+      if (o.robot_noise) {
+        um << "sigma^2 (J^T J)^-1 at the optimum, robot stations eliminated; noise estimated from "
+              "the residuals: pixel " << std::sqrt(s2) << " px, robot rotation "
+           << std::sqrt(r2) * kDegPerRad << " deg, robot translation " << 1e3 * std::sqrt(t2)
+           << " mm per axis (" << noise_iterations << " refits"
+           << (noise_converged ? "" : ", not converged") << ")";
+      } else {
+        um << "sigma^2 (J^T J)^-1 at the optimum, sigma from the residuals";
+      }
+      u.message = um.str();
       u.covariance = cov.topLeftCorner<6, 6>();
       u.rotation_sigma_deg = std::sqrt(u.covariance.topLeftCorner<3, 3>().trace()) * kDegPerRad;
       u.translation_sigma_m = std::sqrt(u.covariance.bottomRightCorner<3, 3>().trace());

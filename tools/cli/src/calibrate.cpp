@@ -34,6 +34,7 @@ struct CalibrateArgs {
   std::string loss = "none";    // reprojection: ReprojectionOptions::loss
   double loss_scale_px = ReprojectionOptions{}.loss_scale_px;
   bool refine_intrinsics = false;
+  bool exact_robot_poses = false;  // reprojection: ReprojectionOptions::robot_noise off
 };
 
 nlohmann::json DetectionsJson(const evaluation::Observations& obs) {
@@ -102,6 +103,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
     throw InputError("--loss " + args.loss + ": expected none, huber or cauchy");
   solver_options.reprojection.loss_scale_px = args.loss_scale_px;
   solver_options.reprojection.refine_intrinsics = args.refine_intrinsics;
+  solver_options.reprojection.robot_noise = !args.exact_robot_poses;
   std::string options_why;
   if (!solver_options.reprojection.IsValid(&options_why)) throw InputError("--loss-scale: " + options_why);
   args.noise.Apply(obs && obs->camera ? obs->camera : dataset.camera, &solver_options);
@@ -229,6 +231,7 @@ Runner AddCalibrate(CLI::App& app) {
   sub->add_option("--loss", args->loss, "reprojection: robust loss none | huber | cauchy (default none: maximum likelihood)");
   sub->add_option("--loss-scale", args->loss_scale_px, "reprojection: scale of the robust loss, pixels (default 1)");
   sub->add_flag("--refine-intrinsics", args->refine_intrinsics, "reprojection: also refine fx, fy, cx, cy, k1, k2");
+  sub->add_flag("--exact-robot-poses", args->exact_robot_poses, "reprojection: take the robot poses as exact (pixel noise only; default: robot pose noise estimated)");
   args->noise.Register(sub);
   return [args](std::ostream& out, std::ostream& err) { return Run(*args, out, err); };
 }

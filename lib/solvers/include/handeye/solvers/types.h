@@ -200,6 +200,15 @@ struct ReprojectionOptions {
   double loss_scale_px = 1.0;
   // Also refine fx, fy, cx, cy, k1, k2 (the robot poses make them observable); the others are held.
   bool refine_intrinsics = false;
+  // Model the robot's pose error too (docs/METHOD_REPROJECTION.md, "Robot pose noise"): every
+  // station's pose gets a small correction with a zero-mean Gaussian prior, isotropic in rotation
+  // (sigma_r) and in translation (sigma_t); sigma_r, sigma_t and the pixel sigma are estimated
+  // from the data. Off: the robot poses are taken as exact (pixel noise only).
+  bool robot_noise = true;
+  // Estimation of the three noise levels: at most this many refits, stopped when none of the
+  // three variances changes by more than the relative tolerance.
+  int max_noise_iterations = 30;
+  double noise_tolerance = 1e-3;
   // Levenberg-Marquardt: iteration limit, and the relative step below which it has converged.
   int max_iterations = 100;
   double step_tolerance = 1e-12;
