@@ -24,8 +24,13 @@ TEST(ReprojectionCli, PandaResultCarriesItsUncertainty) {
   const nlohmann::json& u = j.at("uncertainty");
   ASSERT_TRUE(u.at("available").get<bool>()) << u;
   // 8 images of 54 corners: 864 residuals - 12 parameters. A subpixel detector on a sharp
-  // 640x480 board leaves 0.1-1 px; the recorded run gives 0.51 px, 0.047 deg, 0.30 mm.
-  EXPECT_EQ(u.at("dof").get<int>(), 8 * 54 * 2 - 12);
+  // 640x480 board leaves 0.1-1 px; the recorded run gives 0.47 px, 0.082 deg, 0.59 mm (robot
+  // noise estimated; 0.51 px, 0.047 deg, 0.30 mm with --exact-robot-poses).
+  // With the robot's pose noise estimated (the default), the pixels' dof lie between 2N - 12 - 6
+  // per image and 2N - 12 (832 on this recording).
+  EXPECT_LE(u.at("dof").get<int>(), 8 * 54 * 2 - 12);
+  EXPECT_GE(u.at("dof").get<int>(), 8 * 54 * 2 - 12 - 6 * 8);
+  EXPECT_NE(u.at("message").get<std::string>().find("robot rotation"), std::string::npos) << u;
   EXPECT_GT(u.at("noise_sigma").get<double>(), 0.1);
   EXPECT_LT(u.at("noise_sigma").get<double>(), 1.0);
   EXPECT_GT(u.at("translation_sigma_mm").get<double>(), 0.0);
