@@ -82,6 +82,40 @@ TEST(DetectCli, PlainSceneWithLightingAndNoiseCalibratesFromImages) {
   EXPECT_LT(j.at("error_vs_truth").at("rotation_deg").get<double>(), 0.05);
 }
 
+TEST(DetectCli, Seed002Jia2024ScenarioFromImagesRunsTheGridMethod) {
+  // Seed 002's scenario rendered at a quarter of its 1280x1024 (320x256, f = 500 px), 4 DN sensor
+  // noise: every pose of the grid plan as an image, no pose_cPo file. The 9x7 board is
+  // symmetric, so detect must bring the turned views into one target frame from the robot motion.
+  const std::string root = test::ScratchDir("detect_seed002");
+  const test::CliRun sim = RunCli({"simulate", "--scenario", "jia2024", "--images", "--image-scale", "0.25",
+                                   "--image-noise-dn", "4", "--seed", "3", "--out", root + "/sim"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  std::size_t images = 0;
+  for (const std::string& f : test::ListFiles(root + "/sim")) {
+    EXPECT_EQ(f.find("pose_cPo"), std::string::npos) << f;
+    images += f.rfind("image-", 0) == 0 ? 1 : 0;
+  }
+  ASSERT_GE(images, 45u);
+  EXPECT_TRUE(fs::exists(root + "/sim/spread/image-b1.png"));
+  const test::CliRun det = RunCli({"detect", "--dataset", root + "/sim", "--out", root + "/obs"});
+  ASSERT_EQ(det.code, 0) << det.err;
+  EXPECT_NE(det.out.find(std::to_string(images) + " of " + std::to_string(images) + " images give a target pose"),
+            std::string::npos) << det.out;
+  const nlohmann::json d = test::ReadJson(root + "/obs/detections.json");
+  EXPECT_NE(d.at("orientation").get<std::string>().find("resolved from the robot motion"), std::string::npos);
+  const test::CliRun cal = RunCli({"calibrate", "--dataset", root + "/obs", "--method", "grid", "--out", root + "/res"});
+  ASSERT_EQ(cal.code, 0) << cal.err;
+  const nlohmann::json j = Result(root + "/res", "grid");
+  ASSERT_TRUE(j.at("usable").get<bool>()) << j.dump();
+  // Bound: the pose-level scenario at 0.1 px (docs/METHOD_JIA2024.md, 200 runs) has its 95th
+  // percentile at 0.135 deg and 0.82 mm, mostly the robot's absolute-accuracy error; the images
+  // give about 0.017 px (docs/IMAGES_AND_DEPTH.md), so one run stays under those unless the
+  // image path (orientation, PnP, segment recognition) is broken (a turned view costs degrees).
+  const nlohmann::json& e = j.at("error_vs_truth");
+  EXPECT_LT(e.at("rotation_deg").get<double>(), 0.14) << e;
+  EXPECT_LT(e.at("translation_m").get<double>(), 0.82e-3) << e;
+}
+
 TEST(DetectCli, SimulateImagesRefusesPoseLevelNoiseAndKeepsThePoses) {
   const std::string root = test::ScratchDir("detect_simulate_flags");
   const test::CliRun bad = RunCli({"simulate", "--images", "--noise-px", "0.3", "--samples", "4", "--out", root + "/a"});

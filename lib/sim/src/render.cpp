@@ -68,9 +68,33 @@ void Rasterise(const Polygon& quad, double albedo, cv::Mat* coverage, cv::Mat* v
   const int iu1 = std::min(coverage->cols - 1, static_cast<int>(std::floor(u1 + 0.5)));
   const int iv0 = std::max(0, static_cast<int>(std::floor(v0 + 0.5)));
   const int iv1 = std::min(coverage->rows - 1, static_cast<int>(std::floor(v1 + 0.5)));
+  // A convex polygon (a projected square, or a small piece of a distorted one) covers a pixel
+  // whole when the four pixel corners are inside every edge: area 1, no clipping needed (the
+  // clipped area would be 1 to rounding). Signed area > 0: counter-clockwise in (u, v).
+  double signed_area = 0;
+  for (std::size_t i = 0; i < quad.size(); ++i) {
+    const Eigen::Vector2d& q = quad[i];
+    const Eigen::Vector2d& r = quad[(i + 1) % quad.size()];
+    signed_area += q.x() * r.y() - r.x() * q.y();
+  }
+  const double orientation = signed_area > 0 ? 1.0 : -1.0;
+  auto inside = [&](double u, double v) {
+    for (std::size_t i = 0; i < quad.size(); ++i) {
+      const Eigen::Vector2d& q = quad[i];
+      const Eigen::Vector2d& r = quad[(i + 1) % quad.size()];
+      if (orientation * ((r.x() - q.x()) * (v - q.y()) - (r.y() - q.y()) * (u - q.x())) < 0) return false;
+    }
+    return true;
+  };
   Polygon a, b;
   for (int v = iv0; v <= iv1; ++v) {
     for (int u = iu0; u <= iu1; ++u) {
+      if (inside(u - 0.5, v - 0.5) && inside(u + 0.5, v - 0.5) && inside(u - 0.5, v + 0.5) &&
+          inside(u + 0.5, v + 0.5)) {
+        coverage->at<double>(v, u) += 1.0;
+        value->at<double>(v, u) += albedo;
+        continue;
+      }
       ClipHalfPlane(quad, 0, u - 0.5, -1.0, &a);
       ClipHalfPlane(a, 0, u + 0.5, 1.0, &b);
       ClipHalfPlane(b, 1, v - 0.5, -1.0, &a);

@@ -157,10 +157,11 @@ int RunRepeatabilityCommand(const RepeatabilityArgs& a, std::ostream& out) {
 }  // namespace
 
 int RunSimulateJia2024(const std::string& out_dir, std::uint64_t seed, double noise_px, bool force,
-                       std::ostream& out) {
+                       std::ostream& out, const Jia2024Images* images) {
   CheckOut(out_dir, force);
   sim::Jia2024Options o;
   if (noise_px >= 0.0) o.pixel_sigma_px = noise_px;
+  if (images) o.camera = images->scale_camera(o.camera);
   std::mt19937_64 rng(seed);
   sim::Jia2024Scene scene;
   try {
@@ -170,7 +171,7 @@ int RunSimulateJia2024(const std::string& out_dir, std::uint64_t seed, double no
   }
   std::ostringstream cmd;
   cmd << "handeye simulate --scenario jia2024 --out " << fs::path(out_dir).filename().string()
-      << " --seed " << seed << " --noise-px " << o.pixel_sigma_px;
+      << " --seed " << seed << " --noise-px " << o.pixel_sigma_px << (images ? images->flags : std::string());
   StagedDir staged(out_dir);
   const fs::path dir(staged.path());
   auto write_set = [&](const fs::path& d, const std::vector<sim::Jia2024Sample>& samples,
@@ -178,7 +179,9 @@ int RunSimulateJia2024(const std::string& out_dir, std::uint64_t seed, double no
     fs::create_directories(d);
     for (const auto& s : samples) {
       io::WriteVispPoseYaml((d / ("pose_fPe_" + s.id + ".yaml")).string(), s.base_from_flange);
-      io::WriteVispPoseYaml((d / ("pose_cPo_" + s.id + ".yaml")).string(), s.cam_from_target);
+      // With --images the target pose must come from the pixels: the image of the true view.
+      if (images) images->render(d.string(), s.id, o.camera, o.board, s.cam_from_target_true);
+      else io::WriteVispPoseYaml((d / ("pose_cPo_" + s.id + ".yaml")).string(), s.cam_from_target);
     }
     io::WriteVispCameraXml((d / "camera.xml").string(), o.camera);
     io::Manifest manifest;

@@ -102,10 +102,12 @@ void RenderSample(const std::filesystem::path& dir, const std::string& id, const
 // the same command without it.
 std::mt19937_64 RenderRng(std::uint64_t seed) { return std::mt19937_64(seed ^ 0x9E3779B97F4A7C15ULL); }
 
-std::string RenderFlags(const SimulateArgs& a, const RenderPlan& p) {
+std::string RenderFlags(const SimulateArgs& a, const RenderPlan& p, bool depth = true) {
   std::ostringstream os;
-  os << " --images --depth-frames " << p.depth_frames << " --depth-scale " << p.depth.scale_m_per_unit
-     << " --depth-holes " << p.depth.hole_fraction << " --depth-noise " << p.depth.noise_fraction_at_half_m;
+  os << " --images";
+  if (depth)
+    os << " --depth-frames " << p.depth_frames << " --depth-scale " << p.depth.scale_m_per_unit
+       << " --depth-holes " << p.depth.hole_fraction << " --depth-noise " << p.depth.noise_fraction_at_half_m;
   if (a.image_noise_dn > 0) os << " --image-noise-dn " << a.image_noise_dn;
   if (a.blur_px > 0) os << " --blur-px " << a.blur_px;
   if (a.lighting) os << " --lighting";
@@ -241,8 +243,26 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   if (fs::exists(args.out) && !fs::is_empty(args.out) && !args.force)
     throw InputError("output " + args.out + " exists and is not empty; pass --force to replace it");
   if (args.scenario == "yang2025") return RunYang2025(args, out);
-  if (args.scenario == "jia2024")
-    return RunSimulateJia2024(args.out, args.seed, args.noise_px_given ? args.noise_px : -1.0, args.force, out);
+  if (args.scenario == "jia2024") {
+    if (!args.images)
+      return RunSimulateJia2024(args.out, args.seed, args.noise_px_given ? args.noise_px : -1.0, args.force, out);
+    // Seed 002's industrial camera has no depth stream; the corner noise comes from the images.
+    if (args.depth_frames > 0) throw InputError("--scenario jia2024 has no depth camera; drop --depth-frames");
+    if (args.noise_px_given) throw InputError("--images renders the true views: the corner noise comes from the images; drop --noise-px");
+    if (args.k1 != 0.0) throw InputError("--scenario jia2024 uses an undistorted camera; drop --k1");
+    SimulateArgs no_depth = args;
+    no_depth.depth_frames = 0;
+    const RenderPlan plan = MakeRenderPlan(no_depth, 0, 1e-3);
+    std::mt19937_64 render_rng = RenderRng(args.seed);
+    Jia2024Images images;
+    images.scale_camera = [&](const CameraIntrinsics& c) { return ScaledCamera(c, args); };
+    images.render = [&](const std::string& dir, const std::string& id, const CameraIntrinsics& camera,
+                        const BoardSpec& board, const Pose& cam_from_target) {
+      RenderSample(dir, id, camera, board, cam_from_target, plan, render_rng);
+    };
+    images.flags = RenderFlags(args, plan, /*depth=*/false);
+    return RunSimulateJia2024(args.out, args.seed, -1.0, args.force, out, &images);
+  }
   if (!args.scenario.empty())
     throw InputError("--scenario must be yang2025 or jia2024 (or absent for the chessboard scene); got '" + args.scenario + "'");
   if (args.samples < 3) throw InputError("--samples must be at least 3; got " + std::to_string(args.samples));

@@ -1,0 +1,178 @@
+// Seed 002's scenario (jia2024: grid plan, space-grid method) rendered -> detected -> calibrated,
+// against the scenario's own pose-level simulation at the same effective pixel noise (issue 5):
+// the RMS errors of X must agree within 20 %.
+//
+// Design. One jia2024 scene (plan, start pose, truth) with the robot's errors switched off
+// (repeatability and absolute accuracy 0): a robot error is the same in both levels, so it would
+// add the same bias to both and pull the ratio towards 1; without it the error of X comes from
+// the camera alone, which is what is compared. The camera is the scenario's 1280x1024, f = 2000 px
+// scaled by 1/4 (320x256, f = 500 px, squares of 17 px at 0.35 m) to fit the CI budget.
+// Image level: every grid and rotation pose of the plan rendered at its true view with fresh
+// sensor noise per trial, seed 000's Harris path (harris.h) for the corners, PnP
+// (EstimateTargetPose), `grid` on the detected poses. Effective noise: the RMS per axis of the
+// detected corners against the true projections, pooled over every corner, view and trial.
+// Pose level: the scenario's model (jia2024.cpp Observe): the true pose perturbed by the
+// first-order PnP of iid corner noise of exactly that sigma (pnp_noise.h), then the same solver.
+//
+// Statistics. The errors of X (rotation vector in deg, translation in mm) are Gaussian with some
+// covariance S; the RMS over K trials of |e| then has a relative standard error 1/sqrt(2 K d),
+// with d = (tr S)^2 / tr(S^2) the effective degrees of freedom per trial (Satterthwaite; 3 for an
+// isotropic error, 1 when one direction dominates). d is measured from the pose-level trials. The
+// ratio image / pose level has a relative standard error sqrt(1/(2 K d) + 1/(2 M d)); the test
+// asserts that this is below 0.2 / 2.5, so a true ratio of 1 passes the 20 % bound in 99 % of
+// seeds and a true ratio of 1.2 or 0.8 (what the bound must catch) fails in about half: the
+// comparison means something. The measured values are gtest properties and in
+// docs/IMAGES_AND_DEPTH.md.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "handeye/detection/harris.h"
+#include "handeye/detection/target_pose.h"
+#include "handeye/sim/jia2024.h"
+#include "handeye/sim/pnp_noise.h"
+#include "handeye/sim/random.h"
+#include "handeye/sim/render.h"
+#include "handeye/solvers/registry.h"
+
+namespace handeye {
+namespace {
+
+constexpr int kImageTrials = 42;
+constexpr int kPoseTrials = 20 * kImageTrials;
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+struct ErrorSet {
+  std::vector<Eigen::Vector3d> rot_deg, trans_mm;
+  void Add(const Pose& x, const Pose& truth) {
+    rot_deg.push_back(kRadToDeg * LogSO3(x.linear() * truth.linear().transpose()));
+    trans_mm.push_back(1e3 * (x.translation() - truth.translation()));
+  }
+};
+
+double Rms(const std::vector<Eigen::Vector3d>& e) {
+  double ss = 0;
+  for (const auto& v : e) ss += v.squaredNorm();
+  return std::sqrt(ss / e.size());
+}
+
+// (tr S)^2 / tr(S^2) of the second-moment matrix S of the errors.
+double EffectiveDof(const std::vector<Eigen::Vector3d>& e) {
+  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+  for (const auto& v : e) s += v * v.transpose();
+  s /= e.size();
+  return s.trace() * s.trace() / (s * s).trace();
+}
+
+// The 9x7 board is symmetric (cols + rows even): a view may come back in the turned order.
+// `handeye detect` resolves that from the robot motion (ResolveSymmetricBoard, tested in
+// evaluation/image_observations and end to end in cli/detect); this test is about the noise, so
+// it takes the order that matches the true projection and counts the turns.
+detection::CornerDetection Detect(const cv::Mat& image, const sim::Jia2024Options& o, const Pose& truth,
+                                  int* turned) {
+  detection::CornerDetection det = detection::DetectChessboardHarris(image, o.board);
+  if (!det.found) return det;
+  const Eigen::Vector2d first = o.camera.Project(truth * o.board.CornersInTarget().front());
+  if ((det.corners_px.back() - first).norm() < (det.corners_px.front() - first).norm()) {
+    std::reverse(det.corners_px.begin(), det.corners_px.end());
+    ++*turned;
+  }
+  return det;
+}
+
+TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
+  sim::Jia2024Options o;
+  o.camera = sim::Jia2024Camera().Scaled(0.2);
+  o.repeatability_m = o.repeatability_deg = 0;
+  o.absolute_offset_m = o.absolute_gradient = o.absolute_rotation_deg = 0;
+  o.baseline_samples = 3;
+  o.touch_points = 1;
+  std::mt19937_64 rng(31);
+  const sim::Jia2024Scene scene = sim::SynthesizeJia2024(o, rng);
+  std::vector<const sim::Jia2024Sample*> views;
+  for (std::size_t i = 0; i < scene.grid.size(); ++i)
+    if (scene.plan.poses[i].role != GridRole::kCompensation) views.push_back(&scene.grid[i]);
+  ASSERT_GE(views.size(), 40u);
+  const MethodInfo* method = FindMethod("grid");
+  ASSERT_NE(method, nullptr);
+  sim::ImageRenderOptions image;
+  image.noise_sigma_dn = 4.0;
+  image.colour = false;  // the detector works on grey; a grey render is a third of the work
+  const std::vector<Eigen::Vector3d> corners = o.board.CornersInTarget();
+
+  // Noise-free: the renderer/detector pair alone, for the record (the part of the corner error
+  // that is the same in every trial).
+  double ss_bias = 0;
+  int n_bias = 0, turned = 0;
+  {
+    sim::ImageRenderOptions clean;
+    clean.colour = false;
+    for (const sim::Jia2024Sample* s : views) {
+      const detection::CornerDetection det =
+          Detect(sim::RenderBoardImage(o.camera, o.board, s->cam_from_target_true, clean, rng), o, s->cam_from_target_true, &turned);
+      ASSERT_TRUE(det.found) << s->id << ": " << det.reason;
+      for (std::size_t k = 0; k < corners.size(); ++k) {
+        ss_bias += (det.corners_px[k] - o.camera.Project(s->cam_from_target_true * corners[k])).squaredNorm();
+        n_bias += 2;
+      }
+    }
+  }
+
+  ErrorSet img;
+  double ss_px = 0;
+  int n_px = 0;
+  for (int t = 0; t < kImageTrials; ++t) {
+    std::vector<PoseSample> samples;
+    for (const sim::Jia2024Sample* s : views) {
+      const cv::Mat im = sim::RenderBoardImage(o.camera, o.board, s->cam_from_target_true, image, rng);
+      const detection::CornerDetection det = Detect(im, o, s->cam_from_target_true, &turned);
+      ASSERT_TRUE(det.found) << s->id << ": " << det.reason;
+      for (std::size_t k = 0; k < corners.size(); ++k) {
+        ss_px += (det.corners_px[k] - o.camera.Project(s->cam_from_target_true * corners[k])).squaredNorm();
+        n_px += 2;
+      }
+      const detection::TargetPoseEstimate est = detection::EstimateTargetPose(det.corners_px, o.board, o.camera);
+      ASSERT_TRUE(est.ok) << est.reason;
+      samples.push_back({s->id, s->base_from_flange, est.cam_from_target});
+    }
+    const HandEyeResult r = method->solve(samples, SolverOptions{});
+    ASSERT_TRUE(r.usable()) << r.message;
+    img.Add(r.flange_from_cam, scene.flange_from_cam);
+  }
+  const double sigma_px = std::sqrt(ss_px / n_px);
+  const double bias_px = std::sqrt(ss_bias / n_bias);
+  ::testing::Test::RecordProperty("effective_pixel_sigma_px", std::to_string(sigma_px));
+  ::testing::Test::RecordProperty("noise_free_corner_rms_px", std::to_string(bias_px));
+  ::testing::Test::RecordProperty("views_in_turned_order", std::to_string(turned));
+
+  ErrorSet pose;
+  std::vector<Eigen::Vector2d> noise(corners.size());
+  for (int t = 0; t < kPoseTrials; ++t) {
+    std::vector<PoseSample> samples;
+    for (const sim::Jia2024Sample* s : views) {
+      for (auto& n : noise) n = sigma_px * Eigen::Vector2d(sim::StandardNormal(rng), sim::StandardNormal(rng));
+      samples.push_back({s->id, s->base_from_flange, sim::FirstOrderPnp(o.camera, corners, s->cam_from_target_true, noise)});
+    }
+    const HandEyeResult r = method->solve(samples, SolverOptions{});
+    ASSERT_TRUE(r.usable()) << r.message;
+    pose.Add(r.flange_from_cam, scene.flange_from_cam);
+  }
+
+  for (const auto& [name, a, b] : {std::make_tuple("rotation", &img.rot_deg, &pose.rot_deg),
+                                   std::make_tuple("translation", &img.trans_mm, &pose.trans_mm)}) {
+    const double ratio = Rms(*a) / Rms(*b);
+    const double dof = EffectiveDof(*b);
+    const double se = std::sqrt(1.0 / (2 * kImageTrials * dof) + 1.0 / (2 * kPoseTrials * dof));
+    ::testing::Test::RecordProperty(std::string(name) + "_ratio", std::to_string(ratio));
+    ::testing::Test::RecordProperty(std::string(name) + "_dof", std::to_string(dof));
+    ::testing::Test::RecordProperty(std::string(name) + "_ratio_standard_error", std::to_string(se));
+    EXPECT_LT(se, 0.2 / 2.5) << name << ": too few trials for the 20 % bound to mean anything (d = " << dof << ")";
+    EXPECT_NEAR(ratio, 1.0, 0.2) << name << ": image level " << Rms(*a) << ", pose level " << Rms(*b)
+                                 << " (deg or mm), effective sigma " << sigma_px << " px";
+  }
+}
+
+}  // namespace
+}  // namespace handeye
