@@ -14,11 +14,8 @@
 // Pose level: the scenario's model (jia2024.cpp Observe): the true pose perturbed by the
 // first-order PnP of iid corner noise of exactly that sigma (pnp_noise.h), then the same solver.
 //
-// Statistics. The errors of X (rotation vector in deg, translation in mm) are Gaussian with some
-// covariance S; the RMS over K trials of |e| then has a relative standard error 1/sqrt(2 K d),
-// with d = (tr S)^2 / tr(S^2) the effective degrees of freedom per trial (Satterthwaite; 3 for an
-// isotropic error, 1 when one direction dominates). d is measured from the pose-level trials. The
-// ratio image / pose level has a relative standard error sqrt(1/(2 K d) + 1/(2 M d)); the test
+// Statistics (image_vs_pose_stats.h): the effective degrees of freedom d per trial are measured
+// from the pose-level trials; the ratio image / pose level has a relative standard error sqrt(1/(2 K d) + 1/(2 M d)); the test
 // asserts that this is below 0.2 / 2.5, so a true ratio of 1 passes the 20 % bound in 99 % of
 // seeds and a true ratio of 1.2 or 0.8 (what the bound must catch) fails in about half: the
 // comparison means something. The measured values are gtest properties and in
@@ -36,35 +33,14 @@
 #include "handeye/sim/random.h"
 #include "handeye/sim/render.h"
 #include "handeye/solvers/registry.h"
+#include "image_vs_pose_stats.h"
 
 namespace handeye {
 namespace {
 
 constexpr int kImageTrials = 42;
 constexpr int kPoseTrials = 20 * kImageTrials;
-constexpr double kRadToDeg = 180.0 / M_PI;
-
-struct ErrorSet {
-  std::vector<Eigen::Vector3d> rot_deg, trans_mm;
-  void Add(const Pose& x, const Pose& truth) {
-    rot_deg.push_back(kRadToDeg * LogSO3(x.linear() * truth.linear().transpose()));
-    trans_mm.push_back(1e3 * (x.translation() - truth.translation()));
-  }
-};
-
-double Rms(const std::vector<Eigen::Vector3d>& e) {
-  double ss = 0;
-  for (const auto& v : e) ss += v.squaredNorm();
-  return std::sqrt(ss / e.size());
-}
-
-// (tr S)^2 / tr(S^2) of the second-moment matrix S of the errors.
-double EffectiveDof(const std::vector<Eigen::Vector3d>& e) {
-  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
-  for (const auto& v : e) s += v * v.transpose();
-  s /= e.size();
-  return s.trace() * s.trace() / (s * s).trace();
-}
+using test::XErrors;
 
 // The 9x7 board is symmetric (cols + rows even): a view may come back in the turned order.
 // `handeye detect` resolves that from the robot motion (ResolveSymmetricBoard, tested in
@@ -120,7 +96,7 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
     }
   }
 
-  ErrorSet img;
+  XErrors img;
   double ss_px = 0;
   int n_px = 0;
   for (int t = 0; t < kImageTrials; ++t) {
@@ -147,7 +123,7 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
   ::testing::Test::RecordProperty("noise_free_corner_rms_px", std::to_string(bias_px));
   ::testing::Test::RecordProperty("views_in_turned_order", std::to_string(turned));
 
-  ErrorSet pose;
+  XErrors pose;
   std::vector<Eigen::Vector2d> noise(corners.size());
   for (int t = 0; t < kPoseTrials; ++t) {
     std::vector<PoseSample> samples;
@@ -162,14 +138,14 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
 
   for (const auto& [name, a, b] : {std::make_tuple("rotation", &img.rot_deg, &pose.rot_deg),
                                    std::make_tuple("translation", &img.trans_mm, &pose.trans_mm)}) {
-    const double ratio = Rms(*a) / Rms(*b);
-    const double dof = EffectiveDof(*b);
-    const double se = std::sqrt(1.0 / (2 * kImageTrials * dof) + 1.0 / (2 * kPoseTrials * dof));
+    const double ratio = test::Rms(*a) / test::Rms(*b);
+    const double dof = test::EffectiveDof(*b);
+    const double se = test::RatioStandardError(*a, *b);
     ::testing::Test::RecordProperty(std::string(name) + "_ratio", std::to_string(ratio));
     ::testing::Test::RecordProperty(std::string(name) + "_dof", std::to_string(dof));
     ::testing::Test::RecordProperty(std::string(name) + "_ratio_standard_error", std::to_string(se));
     EXPECT_LT(se, 0.2 / 2.5) << name << ": too few trials for the 20 % bound to mean anything (d = " << dof << ")";
-    EXPECT_NEAR(ratio, 1.0, 0.2) << name << ": image level " << Rms(*a) << ", pose level " << Rms(*b)
+    EXPECT_NEAR(ratio, 1.0, 0.2) << name << ": image level " << test::Rms(*a) << ", pose level " << test::Rms(*b)
                                  << " (deg or mm), effective sigma " << sigma_px << " px";
   }
 }

@@ -18,6 +18,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <tuple>
 #include <random>
 
 #include "handeye/detection/depth.h"
@@ -28,6 +30,7 @@
 #include "handeye/sim/scene.h"
 #include "handeye/sim/yang2025.h"
 #include "handeye/solvers/registry.h"
+#include "image_vs_pose_stats.h"
 
 namespace handeye {
 namespace {
@@ -147,8 +150,17 @@ TEST(ImageVsPoseLevel, PlainEyeInHandScenePark) {
   // pixels of the default camera, so twice the trials fit the budget), 8 stations, sensor noise
   // 8 DN, constant lighting (random lighting makes the noise differ between views, which a single
   // pooled sigma would not model); PnP on the detected corners, Park-Martin. Pose level: the true
-  // corners plus iid noise of the measured sigma, the same PnP, the same solver. 2K image trials:
-  // ratio standard error 9.6 %, the 20 % bound is 2.1 of those.
+  // corners plus iid noise of the measured sigma, the same PnP, the same solver. 2K image trials;
+  // the ratio's standard error (image_vs_pose_stats.h) is recorded.
+  //
+  // Why the ratio sits above 1 here (1.16 / 1.15 with these seeds): a fixed per-view
+  // renderer/detector bias would do it, so the noise-free detection of every view is subtracted
+  // from the same trials' detections ("debiased": paired, the same noise) and solved again. The
+  // bias is 0.005 px RMS (0.0135 px in the worst view) against 0.021 px of noise; the error of X
+  // it causes raises the expected RMS by 2 % (rotation) and 5 % (translation) (asserted below
+  // 10 %): it is not the cause. With 60 trials
+  // (docs/IMAGES_AND_DEPTH.md section 3) the ratios are 1.09 / 1.01 with a standard error of
+  // about 6 %: the 1.16 of 20 trials is mostly the sampling error of the image level.
   sim::SceneOptions o;
   o.samples = 8;
   o.camera = sim::DefaultCamera();
@@ -163,33 +175,81 @@ TEST(ImageVsPoseLevel, PlainEyeInHandScenePark) {
   ASSERT_NE(method, nullptr);
   sim::ImageRenderOptions image;
   image.noise_sigma_dn = 8.0;
+  const int trials = std::getenv("HANDEYE_IMAGE_VS_POSE_TRIALS") ? std::atoi(std::getenv("HANDEYE_IMAGE_VS_POSE_TRIALS"))
+                                                                 : 2 * kImageTrials;
+  ASSERT_GE(trials, 2);
 
-  ErrorStats img;
+  // The part of the corner error that is the same in every trial: the noise-free detection.
+  std::vector<std::vector<Eigen::Vector2d>> bias;
+  double ss_bias = 0;
+  int n_bias = 0;
+  for (const sim::SimSample& s : scene.samples) {
+    const detection::CornerDetection det =
+        detection::DetectChessboardHarris(sim::RenderBoardImage(o.camera, o.board, s.cam_from_target_true, {}, rng), o.board);
+    ASSERT_TRUE(det.found) << det.reason;
+    bias.emplace_back();
+    for (std::size_t k = 0; k < det.corners_px.size(); ++k) {
+      bias.back().push_back(det.corners_px[k] - s.corners_px_true[k]);
+      ss_bias += bias.back().back().squaredNorm();
+      n_bias += 2;
+    }
+  }
+
+  test::XErrors img, debiased;
   double ss_px = 0;
   int n_px = 0;
-  for (int t = 0; t < 2 * kImageTrials; ++t) {
-    std::vector<PoseSample> samples;
-    for (const sim::SimSample& s : scene.samples) {
+  for (int t = 0; t < trials; ++t) {
+    std::vector<PoseSample> samples, samples_debiased;
+    for (std::size_t v = 0; v < scene.samples.size(); ++v) {
+      const sim::SimSample& s = scene.samples[v];
       const cv::Mat im = sim::RenderBoardImage(o.camera, o.board, s.cam_from_target_true, image, rng);
       const detection::CornerDetection det = detection::DetectChessboardHarris(im, o.board);
       ASSERT_TRUE(det.found) << det.reason;
+      std::vector<Eigen::Vector2d> corrected = det.corners_px;
       for (std::size_t k = 0; k < det.corners_px.size(); ++k) {
         ss_px += (det.corners_px[k] - s.corners_px_true[k]).squaredNorm();
         n_px += 2;
+        corrected[k] -= bias[v][k];
       }
       const detection::TargetPoseEstimate est = detection::EstimateTargetPose(det.corners_px, o.board, o.camera);
-      ASSERT_TRUE(est.ok) << est.reason;
+      const detection::TargetPoseEstimate est_d = detection::EstimateTargetPose(corrected, o.board, o.camera);
+      ASSERT_TRUE(est.ok && est_d.ok) << est.reason << est_d.reason;
       samples.push_back({s.id, s.base_from_flange, est.cam_from_target});
+      samples_debiased.push_back({s.id, s.base_from_flange, est_d.cam_from_target});
     }
     const HandEyeResult r = method->solve(samples, SolverOptions{});
-    ASSERT_TRUE(r.usable()) << r.message;
+    const HandEyeResult rd = method->solve(samples_debiased, SolverOptions{});
+    ASSERT_TRUE(r.usable() && rd.usable()) << r.message << rd.message;
     img.Add(r.flange_from_cam, scene.flange_from_cam);
+    debiased.Add(rd.flange_from_cam, scene.flange_from_cam);
   }
   const double sigma_px = std::sqrt(ss_px / n_px);
   ::testing::Test::RecordProperty("effective_pixel_sigma_px", std::to_string(sigma_px));
+  ::testing::Test::RecordProperty("noise_free_corner_rms_px", std::to_string(std::sqrt(ss_bias / n_bias)));
+  // What the bias can do to the statistic: its own error of X (the noise-free views, solved)
+  // adds as a fixed vector to the random error, so it raises the expected RMS^2 by |b_X|^2, a
+  // factor sqrt(1 + |b_X|^2 / RMS_debiased^2) on the RMS. It must stay below half the 20 % bound
+  // for the bias not to be what separates the levels. The paired debiased ratio is recorded too
+  // (its own scatter, from the cross term 2 b_X . mean error, is a few per cent at 20 trials).
+  std::vector<PoseSample> clean_samples;
+  for (std::size_t v = 0; v < scene.samples.size(); ++v) {
+    std::vector<Eigen::Vector2d> c = scene.samples[v].corners_px_true;
+    for (std::size_t k = 0; k < c.size(); ++k) c[k] += bias[v][k];
+    clean_samples.push_back({scene.samples[v].id, scene.samples[v].base_from_flange,
+                             detection::EstimateTargetPose(c, o.board, o.camera).cam_from_target});
+  }
+  test::XErrors bias_x;
+  bias_x.Add(method->solve(clean_samples, SolverOptions{}).flange_from_cam, scene.flange_from_cam);
+  for (const auto& [name, a, b, c] : {std::make_tuple("rotation", &img.rot_deg, &debiased.rot_deg, &bias_x.rot_deg),
+                                      std::make_tuple("translation", &img.trans_mm, &debiased.trans_mm, &bias_x.trans_mm)}) {
+    const double inflation = std::sqrt(1.0 + std::pow(test::Rms(*c) / test::Rms(*b), 2));
+    ::testing::Test::RecordProperty(std::string(name) + "_debiased_over_image", std::to_string(test::Rms(*b) / test::Rms(*a)));
+    ::testing::Test::RecordProperty(std::string(name) + "_bias_inflation", std::to_string(inflation));
+    EXPECT_LT(inflation, 1.1) << name << ": the noise-free error of X is " << test::Rms(*c);
+  }
 
-  ErrorStats pose;
-  for (int t = 0; t < 2 * kPoseTrials; ++t) {
+  test::XErrors pose;
+  for (int t = 0; t < 10 * trials; ++t) {
     sim::Scene noisy = scene;
     sim::NoiseOptions noise;
     noise.pixel_sigma_px = sigma_px;
@@ -204,7 +264,14 @@ TEST(ImageVsPoseLevel, PlainEyeInHandScenePark) {
     ASSERT_TRUE(r.usable()) << r.message;
     pose.Add(r.flange_from_cam, scene.flange_from_cam);
   }
-  ExpectAgree(img, pose);
+  ::testing::Test::RecordProperty("rotation_ratio_standard_error", std::to_string(test::RatioStandardError(img.rot_deg, pose.rot_deg)));
+  ::testing::Test::RecordProperty("translation_ratio_standard_error", std::to_string(test::RatioStandardError(img.trans_mm, pose.trans_mm)));
+  for (const auto& [name, a, b] : {std::make_tuple("rotation", &img.rot_deg, &pose.rot_deg),
+                                   std::make_tuple("translation", &img.trans_mm, &pose.trans_mm)}) {
+    const double ratio = test::Rms(*a) / test::Rms(*b);
+    ::testing::Test::RecordProperty(std::string(name) + "_ratio", std::to_string(ratio));
+    EXPECT_NEAR(ratio, 1.0, 0.2) << name << ": image " << test::Rms(*a) << ", pose level " << test::Rms(*b);
+  }
 }
 
 }  // namespace
