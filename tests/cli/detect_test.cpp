@@ -116,6 +116,37 @@ TEST(DetectCli, Seed002Jia2024ScenarioFromImagesRunsTheGridMethod) {
   EXPECT_LT(e.at("translation_m").get<double>(), 0.82e-3) << e;
 }
 
+TEST(DetectCli, CalibrateHarrisRunsTheFixedPointMethodsFromImagesAndDepth) {
+  // calibrate straight from the rendered images and depth frames of seed 000's scenario (no
+  // detect step): --harris (seed 000's corner path) against the default cornerSubPix corners.
+  const std::string root = test::ScratchDir("calibrate_harris");
+  ASSERT_EQ(RunCli({"simulate", "--scenario", "yang2025", "--images", "--image-scale", "0.5", "--samples", "8",
+                    "--test-samples", "0", "--image-noise-dn", "2", "--seed", "5", "--out", root + "/sim"}).code, 0);
+  const std::vector<std::string> methods = {"method-a", "method-b", "closed-loop"};
+  const test::CliRun h = RunCli({"calibrate", "--dataset", root + "/sim", "--harris", "--method",
+                                 "method-a,method-b,closed-loop", "--out", root + "/harris"});
+  ASSERT_EQ(h.code, 0) << h.err;
+  EXPECT_NE(h.out.find("8 with a target pose (images, Harris corners), 8 with fixed points (depth images"), std::string::npos) << h.out;
+  const test::CliRun c = RunCli({"calibrate", "--dataset", root + "/sim", "--from-images", "--method",
+                                 "method-a", "--out", root + "/subpix"});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("8 with fixed points (depth images"), std::string::npos) << c.out;
+  for (const std::string& m : methods) {
+    const nlohmann::json j = Result(root + "/harris", m);
+    ASSERT_TRUE(j.at("usable").get<bool>()) << m << ": " << j.dump();
+    // The same bounds as the detect -> calibrate path above (depth noise 2.5 mm at 0.5 m, 5 frames).
+    EXPECT_LT(j.at("error_vs_truth").at("translation_m").get<double>(), 1e-3) << m;
+    EXPECT_LT(j.at("error_vs_truth").at("rotation_deg").get<double>(), 0.2) << m;
+  }
+  // Method A takes its rotation and the target poses from the corners: on these renders
+  // cornerSubPix keeps a bias of 0.03-0.07 px per image, the Harris path 0.001-0.017 px
+  // (docs/IMAGES_AND_DEPTH.md section 2), with 2 DN of noise adding about 0.005 px; so the Harris
+  // path's error of X must be well below cornerSubPix's (measured 0.010 mm against 0.128 mm).
+  const double harris_mm = 1e3 * Result(root + "/harris", "method-a").at("error_vs_truth").at("translation_m").get<double>();
+  const double subpix_mm = 1e3 * Result(root + "/subpix", "method-a").at("error_vs_truth").at("translation_m").get<double>();
+  EXPECT_LT(harris_mm, 0.5 * subpix_mm) << "Harris " << harris_mm << " mm, cornerSubPix " << subpix_mm << " mm";
+}
+
 TEST(DetectCli, SimulateImagesRefusesPoseLevelNoiseAndKeepsThePoses) {
   const std::string root = test::ScratchDir("detect_simulate_flags");
   const test::CliRun bad = RunCli({"simulate", "--images", "--noise-px", "0.3", "--samples", "4", "--out", root + "/a"});

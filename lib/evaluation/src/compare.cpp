@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <set>
 
+#include "handeye/evaluation/image_observations.h"
+
 namespace handeye::evaluation {
 namespace {
 
@@ -35,31 +37,51 @@ DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions
                             bool need_poses, bool need_points) {
   DatasetInputs in;
   const bool point_files = dataset.samples_with_points > 0;
-  const bool any_target = std::any_of(dataset.samples.begin(), dataset.samples.end(),
-                                      [](const io::DatasetSample& s) { return s.cam_from_target || !s.image_path.empty(); });
-  if (need_poses || (need_points && !point_files)) {
-    if (!any_target) {
-      in.no_poses = "the dataset has no target poses (no pose_cPo files, no images)";
-    } else {
-      try {
-        in.poses = BuildObservations(dataset, options);
-      } catch (const ObservationError& e) {
-        if (!point_files) throw;
-        in.no_poses = e.what();
+  // The image path of `handeye detect` (Harris corners, symmetric boards resolved, depth read at
+  // the corners): asked for with --harris, and always for depth images without point files, so
+  // that their depth is never silently ignored.
+  const bool depth_points = need_points && !point_files && dataset.samples_with_depth > 0;
+  if (options.harris || depth_points) {
+    ImageDetectionOptions o;
+    o.detector = options.detector;
+    o.harris = options.harris;
+    o.camera = options.camera;
+    o.calibrate_intrinsics = options.calibrate_intrinsics;
+    const DatasetDetection det = DetectDataset(dataset, o);
+    in.poses = ObservationsFromDetection(dataset, det);
+    if (options.harris) in.poses->target_source = "images, Harris corners";
+    if (need_points) {
+      if (point_files) in.points = FixedPointsFromFiles(dataset);
+      else if (det.has_depth) in.points = FixedPointsFromDetection(dataset, det);
+      else in.points = FixedPointsFromTargetPoses(*in.poses, dataset.board);
+    }
+  } else {
+    const bool any_target = std::any_of(dataset.samples.begin(), dataset.samples.end(),
+                                        [](const io::DatasetSample& s) { return s.cam_from_target || !s.image_path.empty(); });
+    if (need_poses || (need_points && !point_files)) {
+      if (!any_target) {
+        in.no_poses = "the dataset has no target poses (no pose_cPo files, no images)";
+      } else {
+        try {
+          in.poses = BuildObservations(dataset, options);
+        } catch (const ObservationError& e) {
+          if (!point_files) throw;
+          in.no_poses = e.what();
+        }
       }
     }
-  }
-  if (need_points) {
-    if (point_files) {
-      in.points = FixedPointsFromFiles(dataset);
-    } else if (in.poses) {
-      try {
-        in.points = FixedPointsFromTargetPoses(*in.poses, dataset.board);
-      } catch (const ObservationError& e) {
-        in.no_points = e.what();
+    if (need_points) {
+      if (point_files) {
+        in.points = FixedPointsFromFiles(dataset);
+      } else if (in.poses) {
+        try {
+          in.points = FixedPointsFromTargetPoses(*in.poses, dataset.board);
+        } catch (const ObservationError& e) {
+          in.no_points = e.what();
+        }
+      } else {
+        in.no_points = "no points: " + in.no_poses;
       }
-    } else {
-      in.no_points = "no points: " + in.no_poses;
     }
   }
   if (in.poses) {

@@ -229,4 +229,33 @@ std::vector<FixedPointSample> FixedPointSamples(const io::Dataset& dataset, cons
   return out;
 }
 
+Observations ObservationsFromDetection(const io::Dataset& dataset, const DatasetDetection& det) {
+  Observations obs;
+  obs.samples = PoseSamples(dataset, det);
+  obs.target_source = "images";
+  obs.camera = det.camera;
+  obs.camera_source = det.camera_source;
+  for (const SampleDetection& d : det.samples) {
+    if (d.image_path.empty()) {
+      obs.dropped.push_back({d.id, "no target pose: the sample has no image"});
+      continue;
+    }
+    obs.images.push_back({d.id, d.image_path, d.corners, d.pose});
+    if (!d.usable()) obs.dropped.push_back({d.id, "image " + d.image_path + ": " + d.reason});
+  }
+  return obs;
+}
+
+FixedPointObservations FixedPointsFromDetection(const io::Dataset& dataset, const DatasetDetection& det) {
+  FixedPointObservations fp;
+  fp.samples = FixedPointSamples(dataset, det);
+  fp.point_source = "depth images (" + std::to_string(dataset.samples_with_depth) + " samples)";
+  fp.all_have_target_pose = true;
+  for (const SampleDetection& d : det.samples) {
+    if (!d.usable()) fp.dropped.push_back({d.id, d.image_path.empty() ? "no image" : "image " + d.image_path + ": " + d.reason});
+    else if (d.points.empty()) fp.dropped.push_back({d.id, d.depth_paths.empty() ? "no depth image" : "no corner has a valid depth reading"});
+  }
+  return fp;
+}
+
 }  // namespace handeye::evaluation

@@ -28,6 +28,7 @@ struct CalibrateArgs {
   std::string intrinsics;
   bool calibrate_intrinsics = false;
   bool from_images = false;
+  bool harris = false;
   std::string detector = "auto";
   PointNoiseFlags noise;
   std::string pairs = "auto";   // tsai, park: MotionPairOptions::pairs
@@ -78,7 +79,8 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   const bool point_files = dataset.samples_with_points > 0;
 
   evaluation::ObservationOptions obs_options;
-  obs_options.from_images = args.from_images;
+  obs_options.from_images = args.from_images || args.harris;
+  obs_options.harris = args.harris;
   obs_options.calibrate_intrinsics = args.calibrate_intrinsics;
   obs_options.detector.detector = ParseDetectorFlag(args.detector);
   if (!args.intrinsics.empty()) obs_options.camera = LoadIntrinsicsFile(args.intrinsics);
@@ -224,6 +226,7 @@ Runner AddCalibrate(CLI::App& app) {
   sub->add_option("--intrinsics", args->intrinsics, "Camera intrinsics file (camera.xml or OpenCV YAML)");
   sub->add_flag("--calibrate-intrinsics", args->calibrate_intrinsics, "Calibrate the intrinsics from the dataset's images first");
   sub->add_flag("--from-images", args->from_images, "Detect the target in the images even where pose_cPo files exist");
+  sub->add_flag("--harris", args->harris, "Seed 000's corner path (Harris + saddle-point refinement, as handeye detect) instead of cornerSubPix; implies --from-images");
   sub->add_option("--detector", args->detector, "Chessboard detector: auto (classic, then SB) | classic | sb");
   sub->add_option("--pairs", args->pairs, "tsai, park: motion pairs auto | consecutive | star | star+consecutive | all (auto: all up to 200 samples)");
   sub->add_option("--loss", args->loss, "reprojection: robust loss none | huber | cauchy (default none: maximum likelihood)");

@@ -83,6 +83,12 @@ std::string ResolveSymmetricBoard(const io::Dataset& dataset, const BoardSpec& b
                                   const CameraIntrinsics& camera, const detection::PoseOptions& pose,
                                   std::vector<SampleDetection>* samples);
 
+// The detections as Observations (target_source "images", one ImageResult per image, every
+// unusable sample dropped with its reason), for the solver inputs of compare.h.
+Observations ObservationsFromDetection(const io::Dataset& dataset, const DatasetDetection& detection);
+// Fixed points from depth (every sample without any dropped with its reason).
+FixedPointObservations FixedPointsFromDetection(const io::Dataset& dataset, const DatasetDetection& detection);
+
 // The usable samples as solver input.
 std::vector<PoseSample> PoseSamples(const io::Dataset& dataset, const DatasetDetection& detection);
 // Samples with at least one fixed point; cam_from_target set from the detected pose.

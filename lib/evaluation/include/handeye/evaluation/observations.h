@@ -31,6 +31,11 @@ struct ObservationOptions {
   // such as rwhe-kuka1). Used when no camera is given and the dataset has none, or when forced.
   bool calibrate_intrinsics = false;
   detection::DetectorOptions detector;
+  // Seed 000's corner path (Harris maximum + saddle-point refinement, harris.h) instead of the
+  // OpenCV detector's cornerSubPix corners; implies from_images. PrepareInputs (compare.h) then
+  // detects through DetectDataset (image_observations.h), as it always does for datasets with
+  // depth images and no point files (the fixed points then come from the depth images).
+  bool harris = false;
 };
 
 struct Observations {
