@@ -87,6 +87,14 @@ TEST(DetectCli, Seed002Jia2024ScenarioFromImagesRunsTheGridMethod) {
   // noise: every pose of the grid plan as an image, no pose_cPo file. The 9x7 board is
   // symmetric, so detect must bring the turned views into one target frame from the robot motion.
   const std::string root = test::ScratchDir("detect_seed002");
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--depth-frames", "2"}, {"--noise-px", "0.1"}, {"--k1", "0.1"}}) {
+    std::vector<std::string> args = {"simulate", "--scenario", "jia2024", "--images", "--out", root + "/bad"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const test::CliRun bad = RunCli(args);
+    EXPECT_EQ(bad.code, 2) << extra.front();
+    EXPECT_NE(bad.err.find("drop " + extra.front()), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(root + "/bad"));
+  }
   const test::CliRun sim = RunCli({"simulate", "--scenario", "jia2024", "--images", "--image-scale", "0.25",
                                    "--image-noise-dn", "4", "--seed", "3", "--out", root + "/sim"});
   ASSERT_EQ(sim.code, 0) << sim.err;
@@ -210,6 +218,48 @@ TEST_F(DetectBadInput, ZeroDepthAtTheCornerIsDroppedOrRejectedWithStrict) {
   EXPECT_TRUE(fs::exists(out2 + "/pose_cPo_1.yaml"));
   EXPECT_FALSE(fs::exists(out2 + "/points_1.txt"));
   EXPECT_TRUE(fs::exists(out2 + "/points_2.txt"));
+}
+
+// The same recording kept the RealSense way (color/rgb_<i>.png, depth/d_<i>_<k>.png), found
+// through dataset.yaml files: patterns; then the depth problems of issue 5 on that path.
+void MoveToPatternLayout(const std::string& data) {
+  fs::create_directories(data + "/color");
+  fs::create_directories(data + "/depth");
+  for (int i = 1; i <= 4; ++i) {
+    const std::string id = std::to_string(i);
+    fs::rename(data + "/image-" + id + ".png", data + "/color/rgb_" + id + ".png");
+    fs::rename(data + "/depth-" + id + "_1.png", data + "/depth/d_" + id + "_1.png");
+  }
+  test::WriteText(data + "/dataset.yaml", test::ReadText(data + "/dataset.yaml") +
+                                              "files:\n  image: color/rgb_{id}.png\n  depth: depth/d_{id}_{frame}.png\n");
+}
+
+TEST_F(DetectBadInput, ManifestPatternsLoadImagesAndDepthAndKeepTheDepthChecks) {
+  MoveToPatternLayout(data_);
+  const std::string ok = root_ + "/ok";
+  const test::CliRun r = RunCli({"detect", "--dataset", data_, "--out", ok, "--points", "single"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("4 of 4 images give a target pose, 4 give fixed points from depth"), std::string::npos) << r.out;
+  for (int i = 1; i <= 4; ++i) EXPECT_TRUE(fs::exists(ok + "/points_" + std::to_string(i) + ".txt")) << i;
+  // Every rejected run below leaves out_ untouched (RejectedRunTest).
+  // Wrong size, zero depth at the corner (--strict), missing depth scale: each names the file.
+  const std::string d2 = data_ + "/depth/d_2_1.png";
+  const cv::Mat good = cv::imread(d2, cv::IMREAD_UNCHANGED);
+  ASSERT_TRUE(cv::imwrite(d2, cv::Mat(240, 320, CV_16UC1, cv::Scalar(500))));
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_}, {"depth/d_2_1.png", "320x240", "aligned"});
+  ASSERT_TRUE(cv::imwrite(d2, cv::Mat(good.rows, good.cols, CV_16UC1, cv::Scalar(0))));
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_, "--points", "single", "--strict"},
+                 {"depth/d_2_1.png", "sample 2", "zero depth"});
+  ASSERT_TRUE(cv::imwrite(d2, good));
+  std::string manifest = test::ReadText(data_ + "/dataset.yaml");
+  const std::size_t a = manifest.find("depth:\n  scale_m_per_unit");
+  ASSERT_NE(a, std::string::npos) << manifest;
+  manifest.erase(a, manifest.find('\n', manifest.find("scale_m_per_unit")) + 1 - a);
+  test::WriteText(data_ + "/dataset.yaml", manifest);
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_}, {"depth/d_1_1.png", "depth scale", "scale_m_per_unit"});
+  // calibrate reads the same files (fixed points from depth), with the same message.
+  ExpectRejected({"calibrate", "--dataset", data_, "--method", "method-b", "--out", out_},
+                 {"depth/d_1_1.png", "depth scale", "scale_m_per_unit"});
 }
 
 TEST_F(DetectBadInput, NoBoardInViewIsDroppedOrRejectedWithStrict) {

@@ -157,10 +157,10 @@ TEST(ImageVsPoseLevel, PlainEyeInHandScenePark) {
   // renderer/detector bias would do it, so the noise-free detection of every view is subtracted
   // from the same trials' detections ("debiased": paired, the same noise) and solved again. The
   // bias is 0.005 px RMS (0.0135 px in the worst view) against 0.021 px of noise; the error of X
-  // it causes raises the expected RMS by 2 % (rotation) and 5 % (translation) (asserted below
-  // 10 %): it is not the cause. With 60 trials
-  // (docs/IMAGES_AND_DEPTH.md section 3) the ratios are 1.09 / 1.01 with a standard error of
-  // about 6 %: the 1.16 of 20 trials is mostly the sampling error of the image level.
+  // it causes raises the expected RMS by 1.6 % (rotation) and 2.8 % (translation) (asserted
+  // below 10 %): it is not the cause. With HANDEYE_IMAGE_VS_POSE_TRIALS=60
+  // (docs/IMAGES_AND_DEPTH.md section 3) the ratios are 1.04 / 1.02 with a standard error of
+  // 8.7 %: the 1.16 of 20 trials (standard error 15 %) is the sampling error of the image level.
   sim::SceneOptions o;
   o.samples = 8;
   o.camera = sim::DefaultCamera();

@@ -121,6 +121,87 @@ struct VispFiles {
       : poses(dir, "robot pose"), cpos(dir, "target pose"), images(dir, "image") {}
 };
 
+// dataset.yaml files.image / files.depth: the images of every sample from the manifest's
+// patterns instead of the layout's file names (manifest.h).
+void ApplyFilePatterns(const std::string& dir, const Manifest& manifest, Dataset* ds) {
+  const std::string manifest_path = JoinPath(dir, "dataset.yaml");
+  if (ds->layout == "jin3d")
+    throw IoError(manifest_path, "", "'files' is for layouts with images (ViSP, ViSP 2025, RWHE); jin3d has point files");
+  std::map<unsigned long long, DatasetSample*> by_value;
+  for (DatasetSample& s : ds->samples) by_value[IdValue(s.id)] = &s;
+  // id value -> frame value -> file (relative to dir).
+  auto scan = [&](const std::string& pattern, const std::string& key) {
+    const std::size_t slash = pattern.rfind('/');
+    const std::string folder = slash == std::string::npos ? "" : pattern.substr(0, slash);
+    const std::string name = slash == std::string::npos ? pattern : pattern.substr(slash + 1);
+    std::string re;
+    int id_group = 0, frame_group = 0, groups = 0;
+    for (std::size_t i = 0; i < name.size();) {
+      if (name.compare(i, 4, "{id}") == 0) {
+        re += "(\\d+)";
+        id_group = ++groups;
+        i += 4;
+      } else if (name.compare(i, 7, "{frame}") == 0) {
+        re += "(\\d+)";
+        frame_group = ++groups;
+        i += 7;
+      } else {
+        if (std::string(".^$|()[]{}*+?\\").find(name[i]) != std::string::npos) re += '\\';
+        re += name[i++];
+      }
+    }
+    const std::regex name_re("^" + re + "$");
+    const std::string folder_path = folder.empty() ? dir : JoinPath(dir, folder);
+    std::error_code ec;
+    if (!fs::is_directory(folder_path, ec))
+      throw IoError(manifest_path, "", "'" + key + "' '" + pattern + "': folder " + folder_path + " does not exist");
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(folder_path, ec)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    std::map<unsigned long long, std::map<unsigned long long, std::string>> found;
+    for (const std::string& f : names) {
+      std::smatch m;
+      if (!std::regex_match(f, m, name_re)) continue;
+      const std::string rel = folder.empty() ? f : folder + "/" + f;
+      const std::string id = m[id_group].str();
+      const std::string frame = frame_group ? m[frame_group].str() : "0";
+      if (id.size() > 18 || frame.size() > 18) throw IoError(JoinPath(dir, rel), id, "id or frame number has too many digits");
+      if (!by_value.count(IdValue(id)))
+        throw IoError(JoinPath(dir, rel), id, rel + " (dataset.yaml " + key + ") has no robot pose: no sample " + id);
+      const auto [it, inserted] = found[IdValue(id)].emplace(IdValue(frame), rel);
+      if (!inserted)
+        throw IoError(JoinPath(dir, rel), id, "duplicate " + key + " file: " + rel + " and " + it->second + " are the same " +
+                                                  (frame_group ? "frame" : "sample"));
+    }
+    if (found.empty())
+      throw IoError(manifest_path, "", "'" + key + "' '" + pattern + "' matches no file in " + folder_path);
+    return found;
+  };
+  if (!manifest.image_pattern.empty()) {
+    const auto images = scan(manifest.image_pattern, "files.image");
+    // The layout's own notes about missing images no longer apply.
+    ds->notes.erase(std::remove_if(ds->notes.begin(), ds->notes.end(),
+                                   [](const std::string& n) { return n.find("has no image") != std::string::npos; }),
+                    ds->notes.end());
+    std::string without;
+    for (DatasetSample& s : ds->samples) {
+      const auto it = images.find(IdValue(s.id));
+      s.image_path = it == images.end() ? "" : JoinPath(dir, it->second.begin()->second);
+      if (s.image_path.empty()) without += " " + s.id;
+    }
+    if (!without.empty())
+      ds->notes.push_back("samples without an image matching dataset.yaml files.image '" + manifest.image_pattern + "':" + without);
+  }
+  if (!manifest.depth_pattern.empty()) {
+    const auto depth = scan(manifest.depth_pattern, "files.depth");
+    for (DatasetSample& s : ds->samples) {
+      s.depth_paths.clear();
+      if (const auto it = depth.find(IdValue(s.id)); it != depth.end())
+        for (const auto& [frame, rel] : it->second) s.depth_paths.push_back(JoinPath(dir, rel));
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation_scale_to_m) {
@@ -447,6 +528,8 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     if (file_set.count(prefix + "camera.xml")) vf.camera_file = prefix + "camera.xml";
     ds.camera_path = vf.camera_file.empty() ? "" : JoinPath(dir, vf.camera_file);
   }
+
+  if (!manifest.image_pattern.empty() || !manifest.depth_pattern.empty()) ApplyFilePatterns(dir, manifest, &ds);
 
   // Every sample has points and none an image: intrinsics and board are not needed, so their
   // absence is not worth a note.

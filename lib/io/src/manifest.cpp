@@ -29,7 +29,7 @@ Manifest ReadManifest(const std::string& path) {
   const YAML::Node root = internal::LoadYamlFile(path);
   Manifest m;
   if (root.IsNull()) return m;  // an empty manifest states nothing
-  internal::RejectUnknownKeys(root, {"name", "description", "target", "setup", "robot_poses", "points", "camera", "depth"},
+  internal::RejectUnknownKeys(root, {"name", "description", "target", "setup", "robot_poses", "points", "camera", "depth", "files"},
                               path, "dataset.yaml");
   if (root["name"]) m.name = Str(root["name"], path, "'name'");
   if (root["description"]) m.description = Str(root["description"], path, "'description'");
@@ -113,7 +113,36 @@ Manifest ReadManifest(const std::string& path) {
       m.depth_scale_m_per_unit = v;
     }
   }
+  if (const YAML::Node f = root["files"]) {
+    internal::RejectUnknownKeys(f, {"image", "depth"}, path, "'files'");
+    if (f["image"]) m.image_pattern = Str(f["image"], path, "'files.image'");
+    if (f["depth"]) m.depth_pattern = Str(f["depth"], path, "'files.depth'");
+    std::string why;
+    if (!m.image_pattern.empty() && !ValidFilePattern(m.image_pattern, false, &why))
+      throw IoError(path, "", "'files.image' " + why);
+    if (!m.depth_pattern.empty() && !ValidFilePattern(m.depth_pattern, true, &why))
+      throw IoError(path, "", "'files.depth' " + why);
+  }
   return m;
+}
+
+bool ValidFilePattern(const std::string& pattern, bool frames, std::string* why) {
+  auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t p = pattern.find(what); p != std::string::npos; p = pattern.find(what, p + 1)) ++n;
+    return n;
+  };
+  const std::size_t slash = pattern.rfind('/');
+  const std::string folder = slash == std::string::npos ? "" : pattern.substr(0, slash);
+  std::string problem;
+  if (count("{id}") != 1) problem = "needs {id} exactly once";
+  else if (count("{frame}") > (frames ? 1u : 0u)) problem = frames ? "has {frame} more than once" : "cannot have {frame} (depth only)";
+  else if (folder.find('{') != std::string::npos) problem = "has a placeholder in its folder; only the file name may have {id} and {frame}";
+  else if (!pattern.empty() && pattern.front() == '/') problem = "must be relative to the dataset folder";
+  else if (pattern.find("..") != std::string::npos) problem = "must stay inside the dataset folder (no '..')";
+  if (problem.empty()) return true;
+  if (why) *why = "'" + pattern + "' " + problem;
+  return false;
 }
 
 std::string FormatManifest(const Manifest& m) {
@@ -149,6 +178,11 @@ std::string FormatManifest(const Manifest& m) {
   }
   if (!m.camera_file.empty()) os << "camera: " << internal::QuotedYaml(m.camera_file) << "\n";
   if (m.depth_scale_m_per_unit) os << "depth:\n  scale_m_per_unit: " << FormatDouble(*m.depth_scale_m_per_unit) << "\n";
+  if (!m.image_pattern.empty() || !m.depth_pattern.empty()) {
+    os << "files:\n";
+    if (!m.image_pattern.empty()) os << "  image: " << internal::QuotedYaml(m.image_pattern) << "\n";
+    if (!m.depth_pattern.empty()) os << "  depth: " << internal::QuotedYaml(m.depth_pattern) << "\n";
+  }
   return os.str();
 }
 

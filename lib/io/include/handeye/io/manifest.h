@@ -33,9 +33,18 @@ struct Manifest {
   // (<prefix>depth-<i>.png, <prefix>depth-<i>_<k>.png; RealSense's depth scale: D405 0.0001,
   // D415/D435 0.001). Positive and at most 0.01 (1 cm per unit).
   std::optional<double> depth_scale_m_per_unit;
+  // files: {image: "color/{id}.png", depth: "depth/{id}_{frame}.png"}: where a recording keeps
+  // its colour and depth images, relative to the folder, for any layout with robot poses (ViSP,
+  // ViSP 2025, RWHE). {id} (digits) is the sample id, matched by value ("007" is sample 7);
+  // {frame} (digits, depth only, optional) orders several frames of one sample. Folders may be
+  // given, but no placeholder in them. Replaces the layout's own image/depth file names.
+  std::string image_pattern, depth_pattern;
 };
 
 Manifest ReadManifest(const std::string& path);
-std::string FormatManifest(const Manifest& manifest);  // ReadManifest(FormatManifest(m)) == m
+std::string FormatManifest(const Manifest& manifest);
+// A files.image (frames = false) or files.depth (frames = true) pattern: {id} once, {frame} at
+// most once and only for depth, placeholders only in the file name, relative, no "..".
+bool ValidFilePattern(const std::string& pattern, bool frames, std::string* why);  // ReadManifest(FormatManifest(m)) == m
 
 }  // namespace handeye::io
