@@ -82,6 +82,79 @@ TEST(DetectCli, PlainSceneWithLightingAndNoiseCalibratesFromImages) {
   EXPECT_LT(j.at("error_vs_truth").at("rotation_deg").get<double>(), 0.05);
 }
 
+TEST(DetectCli, Seed002Jia2024ScenarioFromImagesRunsTheGridMethod) {
+  // Seed 002's scenario rendered at a quarter of its 1280x1024 (320x256, f = 500 px), 4 DN sensor
+  // noise: every pose of the grid plan as an image, no pose_cPo file. The 9x7 board is
+  // symmetric, so detect must bring the turned views into one target frame from the robot motion.
+  const std::string root = test::ScratchDir("detect_seed002");
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--depth-frames", "2"}, {"--noise-px", "0.1"}, {"--k1", "0.1"}}) {
+    std::vector<std::string> args = {"simulate", "--scenario", "jia2024", "--images", "--out", root + "/bad"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const test::CliRun bad = RunCli(args);
+    EXPECT_EQ(bad.code, 2) << extra.front();
+    EXPECT_NE(bad.err.find("drop " + extra.front()), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(root + "/bad"));
+  }
+  const test::CliRun sim = RunCli({"simulate", "--scenario", "jia2024", "--images", "--image-scale", "0.25",
+                                   "--image-noise-dn", "4", "--seed", "3", "--out", root + "/sim"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  std::size_t images = 0;
+  for (const std::string& f : test::ListFiles(root + "/sim")) {
+    EXPECT_EQ(f.find("pose_cPo"), std::string::npos) << f;
+    images += f.rfind("image-", 0) == 0 ? 1 : 0;
+  }
+  ASSERT_GE(images, 45u);
+  EXPECT_TRUE(fs::exists(root + "/sim/spread/image-b1.png"));
+  const test::CliRun det = RunCli({"detect", "--dataset", root + "/sim", "--out", root + "/obs"});
+  ASSERT_EQ(det.code, 0) << det.err;
+  EXPECT_NE(det.out.find(std::to_string(images) + " of " + std::to_string(images) + " images give a target pose"),
+            std::string::npos) << det.out;
+  const nlohmann::json d = test::ReadJson(root + "/obs/detections.json");
+  EXPECT_NE(d.at("orientation").get<std::string>().find("resolved from the robot motion"), std::string::npos);
+  const test::CliRun cal = RunCli({"calibrate", "--dataset", root + "/obs", "--method", "grid", "--out", root + "/res"});
+  ASSERT_EQ(cal.code, 0) << cal.err;
+  const nlohmann::json j = Result(root + "/res", "grid");
+  ASSERT_TRUE(j.at("usable").get<bool>()) << j.dump();
+  // Bound: the pose-level scenario at 0.1 px (docs/METHOD_JIA2024.md, 200 runs) has its 95th
+  // percentile at 0.135 deg and 0.82 mm, mostly the robot's absolute-accuracy error; the images
+  // give about 0.017 px (docs/IMAGES_AND_DEPTH.md), so one run stays under those unless the
+  // image path (orientation, PnP, segment recognition) is broken (a turned view costs degrees).
+  const nlohmann::json& e = j.at("error_vs_truth");
+  EXPECT_LT(e.at("rotation_deg").get<double>(), 0.14) << e;
+  EXPECT_LT(e.at("translation_m").get<double>(), 0.82e-3) << e;
+}
+
+TEST(DetectCli, CalibrateHarrisRunsTheFixedPointMethodsFromImagesAndDepth) {
+  // calibrate straight from the rendered images and depth frames of seed 000's scenario (no
+  // detect step): --harris (seed 000's corner path) against the default cornerSubPix corners.
+  const std::string root = test::ScratchDir("calibrate_harris");
+  ASSERT_EQ(RunCli({"simulate", "--scenario", "yang2025", "--images", "--image-scale", "0.5", "--samples", "8",
+                    "--test-samples", "0", "--image-noise-dn", "2", "--seed", "5", "--out", root + "/sim"}).code, 0);
+  const std::vector<std::string> methods = {"method-a", "method-b", "closed-loop"};
+  const test::CliRun h = RunCli({"calibrate", "--dataset", root + "/sim", "--harris", "--method",
+                                 "method-a,method-b,closed-loop", "--out", root + "/harris"});
+  ASSERT_EQ(h.code, 0) << h.err;
+  EXPECT_NE(h.out.find("8 with a target pose (images, Harris corners), 8 with fixed points (depth images"), std::string::npos) << h.out;
+  const test::CliRun c = RunCli({"calibrate", "--dataset", root + "/sim", "--from-images", "--method",
+                                 "method-a", "--out", root + "/subpix"});
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("8 with fixed points (depth images"), std::string::npos) << c.out;
+  for (const std::string& m : methods) {
+    const nlohmann::json j = Result(root + "/harris", m);
+    ASSERT_TRUE(j.at("usable").get<bool>()) << m << ": " << j.dump();
+    // The same bounds as the detect -> calibrate path above (depth noise 2.5 mm at 0.5 m, 5 frames).
+    EXPECT_LT(j.at("error_vs_truth").at("translation_m").get<double>(), 1e-3) << m;
+    EXPECT_LT(j.at("error_vs_truth").at("rotation_deg").get<double>(), 0.2) << m;
+  }
+  // Method A takes its rotation and the target poses from the corners: on these renders
+  // cornerSubPix keeps a bias of 0.03-0.07 px per image, the Harris path 0.001-0.017 px
+  // (docs/IMAGES_AND_DEPTH.md section 2), with 2 DN of noise adding about 0.005 px; so the Harris
+  // path's error of X must be well below cornerSubPix's (measured 0.010 mm against 0.128 mm).
+  const double harris_mm = 1e3 * Result(root + "/harris", "method-a").at("error_vs_truth").at("translation_m").get<double>();
+  const double subpix_mm = 1e3 * Result(root + "/subpix", "method-a").at("error_vs_truth").at("translation_m").get<double>();
+  EXPECT_LT(harris_mm, 0.5 * subpix_mm) << "Harris " << harris_mm << " mm, cornerSubPix " << subpix_mm << " mm";
+}
+
 TEST(DetectCli, SimulateImagesRefusesPoseLevelNoiseAndKeepsThePoses) {
   const std::string root = test::ScratchDir("detect_simulate_flags");
   const test::CliRun bad = RunCli({"simulate", "--images", "--noise-px", "0.3", "--samples", "4", "--out", root + "/a"});
@@ -145,6 +218,48 @@ TEST_F(DetectBadInput, ZeroDepthAtTheCornerIsDroppedOrRejectedWithStrict) {
   EXPECT_TRUE(fs::exists(out2 + "/pose_cPo_1.yaml"));
   EXPECT_FALSE(fs::exists(out2 + "/points_1.txt"));
   EXPECT_TRUE(fs::exists(out2 + "/points_2.txt"));
+}
+
+// The same recording kept the RealSense way (color/rgb_<i>.png, depth/d_<i>_<k>.png), found
+// through dataset.yaml files: patterns; then the depth problems of issue 5 on that path.
+void MoveToPatternLayout(const std::string& data) {
+  fs::create_directories(data + "/color");
+  fs::create_directories(data + "/depth");
+  for (int i = 1; i <= 4; ++i) {
+    const std::string id = std::to_string(i);
+    fs::rename(data + "/image-" + id + ".png", data + "/color/rgb_" + id + ".png");
+    fs::rename(data + "/depth-" + id + "_1.png", data + "/depth/d_" + id + "_1.png");
+  }
+  test::WriteText(data + "/dataset.yaml", test::ReadText(data + "/dataset.yaml") +
+                                              "files:\n  image: color/rgb_{id}.png\n  depth: depth/d_{id}_{frame}.png\n");
+}
+
+TEST_F(DetectBadInput, ManifestPatternsLoadImagesAndDepthAndKeepTheDepthChecks) {
+  MoveToPatternLayout(data_);
+  const std::string ok = root_ + "/ok";
+  const test::CliRun r = RunCli({"detect", "--dataset", data_, "--out", ok, "--points", "single"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("4 of 4 images give a target pose, 4 give fixed points from depth"), std::string::npos) << r.out;
+  for (int i = 1; i <= 4; ++i) EXPECT_TRUE(fs::exists(ok + "/points_" + std::to_string(i) + ".txt")) << i;
+  // Every rejected run below leaves out_ untouched (RejectedRunTest).
+  // Wrong size, zero depth at the corner (--strict), missing depth scale: each names the file.
+  const std::string d2 = data_ + "/depth/d_2_1.png";
+  const cv::Mat good = cv::imread(d2, cv::IMREAD_UNCHANGED);
+  ASSERT_TRUE(cv::imwrite(d2, cv::Mat(240, 320, CV_16UC1, cv::Scalar(500))));
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_}, {"depth/d_2_1.png", "320x240", "aligned"});
+  ASSERT_TRUE(cv::imwrite(d2, cv::Mat(good.rows, good.cols, CV_16UC1, cv::Scalar(0))));
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_, "--points", "single", "--strict"},
+                 {"depth/d_2_1.png", "sample 2", "zero depth"});
+  ASSERT_TRUE(cv::imwrite(d2, good));
+  std::string manifest = test::ReadText(data_ + "/dataset.yaml");
+  const std::size_t a = manifest.find("depth:\n  scale_m_per_unit");
+  ASSERT_NE(a, std::string::npos) << manifest;
+  manifest.erase(a, manifest.find('\n', manifest.find("scale_m_per_unit")) + 1 - a);
+  test::WriteText(data_ + "/dataset.yaml", manifest);
+  ExpectRejected({"detect", "--dataset", data_, "--out", out_}, {"depth/d_1_1.png", "depth scale", "scale_m_per_unit"});
+  // calibrate reads the same files (fixed points from depth), with the same message.
+  ExpectRejected({"calibrate", "--dataset", data_, "--method", "method-b", "--out", out_},
+                 {"depth/d_1_1.png", "depth scale", "scale_m_per_unit"});
 }
 
 TEST_F(DetectBadInput, NoBoardInViewIsDroppedOrRejectedWithStrict) {
