@@ -1,5 +1,7 @@
 // Properties every registry method must have (iterated over Methods(), so a new method is covered
-// when it is registered; methods of other input kinds get the fixed-point versions):
+// when it is registered): four suites by input, AX = XB methods on random stations, grid methods
+// (needs_plan) on the stations of a jia2024 plan, fixed-point methods on the yang2025 scene, and
+// corner methods (reprojection) on simulated corners:
 //   order      permuting the samples gives the same answer
 //   base       a change of base frame G (base' = G base) leaves the camera mount unchanged and moves
 //              the target mount to G * target (eye-in-hand)
@@ -19,6 +21,8 @@
 #include <map>
 #include <random>
 
+#include "handeye/sim/corners.h"
+#include "handeye/sim/jia2024.h"
 #include "handeye/sim/scene.h"
 #include "handeye/sim/yang2025.h"
 #include "handeye/solvers/registry.h"
@@ -336,19 +340,269 @@ TEST_F(FixedPointScene, OneGrossOutlierMovesARobustAnswerLessThanTheNoise) {
 INSTANTIATE_TEST_SUITE_P(Registry, FixedPointMethodProperties,
                          ::testing::ValuesIn(NamesOf(MethodInput::kFixedPoints)), TestName);
 
-// Every method is in one of the two suites above, except the two kinds that random stations cannot
-// feed: the grid methods (planned motions only; their order, frame and unit checks are in
-// solvers/grid) and the corner method (images; solvers/reprojection). These are listed here by
-// name, so a new method of any other kind must get its own version of these properties before it
-// can be registered.
-TEST(Properties, EveryRegisteredMethodIsCovered) {
-  std::vector<std::string> uncovered;
+// ---------------------------------------------------------------------------------------------
+// Grid methods (seed 002, needs_plan): random stations never fit them, so they get the stations of
+// the jia2024 scene, sim::Jia2024Plan() (27 pure flange translations, 3 x 6 rotations about the
+// flange origin, 4 compensation poses about a first estimate), robot poses as commanded. The
+// registry entries recognise the segments from the robot poses (no plan labels), as
+// `handeye calibrate --method grid` does.
+// The method is closed form (SVD, Kabsch, a circle or two-point centre, closest point of lines, a
+// linear or sphere fit), with every threshold a comparison of robot motions; each property below is
+// an exact identity of that arithmetic, on noisy data as well as noise-free, so both are held to
+// 1e-9 (rounding: measured below 3e-13 m on 0.17 m, 2e-15 rad). Two defects this found, fixed in
+// lib/solvers/src/grid.cpp: the reference of a rotation group was the first sample in input order
+// (a permutation changed the answer, and the circle variants failed outright), and a planned
+// rotation of exactly min_rotation_deg (2 deg, jia2024's step) was used or not by rounding, so a
+// change of base frame moved the noisy answer by up to 5.8 mm.
+// Eye-in-hand vs eye-to-hand does not apply: the grid method is eye-in-hand only (seed 002 moves
+// the camera on the flange); asserted: eye-to-hand input is refused with that message, never
+// answered.
+
+std::vector<std::string> PlannedMethodNames() {
+  std::vector<std::string> names;
   for (const MethodInfo& m : Methods())
-    if (m.needs_plan || m.input == MethodInput::kCorners) uncovered.push_back(m.name);
-    else EXPECT_TRUE(m.input == MethodInput::kTargetPoses || m.input == MethodInput::kFixedPoints) << m.name;
-  EXPECT_EQ(uncovered, (std::vector<std::string>{"grid", "grid-directions-circle", "grid-directions-two-point",
-                                                  "grid-registration-circle", "grid-registration-two-point",
-                                                  "grid-sphere", "grid-linear", "reprojection"}));
+    if (m.needs_plan) names.push_back(m.name);
+  return names;
+}
+
+std::vector<PoseSample> GridSamples(const std::vector<sim::Jia2024Sample>& in) {
+  std::vector<PoseSample> out;
+  for (const auto& s : in) out.push_back({s.id, s.base_from_flange, s.cam_from_target});
+  return out;
+}
+
+class GridMethodProperties : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    // Noise-free: no pixel noise, no robot error. Noisy: 0.1 px on every corner (the paper's
+    // subpixel level; solvers/grid GridNoisy: 0.015 deg, 0.24 mm median error), robot exact so that
+    // the recorded poses are the plan's (what the recognition needs). Same seed: same stations.
+    sim::Jia2024Options o;
+    o.repeatability_m = o.repeatability_deg = 0.0;
+    o.absolute_offset_m = o.absolute_gradient = o.absolute_rotation_deg = 0.0;
+    o.pixel_sigma_px = 0.0;
+    std::mt19937_64 rng(test::TestSeed());
+    clean_ = GridSamples(sim::SynthesizeJia2024(o, rng).grid);
+    o.pixel_sigma_px = 0.1;
+    std::mt19937_64 rng_noisy(test::TestSeed());
+    noisy_ = GridSamples(sim::SynthesizeJia2024(o, rng_noisy).grid);
+  }
+  HandEyeResult Solve(const std::vector<PoseSample>& s, const SolverOptions& o = {}) const {
+    HandEyeResult r = FindMethod(GetParam())->solve(s, o);
+    EXPECT_TRUE(r.usable()) << r.message;
+    return r;
+  }
+  std::vector<PoseSample> clean_, noisy_;
+};
+
+TEST_P(GridMethodProperties, SampleOrder) {
+  std::mt19937_64 rng(test::TestSeed() + 1);
+  for (const auto* data : {&clean_, &noisy_}) {
+    SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
+    std::vector<PoseSample> shuffled = *data;
+    std::shuffle(shuffled.begin(), shuffled.end(), rng);
+    ASSERT_NE(shuffled.front().id, data->front().id) << "the shuffle kept the start pose first";
+    const HandEyeResult a = Solve(*data), b = Solve(shuffled);
+    EXPECT_TRUE(test::IsNearPose(a.flange_from_cam, b.flange_from_cam, 1e-9, 1e-9));
+  }
+}
+
+TEST_P(GridMethodProperties, BaseFrameChange) {
+  const Pose g = BaseChange();
+  for (const auto* data : {&clean_, &noisy_}) {
+    SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
+    std::vector<PoseSample> moved = *data;
+    for (PoseSample& s : moved) s.base_from_flange = g * s.base_from_flange;
+    const HandEyeResult a = Solve(*data), b = Solve(moved);
+    EXPECT_TRUE(test::IsNearPose(b.flange_from_cam, a.flange_from_cam, 1e-9, 1e-9));
+    EXPECT_TRUE(test::IsNearPose(b.base_from_target, g * a.base_from_target, 1e-9, 1e-9));
+  }
+}
+
+TEST_P(GridMethodProperties, MillimetresInsteadOfMetres) {
+  // The registry entries have no length option to scale (their GridOptions are fixed; the length
+  // thresholds, 0.1 mm and 1 mm in metres, still separate the same motions in mm: grid steps are
+  // 20 mm, recorded poses exact).
+  for (const auto* data : {&clean_, &noisy_}) {
+    SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
+    std::vector<PoseSample> mm = *data;
+    for (PoseSample& s : mm) {
+      s.base_from_flange = ScaleTranslation(s.base_from_flange, 1000.0);
+      s.cam_from_target = ScaleTranslation(s.cam_from_target, 1000.0);
+    }
+    const HandEyeResult a = Solve(*data), b = Solve(mm);
+    EXPECT_TRUE(test::IsNearPose(ScaleTranslation(b.flange_from_cam, 1e-3), a.flange_from_cam, 1e-9, 1e-9));
+  }
+}
+
+TEST_P(GridMethodProperties, EyeToHandIsRefusedNotAnswered) {
+  SolverOptions e2h;
+  e2h.setup = Setup::kEyeToHand;
+  std::vector<PoseSample> inverted = clean_;
+  for (PoseSample& s : inverted) s.base_from_flange = s.base_from_flange.inverse();
+  const HandEyeResult r = FindMethod(GetParam())->solve(inverted, e2h);
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput) << r.message;
+  EXPECT_FALSE(r.usable());
+  EXPECT_NE(r.message.find("eye-in-hand only"), std::string::npos) << r.message;
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, GridMethodProperties, ::testing::ValuesIn(PlannedMethodNames()),
+                         TestName);
+
+// ---------------------------------------------------------------------------------------------
+// Corner methods (MethodInput::kCorners: reprojection): the corners of the default scene of the
+// pose methods above (20 stations, 9x6 board), the PnP poses only initialise.
+// The reprojection cost is exactly invariant under each transformation below (pixels do not change
+// with the order, the base frame or the length unit; inverting the robot poses and declaring
+// eye-to-hand gives the same model), so the minimiser is the same: what is left is where
+// Levenberg-Marquardt stops (relative step 1e-12). Noise-free: 1e-9. Noisy (0.3 px per coordinate):
+// 1e-3 of the answer's own 1-sigma (the covariance the method reports, checked against the injected
+// noise in solvers/reprojection); measured: at most 3.5e-12 rad and 5e-13 m against sigma 3.8e-4 rad
+// and 6.4e-5 m. A method that weighted rotation against translation by the unit (as Andreff,
+// Daniilidis and ViSP do) would move by about one sigma and fail.
+
+class CornerMethodProperties : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    std::mt19937_64 rng(test::TestSeed());
+    sim::Scene scene = sim::SynthesizeScene({}, rng);
+    clean_ = sim::SceneCorners(scene);
+    sim::NoiseOptions noise;
+    noise.pixel_sigma_px = 0.3;
+    sim::AddNoise(noise, rng, &scene);
+    noisy_ = sim::SceneCorners(scene);
+    const HandEyeResult r = Solve(noisy_);
+    ASSERT_TRUE(r.uncertainty.available) << r.uncertainty.message;
+    sigma_rot_rad_ = r.uncertainty.rotation_sigma_deg * kDegToRad;
+    sigma_trans_m_ = r.uncertainty.translation_sigma_m;
+    ASSERT_GT(sigma_rot_rad_, 0.0);
+    ASSERT_GT(sigma_trans_m_, 0.0);
+  }
+  HandEyeResult Solve(const CornerDataset& d, const SolverOptions& o = {}) const {
+    HandEyeResult r = FindMethod(GetParam())->solve_corners(d, o);
+    EXPECT_TRUE(r.usable()) << r.message;
+    return r;
+  }
+  // Noise-free 1e-9; noisy 1e-3 sigma (above).
+  ::testing::AssertionResult Near(const CornerDataset* data, const Pose& a, const Pose& b) const {
+    if (data == &clean_) return test::IsNearPose(a, b, 1e-9, 1e-9);
+    return test::IsNearPose(a, b, 1e-3 * sigma_rot_rad_, 1e-3 * sigma_trans_m_);
+  }
+  CornerDataset clean_, noisy_;
+  double sigma_rot_rad_ = 0.0, sigma_trans_m_ = 0.0;
+};
+
+TEST_P(CornerMethodProperties, SampleOrder) {
+  std::mt19937_64 rng(test::TestSeed() + 1);
+  for (const auto* data : {&clean_, &noisy_}) {
+    SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
+    CornerDataset shuffled = *data;
+    std::shuffle(shuffled.samples.begin(), shuffled.samples.end(), rng);
+    const HandEyeResult a = Solve(*data), b = Solve(shuffled);
+    EXPECT_TRUE(Near(data, a.flange_from_cam, b.flange_from_cam));
+    EXPECT_TRUE(Near(data, a.base_from_target, b.base_from_target));
+  }
+}
+
+TEST_P(CornerMethodProperties, BaseFrameChange) {
+  const Pose g = BaseChange();
+  for (const auto* data : {&clean_, &noisy_}) {
+    SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
+    CornerDataset moved = *data;
+    for (CornerSample& s : moved.samples) s.base_from_flange = g * s.base_from_flange;
+    const HandEyeResult a = Solve(*data), b = Solve(moved);
+    EXPECT_TRUE(Near(data, b.flange_from_cam, a.flange_from_cam));
+    EXPECT_TRUE(Near(data, b.base_from_target, g * a.base_from_target));
+  }
+}
+
+TEST_P(CornerMethodProperties, MillimetresInsteadOfMetres) {
+  // Every length x1000: robot and PnP translations and the board model; pixels, intrinsics and the
+  // options (pixels, iterations) have no length.
+  for (const auto* data : {&clean_, &noisy_}) {
+    SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
+    CornerDataset mm = *data;
+    for (Eigen::Vector3d& q : mm.points_in_target) q *= 1000.0;
+    for (CornerSample& s : mm.samples) {
+      s.base_from_flange = ScaleTranslation(s.base_from_flange, 1000.0);
+      s.cam_from_target = ScaleTranslation(s.cam_from_target, 1000.0);
+    }
+    const HandEyeResult a = Solve(*data), b = Solve(mm);
+    EXPECT_TRUE(Near(data, ScaleTranslation(b.flange_from_cam, 1e-3), a.flange_from_cam));
+    EXPECT_TRUE(Near(data, ScaleTranslation(b.base_from_target, 1e-3), a.base_from_target));
+  }
+}
+
+TEST_P(CornerMethodProperties, EyeInHandEyeToHandDuality) {
+  SolverOptions e2h;
+  e2h.setup = Setup::kEyeToHand;
+  for (const auto* data : {&clean_, &noisy_}) {
+    SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
+    CornerDataset inverted = *data;
+    for (CornerSample& s : inverted.samples) s.base_from_flange = s.base_from_flange.inverse();
+    const HandEyeResult a = Solve(*data), b = Solve(inverted, e2h);
+    EXPECT_EQ(b.setup, Setup::kEyeToHand);
+    EXPECT_TRUE(Near(data, b.base_from_cam, a.flange_from_cam));
+    EXPECT_TRUE(Near(data, b.flange_from_target, a.base_from_target));
+  }
+}
+
+// The corner method is robust with its robust loss (SolverOptions::reprojection.loss; Cauchy at
+// 1 px). The gross outlier: one image whose corners are matched in reverse order (a board detected
+// the other way round, the classic chessboard mistake): its pixels are off by up to the board's
+// size in the image.
+TEST_P(CornerMethodProperties, OneGrossOutlierMovesTheRobustAnswerLessThanTheNoise) {
+  SolverOptions robust;
+  robust.reprojection.loss = RobustLoss::kCauchy;
+  const std::size_t k = noisy_.samples.size() / 2;
+  CornerDataset spoiled = noisy_, without = noisy_;
+  std::reverse(spoiled.samples[k].corners_px.begin(), spoiled.samples[k].corners_px.end());
+  without.samples.erase(without.samples.begin() + static_cast<std::ptrdiff_t>(k));
+  const HandEyeResult clean = Solve(noisy_, robust), r = Solve(spoiled, robust),
+                      dropped = Solve(without, robust);
+  // The property: within one sigma of the answer on the data without the outlier (measured 0.45
+  // sigma_r, 0.92 sigma_t: the change that leaving one of the 20 images out makes, 0.1-0.5 sigma on
+  // other seeds; the outlier itself adds nothing, next check).
+  EXPECT_TRUE(test::IsNearPose(r.flange_from_cam, clean.flange_from_cam, sigma_rot_rad_, sigma_trans_m_));
+  // Why: Cauchy weighs a residual of e px by 1 / (1 + e^2), below 1/400 at the >= 20 px of the
+  // reversed image, so the answer is that without the image, to 0.1 sigma (measured 0.002 sigma_r,
+  // 0.02 sigma_t on five seeds).
+  EXPECT_TRUE(test::IsNearPose(r.flange_from_cam, dropped.flange_from_cam, 0.1 * sigma_rot_rad_,
+                               0.1 * sigma_trans_m_));
+  // And the outlier is gross: without the robust loss it moves the answer by more than 10 sigma.
+  const HandEyeResult plain = Solve(spoiled), plain_clean = Solve(noisy_);
+  EXPECT_GT(TranslationDistanceM(plain.flange_from_cam, plain_clean.flange_from_cam), 10.0 * sigma_trans_m_);
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, CornerMethodProperties,
+                         ::testing::ValuesIn(NamesOf(MethodInput::kCorners)), TestName);
+
+// Every registered method is in exactly one of the four suites above, chosen by its input (target
+// poses, fixed points, corners) and needs_plan, so a new method is covered when it is registered.
+// The properties that do not apply, by name, with the reason:
+//   - eye-in-hand vs eye-to-hand, grid methods: eye-in-hand only (seed 002); the suite asserts that
+//     eye-to-hand is refused (GridMethodProperties.EyeToHandIsRefusedNotAnswered);
+//   - one gross outlier: only robust methods (an outlier screening or a robust loss): closed-loop,
+//     yang2025 (screening) and reprojection (Cauchy loss); the pose and grid methods are least
+//     squares without one, and the test finds the screening methods by running them.
+TEST(Properties, EveryRegisteredMethodIsCovered) {
+  std::map<std::string, int> suites;
+  for (const auto& n : NamesOf(MethodInput::kTargetPoses)) ++suites[n];
+  for (const auto& n : PlannedMethodNames()) ++suites[n];
+  for (const auto& n : NamesOf(MethodInput::kFixedPoints)) ++suites[n];
+  for (const auto& n : NamesOf(MethodInput::kCorners)) ++suites[n];
+  std::vector<std::string> eye_in_hand_only;
+  for (const MethodInfo& m : Methods()) {
+    EXPECT_EQ(suites[m.name], 1) << m.name << " is in " << suites[m.name] << " property suites";
+    if (m.needs_plan) {
+      EXPECT_EQ(m.input, MethodInput::kTargetPoses) << m.name;
+      eye_in_hand_only.push_back(m.name);
+    }
+  }
+  EXPECT_EQ(suites.size(), Methods().size());
+  EXPECT_EQ(eye_in_hand_only, (std::vector<std::string>{"grid", "grid-directions-circle", "grid-directions-two-point",
+                                                        "grid-registration-circle", "grid-registration-two-point",
+                                                        "grid-sphere", "grid-linear"}));
 }
 
 }  // namespace

@@ -82,6 +82,23 @@ double CommonFixedPoint(const std::vector<PoseSample>& samples, const std::vecto
   return std::sqrt(ss / static_cast<double>(n));
 }
 
+// Sample ids in visiting order: numeric ids ("2" < "10") by value, before any other id, which
+// sort as strings. The recognised segments follow this order, not the order of the input, so that
+// permuting the samples cannot change a group's reference (its first member, the start pose "1" of
+// a plan) and with it the answer (solvers/properties GridMethodProperties.SampleOrder).
+bool IdBefore(const std::string& a, const std::string& b) {
+  auto numeric = [](const std::string& s) {
+    return !s.empty() && std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+  };
+  const bool na = numeric(a), nb = numeric(b);
+  if (na != nb) return na;
+  if (!na) return a < b;
+  const std::string sa = a.substr(std::min(a.find_first_not_of('0'), a.size()));
+  const std::string sb = b.substr(std::min(b.find_first_not_of('0'), b.size()));
+  if (sa.size() != sb.size()) return sa.size() < sb.size();
+  return sa != sb ? sa < sb : a < b;
+}
+
 }  // namespace
 
 GridSegments RecogniseGridSegments(const std::vector<PoseSample>& samples, const GridOptions& grid) {
@@ -89,6 +106,11 @@ GridSegments RecogniseGridSegments(const std::vector<PoseSample>& samples, const
   seg.source = "recognised from robot poses";
   const double max_rot = grid.max_translation_rotation_deg * kDegToRad;
   std::vector<bool> used(samples.size(), false);
+  std::vector<std::size_t> order(samples.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return IdBefore(samples[a].id, samples[b].id);
+  });
   auto same_orientation = [&](std::size_t a, std::size_t b) {
     return RotationDistanceRad(samples[a].base_from_flange.linear(),
                                samples[b].base_from_flange.linear()) < max_rot;
@@ -97,12 +119,13 @@ GridSegments RecogniseGridSegments(const std::vector<PoseSample>& samples, const
     return (samples[a].base_from_flange.translation() - samples[b].base_from_flange.translation())
                .norm() < grid.max_origin_motion_m;
   };
-  // Greedy clustering: each sample joins the first group whose reference (first sample) it
-  // `matches`; it is kept there unless it `repeats` a member. Groups of two or more are returned.
+  // Greedy clustering: each sample, in id order (IdBefore), joins the first group whose reference
+  // (first sample) it `matches`; it is kept there unless it `repeats` a member. Groups of two or
+  // more are returned.
   auto cluster = [&](const std::function<bool(std::size_t, std::size_t)>& matches,
                      const std::function<bool(std::size_t, std::size_t)>& repeats) {
     std::vector<std::vector<std::size_t>> groups, out;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
+    for (std::size_t i : order) {
       auto it = std::find_if(groups.begin(), groups.end(),
                              [&](const std::vector<std::size_t>& g) { return matches(g[0], i); });
       if (it == groups.end()) {
@@ -124,7 +147,7 @@ GridSegments RecogniseGridSegments(const std::vector<PoseSample>& samples, const
   seg.rotation_groups = cluster(same_origin, same_orientation);
   // Compensation: the remaining samples, if at least four turn about one point off the origin.
   std::vector<std::size_t> rest;
-  for (std::size_t i = 0; i < samples.size(); ++i)
+  for (std::size_t i : order)
     if (!used[i]) rest.push_back(i);
   if (rest.size() >= 4) {
     Eigen::Vector3d c;
@@ -345,7 +368,11 @@ std::vector<RotationPair> RotationPairs(const std::vector<PoseSample>& samples,
     const Pose d = Relative(samples[g[0]], samples[g[k]]);
     const Eigen::Vector3d w = LogSO3(d.linear());
     const double beta = w.norm();
-    if (beta < grid.min_rotation_deg * kDegToRad) continue;
+    // A rotation planned at exactly the threshold (jia2024: 6 deg in 3 steps of 2 deg, the
+    // default min_rotation_deg) is used: without the 1e-9 relative margin, the rounding of the
+    // relative motion decided it, so a change of base frame changed the answer under noise
+    // (solvers/properties GridMethodProperties.BaseFrameChange).
+    if (beta < grid.min_rotation_deg * kDegToRad * (1.0 - 1e-9)) continue;
     RotationPair rp;
     rp.p_ref = Position(samples[g[0]]);
     rp.p_corrected =

@@ -121,7 +121,9 @@ struct GridReport {
 // Segments from the robot poses alone: translation groups (relative rotation below
 // max_translation_rotation_deg), rotation groups (flange origin fixed within max_origin_motion_m,
 // distinct orientations), and the compensation group (the samples in neither, when at least four
-// of them share a fixed point in the flange frame other than the origin).
+// of them share a fixed point in the flange frame other than the origin). Samples are taken in id
+// order (numeric ids by value), so the segments and their references do not depend on the order
+// of the input.
 GridSegments RecogniseGridSegments(const std::vector<PoseSample>& samples, const GridOptions& grid);
 
 // The method. `labels` (by id) come from the plan; when empty the segments are recognised from the
