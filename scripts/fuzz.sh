@@ -6,7 +6,9 @@
 # bundled datasets (copies live in build-fuzz/corpus, never in the repository).
 #   bash scripts/fuzz.sh                 # every target
 #   bash scripts/fuzz.sh pose_yaml truth # some targets
-# Env: FUZZ_RUNS (default 1000000), FUZZ_SECONDS (default 600), CXX (default clang++-14).
+# Env: FUZZ_RUNS (default 1000000), FUZZ_SECONDS (default 600), CXX (default clang++-14),
+# FUZZ_SKIP_BUILD=1 (run the targets already built in build-fuzz/, e.g. while another target of
+# the same build dir is still compiling: two ninja runs in one build dir would collide).
 # Exit code: non-zero when any target found a crash, leak or timeout (artifacts in
 # build-fuzz/artifacts/<target>/).
 set -euo pipefail
@@ -17,18 +19,22 @@ seconds=${FUZZ_SECONDS:-600}
 cxx=${CXX:-clang++-14}
 shared="$root/../shared/datasets"
 
-launcher=()
-if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g"
-cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DHANDEYE_FUZZ=ON -DHANDEYE_BUILD_TESTS=OFF -DHANDEYE_BUILD_TOOLS=OFF "${launcher[@]}" >/dev/null
+if [ "${FUZZ_SKIP_BUILD:-0}" != 1 ]; then
+  launcher=()
+  if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+  flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g"
+  cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" \
+    -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+    -DHANDEYE_FUZZ=ON -DHANDEYE_BUILD_TESTS=OFF -DHANDEYE_BUILD_TOOLS=OFF "${launcher[@]}" >/dev/null
+fi
 
 all=(pose_yaml camera_xml camera_yaml manifest truth rwhe_poses board_txt jin3d points result_json)
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then targets=("${all[@]}"); fi
-cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
+if [ "${FUZZ_SKIP_BUILD:-0}" != 1 ]; then
+  cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
+fi
 
 # copy_seeds TARGET FILE...: copies the files that exist and are at most 64 KiB.
 copy_seeds() {

@@ -48,33 +48,33 @@ class BadInput : public test::RejectedRunTest {
 
 TEST_F(BadInput, MissingFolder) {
   data_ = root_ + "/does-not-exist";
-  ExpectRejected({"does-not-exist"});
+  ExpectRejected({"does-not-exist: dataset folder does not exist"});
 }
 
 TEST_F(BadInput, UnreadablePoseFile) {
   fs::remove(data_ + "/pose_fPe_3.yaml");
   fs::create_directory(data_ + "/pose_fPe_3.yaml");  // a folder where a file should be
-  ExpectRejected({"pose_fPe_3.yaml"});
+  ExpectRejected({"pose_fPe_3.yaml (sample 3): is a directory, expected a file"});
 }
 
 TEST_F(BadInput, MalformedYaml) {
   test::WriteText(data_ + "/pose_fPe_4.yaml", "rows: 6\ncols: 1\ndata: [[0.1], [0.2\n");
-  ExpectRejected({"pose_fPe_4.yaml", "4"});
+  ExpectRejected({"pose_fPe_4.yaml (sample 4): malformed YAML at line"});
 }
 
 TEST_F(BadInput, WrongNumberOfValues) {
   test::WriteText(data_ + "/pose_cPo_2.yaml", "rows: 6\ncols: 1\ndata:\n  - [0.1]\n  - [0.2]\n  - [0.3]\n  - [0.0]\n  - [0.0]\n");
-  ExpectRejected({"pose_cPo_2.yaml"});
+  ExpectRejected({"pose_cPo_2.yaml (sample 2): expected 6 numbers under 'data', found 5"});
 }
 
 TEST_F(BadInput, NaNInAPose) {
   test::WriteText(data_ + "/pose_fPe_5.yaml", "rows: 6\ncols: 1\ndata:\n  - [0.1]\n  - [.nan]\n  - [0.3]\n  - [0.0]\n  - [0.0]\n  - [0.1]\n");
-  ExpectRejected({"pose_fPe_5.yaml", "5"});
+  ExpectRejected({"pose_fPe_5.yaml (sample 5): 'data' entry 2 (ty) is NaN"});
 }
 
 TEST_F(BadInput, MismatchedIds) {
   fs::rename(data_ + "/pose_fPe_6.yaml", data_ + "/pose_fPe_60.yaml");
-  ExpectRejected({"6"});
+  ExpectRejected({"pose_cPo_6.yaml (sample 6): target pose pose_cPo_6.yaml has no robot pose pose_fPe_6.yaml"});
 }
 
 TEST_F(BadInput, FewerThanThreeSamples) {
@@ -82,26 +82,28 @@ TEST_F(BadInput, FewerThanThreeSamples) {
     fs::remove(data_ + "/pose_fPe_" + std::to_string(i) + ".yaml");
     fs::remove(data_ + "/pose_cPo_" + std::to_string(i) + ".yaml");
   }
-  ExpectRejected({"at least 3"});
+  ExpectRejected({"only 2 samples have a target pose; at least 3 are needed"});
 }
 
 TEST_F(BadInput, UnknownMethod) { ExpectRejected({"unknown method 'tsia'", "opencv-tsai"}, {"--method", "tsia"}); }
 
-TEST_F(BadInput, BadBoardFlag) { ExpectRejected({"--board"}, {"--board", "9by6"}); }
+TEST_F(BadInput, BadBoardFlag) { ExpectRejected({"--board must be COLSxROWS inner corners", "got '9by6'"}, {"--board", "9by6"}); }
 
-TEST_F(BadInput, BadSquareFlag) { ExpectRejected({"--square"}, {"--board", "9x6", "--square", "-3"}); }
+TEST_F(BadInput, BadSquareFlag) { ExpectRejected({"--square must be a length", "got '-3'"}, {"--board", "9x6", "--square", "-3"}); }
 
 TEST_F(BadInput, CameraPoseFileWithoutRobotPose) {
   test::WriteText(data_ + "/pose_cPo_42.yaml", test::ReadText(data_ + "/pose_cPo_1.yaml"));
-  ExpectRejected({"42"});
+  ExpectRejected({"pose_cPo_42.yaml (sample 42): target pose pose_cPo_42.yaml has no robot pose pose_fPe_42.yaml"});
 }
 
 TEST_F(BadInput, SimulateRejectsBadArguments) {
   const test::CliRun r = RunCli({"simulate", "--out", root_ + "/x", "--samples", "2"});
   EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--samples: Value 2 not in range 3 to 100000"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(root_ + "/x"));
   const test::CliRun s = RunCli({"simulate", "--out", root_ + "/y", "--noise-px", "-1"});
   EXPECT_EQ(s.code, 2);
+  EXPECT_NE(s.err.find("noise levels must be non-negative numbers"), std::string::npos) << s.err;
   EXPECT_FALSE(fs::exists(root_ + "/y"));
 }
 
@@ -134,7 +136,7 @@ TEST_F(BadInput, RotationsAboutOneAxisOnly) {
 TEST_F(BadInput, PureTranslationsOnly) {
   std::mt19937_64 rng(test::TestSeed());
   ReplaceDataset(sim::SynthesizePureTranslationScene({}, rng));
-  ExpectRejected({"degenerate"});
+  ExpectRejected({"degenerate motion: fewer than two robot motions rotate by at least 1 deg"});
 }
 
 }  // namespace

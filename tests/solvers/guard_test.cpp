@@ -171,6 +171,10 @@ TEST(GuardFixedPoint, BrokenFakeFixedPointSolverIsCaught) {
     };
     const HandEyeResult r = GuardedMethod(m).solve_points(scene.train_true, {});
     EXPECT_EQ(r.usable(), !broken) << r.message;
+    if (broken) {
+      EXPECT_NE(r.message.find("result guard: camera mount: rotation is not orthonormal"), std::string::npos)
+          << r.message;
+    }
   }
 }
 
