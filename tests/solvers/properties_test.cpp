@@ -46,6 +46,25 @@ Pose ScaleTranslation(Pose p, double s) {
   return p;
 }
 
+// The transformations of the properties, for every sample type with a robot pose.
+template <typename Sample>
+std::vector<Sample> BaseChanged(std::vector<Sample> v, const Pose& g) {
+  for (Sample& s : v) s.base_from_flange = g * s.base_from_flange;
+  return v;
+}
+template <typename Sample>
+std::vector<Sample> RobotPosesInverted(std::vector<Sample> v) {
+  for (Sample& s : v) s.base_from_flange = s.base_from_flange.inverse();
+  return v;
+}
+std::vector<PoseSample> InMillimetres(std::vector<PoseSample> v) {
+  for (PoseSample& s : v) {
+    s.base_from_flange = ScaleTranslation(s.base_from_flange, 1000.0);
+    s.cam_from_target = ScaleTranslation(s.cam_from_target, 1000.0);
+  }
+  return v;
+}
+
 std::string TestName(const ::testing::TestParamInfo<std::string>& info) {
   std::string n = info.param;
   std::replace(n.begin(), n.end(), '-', '_');
@@ -123,9 +142,7 @@ TEST_P(PoseMethodProperties, BaseFrameChange) {
   const Pose g = BaseChange();
   for (const auto* data : {&clean_, &noisy_}) {
     SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
-    std::vector<PoseSample> moved = *data;
-    for (PoseSample& s : moved) s.base_from_flange = g * s.base_from_flange;
-    const HandEyeResult a = Solve(*data), b = Solve(moved);
+    const HandEyeResult a = Solve(*data), b = Solve(BaseChanged(*data, g));
     if (data == &clean_) {
       EXPECT_TRUE(test::IsNearPose(b.flange_from_cam, a.flange_from_cam, 1e-9, 1e-9));
       EXPECT_TRUE(test::IsNearPose(b.base_from_target, g * a.base_from_target, 1e-9, 1e-9));
@@ -140,12 +157,7 @@ TEST_P(PoseMethodProperties, MillimetresInsteadOfMetres) {
   // No SolverOptions field is a length for these methods: nothing else to scale.
   for (const auto* data : {&clean_, &noisy_}) {
     SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
-    std::vector<PoseSample> mm = *data;
-    for (PoseSample& s : mm) {
-      s.base_from_flange = ScaleTranslation(s.base_from_flange, 1000.0);
-      s.cam_from_target = ScaleTranslation(s.cam_from_target, 1000.0);
-    }
-    const HandEyeResult a = Solve(*data), b = Solve(mm);
+    const HandEyeResult a = Solve(*data), b = Solve(InMillimetres(*data));
     const Pose back = ScaleTranslation(b.flange_from_cam, 1e-3);
     if (data == &clean_) {
       EXPECT_TRUE(test::IsNearPose(back, a.flange_from_cam, 1e-9, 1e-9));
@@ -171,9 +183,7 @@ TEST_P(PoseMethodProperties, EyeInHandEyeToHandDuality) {
   e2h.setup = Setup::kEyeToHand;
   for (const auto* data : {&clean_, &noisy_}) {
     SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
-    std::vector<PoseSample> inverted = *data;
-    for (PoseSample& s : inverted) s.base_from_flange = s.base_from_flange.inverse();
-    const HandEyeResult a = Solve(*data), b = Solve(inverted, e2h);
+    const HandEyeResult a = Solve(*data), b = Solve(RobotPosesInverted(*data), e2h);
     EXPECT_EQ(b.setup, Setup::kEyeToHand);
     EXPECT_TRUE(test::IsNearPose(b.base_from_cam, a.flange_from_cam, 1e-9, 1e-9));
     EXPECT_TRUE(test::IsNearPose(b.flange_from_target, a.base_from_target, 1e-9, 1e-9));
@@ -249,9 +259,7 @@ TEST_P(FixedPointMethodProperties, BaseFrameChange) {
   const Pose g = BaseChange();
   for (const auto* data : {&clean_, &noisy_}) {
     SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
-    std::vector<FixedPointSample> moved = *data;
-    for (FixedPointSample& s : moved) s.base_from_flange = g * s.base_from_flange;
-    const HandEyeResult a = Solve(*data), b = Solve(moved);
+    const HandEyeResult a = Solve(*data), b = Solve(BaseChanged(*data, g));
     const Eigen::Vector3d moved_point = g * a.base_from_target.translation();
     if (data == &clean_) {
       EXPECT_TRUE(test::IsNearPose(b.flange_from_cam, a.flange_from_cam, 1e-9, 1e-9));
@@ -294,9 +302,7 @@ TEST_P(FixedPointMethodProperties, EyeInHandEyeToHandDuality) {
   e2h.setup = Setup::kEyeToHand;
   for (const auto* data : {&clean_, &noisy_}) {
     SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
-    std::vector<FixedPointSample> inverted = *data;
-    for (FixedPointSample& s : inverted) s.base_from_flange = s.base_from_flange.inverse();
-    const HandEyeResult a = Solve(*data), b = Solve(inverted, e2h);
+    const HandEyeResult a = Solve(*data), b = Solve(RobotPosesInverted(*data), e2h);
     EXPECT_EQ(b.setup, Setup::kEyeToHand);
     // Noise-free: 1e-9. Noisy: the two runs differ only by the rounding of the two inversions, but
     // the LM (relative step tolerance 1e-13) stops on a cost surface that noise makes shallow, and
@@ -411,9 +417,7 @@ TEST_P(GridMethodProperties, BaseFrameChange) {
   const Pose g = BaseChange();
   for (const auto* data : {&clean_, &noisy_}) {
     SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
-    std::vector<PoseSample> moved = *data;
-    for (PoseSample& s : moved) s.base_from_flange = g * s.base_from_flange;
-    const HandEyeResult a = Solve(*data), b = Solve(moved);
+    const HandEyeResult a = Solve(*data), b = Solve(BaseChanged(*data, g));
     EXPECT_TRUE(test::IsNearPose(b.flange_from_cam, a.flange_from_cam, 1e-9, 1e-9));
     EXPECT_TRUE(test::IsNearPose(b.base_from_target, g * a.base_from_target, 1e-9, 1e-9));
   }
@@ -425,12 +429,7 @@ TEST_P(GridMethodProperties, MillimetresInsteadOfMetres) {
   // 20 mm, recorded poses exact).
   for (const auto* data : {&clean_, &noisy_}) {
     SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
-    std::vector<PoseSample> mm = *data;
-    for (PoseSample& s : mm) {
-      s.base_from_flange = ScaleTranslation(s.base_from_flange, 1000.0);
-      s.cam_from_target = ScaleTranslation(s.cam_from_target, 1000.0);
-    }
-    const HandEyeResult a = Solve(*data), b = Solve(mm);
+    const HandEyeResult a = Solve(*data), b = Solve(InMillimetres(*data));
     EXPECT_TRUE(test::IsNearPose(ScaleTranslation(b.flange_from_cam, 1e-3), a.flange_from_cam, 1e-9, 1e-9));
   }
 }
@@ -438,9 +437,7 @@ TEST_P(GridMethodProperties, MillimetresInsteadOfMetres) {
 TEST_P(GridMethodProperties, EyeToHandIsRefusedNotAnswered) {
   SolverOptions e2h;
   e2h.setup = Setup::kEyeToHand;
-  std::vector<PoseSample> inverted = clean_;
-  for (PoseSample& s : inverted) s.base_from_flange = s.base_from_flange.inverse();
-  const HandEyeResult r = FindMethod(GetParam())->solve(inverted, e2h);
+  const HandEyeResult r = FindMethod(GetParam())->solve(RobotPosesInverted(clean_), e2h);
   EXPECT_EQ(r.status, SolveStatus::kInvalidInput) << r.message;
   EXPECT_FALSE(r.usable());
   EXPECT_NE(r.message.find("eye-in-hand only"), std::string::npos) << r.message;
@@ -509,7 +506,7 @@ TEST_P(CornerMethodProperties, BaseFrameChange) {
   for (const auto* data : {&clean_, &noisy_}) {
     SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
     CornerDataset moved = *data;
-    for (CornerSample& s : moved.samples) s.base_from_flange = g * s.base_from_flange;
+    moved.samples = BaseChanged(moved.samples, g);
     const HandEyeResult a = Solve(*data), b = Solve(moved);
     EXPECT_TRUE(Near(data, b.flange_from_cam, a.flange_from_cam));
     EXPECT_TRUE(Near(data, b.base_from_target, g * a.base_from_target));
@@ -539,7 +536,7 @@ TEST_P(CornerMethodProperties, EyeInHandEyeToHandDuality) {
   for (const auto* data : {&clean_, &noisy_}) {
     SCOPED_TRACE(data == &clean_ ? "noise-free" : "noisy");
     CornerDataset inverted = *data;
-    for (CornerSample& s : inverted.samples) s.base_from_flange = s.base_from_flange.inverse();
+    inverted.samples = RobotPosesInverted(inverted.samples);
     const HandEyeResult a = Solve(*data), b = Solve(inverted, e2h);
     EXPECT_EQ(b.setup, Setup::kEyeToHand);
     EXPECT_TRUE(Near(data, b.base_from_cam, a.flange_from_cam));
