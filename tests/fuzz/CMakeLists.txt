@@ -16,7 +16,7 @@ set(HANDEYE_FUZZ_TARGETS
   board_txt=io
   jin3d=io
   points=io
-  result_json=report)
+  result_json=io)
 
 foreach(entry ${HANDEYE_FUZZ_TARGETS})
   string(REPLACE "=" ";" parts ${entry})
@@ -27,3 +27,10 @@ foreach(entry ${HANDEYE_FUZZ_TARGETS})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   handeye_set_warnings(fuzz_${name})
 endforeach()
+
+# result_json reads with report::ParseResultJson, one file of the report layer that needs only io
+# and geometry: compiled in here, so that the fuzz build does not need the whole report layer under
+# clang + ASan (solvers, evaluation, detection, sim: 40 more compiles, which kept this target from
+# ever being built in time on the shared machine).
+target_sources(fuzz_result_json PRIVATE ${PROJECT_SOURCE_DIR}/lib/report/src/result_read.cpp)
+target_include_directories(fuzz_result_json PRIVATE ${PROJECT_SOURCE_DIR}/lib/report/include)
