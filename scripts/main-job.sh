@@ -10,7 +10,9 @@ he=${HANDEYE:-build/tools/handeye}
 out=${1:-out}
 mkdir -p "$out"
 # Seed 000's set-up (Yang et al. 2025): 20 training and 20 test images, two outlier samples.
-"$he" simulate --scenario yang2025 --seed 1 --out "$out/sim-yang2025" > /dev/null
+# --force: the simulated dataset is this job's own scratch, remade identically (seed 1) on every run;
+# without it a second run of the README command stops here.
+"$he" simulate --scenario yang2025 --seed 1 --out "$out/sim-yang2025" --force > /dev/null
 args=()
 for d in datasets/*/; do args+=(--dataset "${d%/}"); done
 args+=(--dataset "$out/sim-yang2025")
