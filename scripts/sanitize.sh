@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Builds the whole test suite with AddressSanitizer + UndefinedBehaviorSanitizer (gcc) in
-# build-asan/ and runs it with ctest. Any sanitizer report fails the test that triggered it:
-# UBSan does not recover (-fno-sanitize-recover=undefined), ASan aborts on the first error, and
-# LeakSanitizer runs at exit of every test binary. -O1 -g0 keeps the cold build inside the CI
-# budget (docs/reliability.md has the timings). Uses ccache when it is installed; correctness
-# never depends on it (CCACHE_DISABLE=1 for a cold measurement). Extra arguments go to ctest.
+# Builds the whole test suite with AddressSanitizer + UndefinedBehaviorSanitizer (clang 14, the
+# compiler the fuzz targets use) in build-asan/ and runs it with ctest. Any sanitizer report fails
+# the test that triggered it: UBSan does not recover (-fno-sanitize-recover=undefined), ASan aborts
+# on the first error, and LeakSanitizer runs at exit of every test binary. clang rather than gcc,
+# and -O1 -g0, keep the cold build inside the CI budget: an instrumented compile of an Eigen-heavy
+# file takes half the CPU time with clang (docs/reliability.md has the timings). Uses ccache when it
+# is installed; correctness never depends on it (CCACHE_DISABLE=1 for a cold measurement). Extra
+# arguments go to ctest. Env: CXX (default clang++-14).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -12,11 +14,11 @@ root=$(pwd)
 launcher=()
 if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 
-# -Wno-maybe-uninitialized and no -Werror here: gcc 12's flow analysis gives false positives inside
-# libstdc++ (std::regex, std::function) once the sanitizers instrument the code; the normal build
-# (scripts/build.sh) keeps -Werror with every warning.
-flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g0 -Wno-maybe-uninitialized"
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# No -Werror here: the normal build (scripts/build.sh, gcc) keeps -Werror with every warning; this
+# build exists to run the tests under the sanitizers, not to judge another compiler's warnings.
+cxx=${CXX:-clang++-14}
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g0"
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
