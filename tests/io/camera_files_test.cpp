@@ -181,6 +181,41 @@ TEST(OpenCvYaml, ReadsTheCalibrationSampleLayout) {
   EXPECT_EQ(c.width_px, 640);
 }
 
+TEST(OpenCvYaml, ReadsTheRosCameraInfoLayout) {
+  // What ROS camera_calibration writes: no %YAML line, no !!opencv-matrix tag, no 'dt', other keys.
+  const std::string dir = ScratchDir("opencv_yaml_ros");
+  const std::string head =
+      "image_width: 1280\nimage_height: 720\ncamera_name: d405\n"
+      "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [650.5, 0, 640.25, 0, 651, 360.5, 0, 0, 1]\n";
+  const std::string rest =
+      "distortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [-0.05, 0.02, 0.001, -0.002, 0]\n"
+      "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n";
+  WriteText(dir + "/plumb_bob.yaml", head + "distortion_model: plumb_bob\n" + rest);
+  const CameraIntrinsics c = ReadOpenCvCameraYaml(dir + "/plumb_bob.yaml");
+  EXPECT_EQ(c.fx_px, 650.5);
+  EXPECT_EQ(c.fy_px, 651.0);
+  EXPECT_EQ(c.cx_px, 640.25);
+  EXPECT_EQ(c.cy_px, 360.5);
+  EXPECT_EQ(c.distortion[0], -0.05);
+  EXPECT_EQ(c.distortion[3], -0.002);
+  EXPECT_EQ(c.height_px, 720);
+  // The fisheye model's 4 coefficients are not k1 k2 p1 p2: refused, not misread.
+  WriteText(dir + "/equidistant.yaml", head + "distortion_model: equidistant\n" + rest);
+  const IoError e = CatchIoError([&] { ReadOpenCvCameraYaml(dir + "/equidistant.yaml"); });
+  EXPECT_TRUE(MessageNames(e, "equidistant.yaml", "", "'equidistant' is not supported"));
+}
+
+TEST(OpenCvYaml, MisspeltDistortionKeyIsNotSilentlyNoDistortion) {
+  const std::string dir = ScratchDir("opencv_yaml_misspelt");
+  WriteText(dir + "/intrinsics.yaml",
+            "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+            "   data: [ 600., 0., 320., 0., 601., 240., 0., 0., 1. ]\n"
+            "distortion_coeficients: [ -0.1, 0.01, 0., 0., 0. ]\n");
+  const IoError e = CatchIoError([&] { ReadOpenCvCameraYaml(dir + "/intrinsics.yaml"); });
+  EXPECT_TRUE(MessageNames(e, "intrinsics.yaml", "",
+                           "unknown key 'distortion_coeficients' (did you mean 'distortion_coefficients'?)"));
+}
+
 TEST(OpenCvYaml, MissingCameraMatrixIsNamed) {
   const std::string dir = ScratchDir("opencv_yaml_missing_k");
   WriteText(dir + "/intrinsics.yaml", "%YAML:1.0\n---\nimage_width: 640\n");

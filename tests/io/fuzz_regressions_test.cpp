@@ -55,14 +55,31 @@ TEST(FuzzRegressions, ChessboardWithAnOverflowingSize) {
 
 TEST(FuzzRegressions, OpenCvCameraYamlWithAHugeMatrixSize) {
   // cv::FileStorage allocated a matrix of the size the file claims (48 GB) before reading it.
+  // The file itself is not valid YAML ("rows:(3"); the size check is tested on a valid one too.
   ExpectIoError(Regression("camera_yaml_huge_matrix.yaml"), [](const std::string& p) { ReadOpenCvCameraYaml(p); },
-                "must be an integer from 1 to 16");
+                "malformed OpenCV YAML at line 7");
+  const std::string huge = test::ScratchDir("fuzz_camera_yaml_huge") + "/intrinsics.yaml";
+  WriteFileAtomic(huge, "camera_matrix: !!opencv-matrix\n  rows: 300000000\n  cols: 3\n  dt: d\n  data: [1]\n");
+  ExpectIoError(huge, [](const std::string& p) { ReadOpenCvCameraYaml(p); },
+                "'camera_matrix' 'rows' must be an integer from 1 to 16");
 }
 
 TEST(FuzzRegressions, OpenCvCameraYamlThatMakesOpenCvThrowLengthError) {
-  // OpenCV's YAML reader threw std::length_error (basic_string::_M_create) out of this input.
+  // OpenCV's YAML reader threw std::length_error (basic_string::_M_create) out of this input. It is
+  // valid YAML; its distortion key is garbled, which would silently mean "no distortion".
   ExpectIoError(Regression("camera_yaml_length_error.yaml"), [](const std::string& p) { ReadOpenCvCameraYaml(p); },
-                "OpenCV");
+                "(did you mean 'distortion_coefficients'?)");
+}
+
+TEST(FuzzRegressions, OpenCvCameraYamlOnWhichOpenCvNeverReturns) {
+  // cv::FileStorage::open (OpenCV 4.6) looped forever on this input (libFuzzer timeout); the reader
+  // now parses with yaml-cpp. The minimal form of the pattern, checked by hand, is the second file.
+  // A hang would make this test time out (ctest's limit) rather than fail an expectation.
+  ExpectIoError(Regression("camera_yaml_opencv_hang.yaml"), [](const std::string& p) { ReadOpenCvCameraYaml(p); },
+                "no 'camera_matrix'");
+  const std::string minimal = test::ScratchDir("fuzz_camera_yaml_hang") + "/intrinsics.yaml";
+  WriteFileAtomic(minimal, "%YAML:1.0\n r: 3\n.5\n-");
+  ExpectIoError(minimal, [](const std::string& p) { ReadOpenCvCameraYaml(p); }, "no 'camera_matrix'");
 }
 
 }  // namespace

@@ -364,84 +364,130 @@ void WriteVispCameraXml(const std::string& path, const CameraIntrinsics& camera,
 
 namespace {
 
-// cv::FileStorage allocates rows x cols before it reads the data: a malformed size would ask for
-// gigabytes (found by tests/fuzz). Camera matrices and distortion vectors are at most 14 long.
-void CheckMatrixSize(const cv::FileNode& n, const std::string& path, const std::string& what) {
-  if (!n.isMap()) return;  // a plain list: its length is that of the text
-  for (const char* key : {"rows", "cols"}) {
-    const cv::FileNode v = n[key];
-    if (v.empty() || !v.isInt() || static_cast<int>(v) < 1 || static_cast<int>(v) > 16) {
-      throw IoError(path, "", what + " '" + key + "' must be an integer from 1 to 16");
+// The numbers of an OpenCV matrix node: a `!!opencv-matrix` map (rows, cols, dt, data) or a plain
+// list. Read with yaml-cpp, not cv::FileStorage: OpenCV 4.6's YAML reader never returns on some
+// malformed input (`%YAML:1.0\n r: 3\n.5\n-`, found by tests/fuzz), allocates the rows x cols a
+// file claims before reading the data, and throws std::length_error on other input.
+std::vector<double> OpenCvMatrix(const YAML::Node& n, const std::string& path, const std::string& what,
+                                 int* rows, int* cols) {
+  const std::string name = "'" + what + "'";
+  if (n.IsSequence()) {
+    *rows = static_cast<int>(n.size());
+    *cols = 1;
+    return internal::FiniteNumbers(n, n.size(), path, "", name);
+  }
+  if (!n.IsMap()) throw IoError(path, "", name + " must be an OpenCV matrix (rows, cols, data) or a list");
+  int size[2] = {0, 0};
+  const char* keys[2] = {"rows", "cols"};
+  for (int i = 0; i < 2; ++i) {
+    const double v = internal::FiniteNumber(n[keys[i]], path, "", name + " '" + keys[i] + "'");
+    if (v != std::floor(v) || v < 1 || v > 16) {
+      throw IoError(path, "", name + " '" + keys[i] + "' must be an integer from 1 to 16");
+    }
+    size[i] = static_cast<int>(v);
+  }
+  const YAML::Node dt = n["dt"];
+  if (dt && (!dt.IsScalar() || (dt.Scalar() != "d" && dt.Scalar() != "f"))) {
+    throw IoError(path, "", name + " 'dt' must be d or f (floating point)");
+  }
+  *rows = size[0];
+  *cols = size[1];
+  return internal::FiniteNumbers(n["data"], static_cast<std::size_t>(size[0] * size[1]), path, "",
+                                 name + " 'data'");
+}
+
+// Levenshtein distance, to tell a misspelt key from another tool's key.
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
     }
   }
+  return row[b.size()];
+}
+
+int OpenCvInteger(const YAML::Node& n, const std::string& path, const std::string& what) {
+  const double v = internal::FiniteNumber(n, path, "", "'" + what + "'");
+  if (v != std::floor(v) || std::abs(v) > 1e9) throw IoError(path, "", "'" + what + "' must be an integer");
+  return static_cast<int>(v);
 }
 
 }  // namespace
 
 CameraIntrinsics ReadOpenCvCameraYaml(const std::string& path) {
-  const std::string text = ReadFileToString(path);
-  cv::FileStorage fs;
+  std::string text = ReadFileToString(path);
+  // OpenCV writes "%YAML:1.0", which is not a YAML directive; it becomes a comment (same line count).
+  if (text.rfind("%YAML", 0) == 0) text[0] = '#';
+  YAML::Node root;
   try {
-    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-  } catch (const cv::Exception& e) {
-    throw IoError(path, "", "malformed OpenCV YAML: " + e.msg);
-  } catch (const std::length_error& e) {
-    // OpenCV 4.6's YAML reader lets this out of some malformed input (found by tests/fuzz).
-    throw IoError(path, "", std::string("malformed OpenCV YAML: OpenCV's parser failed: ") + e.what());
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    std::ostringstream os;
+    os << "malformed OpenCV YAML at line " << e.mark.line + 1 << ", column " << e.mark.column + 1 << ": "
+       << e.msg;
+    throw IoError(path, "", os.str());
   }
-  if (!fs.isOpened()) throw IoError(path, "", "cannot parse as OpenCV FileStorage YAML");
+  if (!root.IsMap()) throw IoError(path, "", "expected an OpenCV FileStorage map with 'camera_matrix'");
+  // Other keys (calibration_time, board_width, ...) are OpenCV's and ignored, but a misspelt
+  // camera_matrix or distortion_coefficients would silently mean "no distortion": refused.
+  for (const auto& kv : root) {
+    if (!kv.first.IsScalar()) throw IoError(path, "", "a top-level key is a list or map, expected a plain name");
+    const std::string key = kv.first.Scalar();
+    for (const char* known : {"camera_matrix", "distortion_coefficients"}) {
+      if (key != known && EditDistance(key, known) <= 3) {
+        throw IoError(path, "", "unknown key '" + key + "' (did you mean '" + known + "'?)");
+      }
+    }
+  }
+  // ROS camera_info files name the model; the fisheye ("equidistant") one has 4 coefficients that
+  // are not OpenCV's k1 k2 p1 p2.
+  if (const YAML::Node model = root["distortion_model"]) {
+    const std::string m = model.IsScalar() ? model.Scalar() : "";
+    if (m != "plumb_bob" && m != "rational_polynomial") {
+      throw IoError(path, "", "'distortion_model' '" + m +
+                                  "' is not supported (supported: plumb_bob, rational_polynomial)");
+    }
+  }
   CameraIntrinsics c;
-  try {
-    cv::Mat k, d;
-    if (fs["camera_matrix"].empty()) throw IoError(path, "", "no 'camera_matrix'");
-    CheckMatrixSize(fs["camera_matrix"], path, "'camera_matrix'");
-    fs["camera_matrix"] >> k;
-    if (k.rows != 3 || k.cols != 3) {
-      throw IoError(path, "", "'camera_matrix' must be 3x3, found " + std::to_string(k.rows) + "x" +
-                                  std::to_string(k.cols));
-    }
-    k.convertTo(k, CV_64F);
-    if (k.at<double>(0, 1) != 0.0 || k.at<double>(1, 0) != 0.0 || k.at<double>(2, 0) != 0.0 ||
-        k.at<double>(2, 1) != 0.0 || k.at<double>(2, 2) != 1.0) {
-      throw IoError(path, "", "'camera_matrix' must be [fx 0 cx; 0 fy cy; 0 0 1] (no skew)");
-    }
-    c.fx_px = k.at<double>(0, 0);
-    c.fy_px = k.at<double>(1, 1);
-    c.cx_px = k.at<double>(0, 2);
-    c.cy_px = k.at<double>(1, 2);
-    if (!fs["distortion_coefficients"].empty()) {
-      CheckMatrixSize(fs["distortion_coefficients"], path, "'distortion_coefficients'");
-      fs["distortion_coefficients"] >> d;
-      d.convertTo(d, CV_64F);
-      const int n = static_cast<int>(d.total());
-      if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14) {
-        throw IoError(path, "", "'distortion_coefficients' must have 4, 5, 8, 12 or 14 entries, found " +
-                                    std::to_string(n));
-      }
-      const double* p = d.ptr<double>();
-      for (int i = 0; i < n; ++i) {
-        if (i < 5) {
-          c.distortion[static_cast<std::size_t>(i)] = p[i];
-        } else if (p[i] != 0.0) {
-          throw IoError(path, "", "'distortion_coefficients' entry " + std::to_string(i + 1) +
-                                      " is non-zero: only k1, k2, p1, p2, k3 are supported");
-        }
-      }
-    }
-    const cv::FileNode w = fs["image_width"], h = fs["image_height"];
-    if (!w.empty()) {
-      if (!w.isInt()) throw IoError(path, "", "'image_width' must be an integer");
-      c.width_px = static_cast<int>(w);
-    }
-    if (!h.empty()) {
-      if (!h.isInt()) throw IoError(path, "", "'image_height' must be an integer");
-      c.height_px = static_cast<int>(h);
-    }
-  } catch (const cv::Exception& e) {
-    throw IoError(path, "", "cannot read intrinsics: " + e.msg);
-  } catch (const std::length_error& e) {
-    throw IoError(path, "", std::string("cannot read intrinsics: OpenCV's parser failed: ") + e.what());
+  const YAML::Node k_node = root["camera_matrix"];
+  if (!k_node) throw IoError(path, "", "no 'camera_matrix'");
+  int rows = 0, cols = 0;
+  const std::vector<double> k = OpenCvMatrix(k_node, path, "camera_matrix", &rows, &cols);
+  if (!((rows == 3 && cols == 3) || (k_node.IsSequence() && rows == 9))) {
+    throw IoError(path, "", "'camera_matrix' must be 3x3, found " + std::to_string(rows) + "x" +
+                                std::to_string(cols));
   }
+  if (k[1] != 0.0 || k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0) {
+    throw IoError(path, "", "'camera_matrix' must be [fx 0 cx; 0 fy cy; 0 0 1] (no skew)");
+  }
+  c.fx_px = k[0];
+  c.fy_px = k[4];
+  c.cx_px = k[2];
+  c.cy_px = k[5];
+  if (const YAML::Node d_node = root["distortion_coefficients"]) {
+    const std::vector<double> d = OpenCvMatrix(d_node, path, "distortion_coefficients", &rows, &cols);
+    const int n = static_cast<int>(d.size());
+    if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14) {
+      throw IoError(path, "", "'distortion_coefficients' must have 4, 5, 8, 12 or 14 entries, found " +
+                                  std::to_string(n));
+    }
+    for (int i = 0; i < n; ++i) {
+      if (i < 5) {
+        c.distortion[static_cast<std::size_t>(i)] = d[static_cast<std::size_t>(i)];
+      } else if (d[static_cast<std::size_t>(i)] != 0.0) {
+        throw IoError(path, "", "'distortion_coefficients' entry " + std::to_string(i + 1) +
+                                    " is non-zero: only k1, k2, p1, p2, k3 are supported");
+      }
+    }
+  }
+  if (root["image_width"]) c.width_px = OpenCvInteger(root["image_width"], path, "image_width");
+  if (root["image_height"]) c.height_px = OpenCvInteger(root["image_height"], path, "image_height");
   CheckIntrinsics(c, path);
   return c;
 }
