@@ -4,6 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # ccache only speeds up rebuilds; the build is the same without it.
+# Paths inside the checkout are hashed relative to it, so a clone in another folder (CI's)
+# reuses the objects compiled in this one.
+export CCACHE_BASEDIR="$(pwd)" CCACHE_NOHASHDIR=1
 launcher=()
 if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 # -O2, not CMake's Release default -O3: gcc 12 spends twice the CPU time on our Eigen-heavy files at

@@ -20,6 +20,9 @@ cxx=${CXX:-clang++-14}
 shared="$root/../shared/datasets"
 
 if [ "${FUZZ_SKIP_BUILD:-0}" != 1 ]; then
+  # Paths inside the checkout are hashed relative to it, so a clone in another folder (CI's)
+  # reuses the objects compiled in this one.
+  export CCACHE_BASEDIR="$(pwd)" CCACHE_NOHASHDIR=1
   launcher=()
   if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
   flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g"

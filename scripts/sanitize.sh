@@ -11,6 +11,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
+# Paths inside the checkout are hashed relative to it, so a clone in another folder (CI's)
+# reuses the objects compiled in this one.
+export CCACHE_BASEDIR="$(pwd)" CCACHE_NOHASHDIR=1
 launcher=()
 if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 
