@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 
+#include "handeye/sim/random.h"
 #include "handeye/test/matchers.h"
 #include "handeye/test/seed.h"
 
@@ -175,6 +176,29 @@ TEST(Yang2025Scenario, SameSeedSameScene) {
   for (std::size_t i = 0; i < x.train.size(); ++i)
     EXPECT_EQ(x.train[i].points[0].p_in_cam, y.train[i].points[0].p_in_cam);
   EXPECT_EQ(x.outlier_ids, y.outlier_ids);
+}
+
+TEST(Yang2025Scenario, AimOffsetsAreDrawnInAFixedOrder) {
+  // The first two draws of the generator are the aim offset of the first view, y then x. They
+  // used to sit in one unsequenced expression, which gcc and clang evaluate in opposite orders:
+  // the same seed gave another scene under clang (the x and y offsets swapped in every view).
+  // The first view is accepted at the first attempt here (overhead, no roll, no border), so the
+  // optical axis of sample 1 must meet the board plane at centre + (x, y) exactly.
+  Yang2025Options o;
+  o.border_px = 0;
+  o.max_roll_deg = 0;
+  o.outlier_count = 0;
+  const std::uint64_t seed = test::TestSeed();
+  std::mt19937_64 draws(seed), rng(seed);
+  const double y = UniformReal(draws, -o.max_aim_offset_m, o.max_aim_offset_m);
+  const double x = UniformReal(draws, -o.max_aim_offset_m, o.max_aim_offset_m);
+  const Yang2025Scene scene = SynthesizeYang2025(o, rng);
+  const Pose target_from_cam = scene.train_true.front().cam_from_target->inverse();
+  const Eigen::Vector3d c = target_from_cam.translation(), d = target_from_cam.linear().col(2);
+  const Eigen::Vector3d hit = c - (c.z() / d.z()) * d;
+  EXPECT_NEAR(hit.x() - o.board.Centre().x(), x, 1e-12);
+  EXPECT_NEAR(hit.y() - o.board.Centre().y(), y, 1e-12);
+  EXPECT_GT(std::abs(x - y), 1e-3);  // the two orders differ: the check can fail
 }
 
 TEST(Yang2025Scenario, InvalidOptionsThrowNamingTheOption) {

@@ -42,9 +42,13 @@ void CheckPose(const Pose& pose, const char* name) {
 Pose DrawView(const Yang2025Options& o, int station, std::mt19937_64& rng) {
   const Eigen::Vector3d centre = o.base_from_target * o.board.Centre();
   const Eigen::Matrix3d rt = o.base_from_target.linear();
-  const Eigen::Vector3d aim =
-      centre + rt.col(0) * UniformReal(rng, -o.max_aim_offset_m, o.max_aim_offset_m) +
-      rt.col(1) * UniformReal(rng, -o.max_aim_offset_m, o.max_aim_offset_m);
+  // One draw per statement: the operands of + are unsequenced, and gcc and clang evaluate them in
+  // opposite orders, so one expression with both draws gave a different scene per compiler (the
+  // x and y offsets swapped). The order here (y first) is the one gcc used, so scenes made with
+  // gcc are unchanged. Test: Yang2025Scenario.AimOffsetsAreDrawnInAFixedOrder.
+  const double offset_y = UniformReal(rng, -o.max_aim_offset_m, o.max_aim_offset_m);
+  const double offset_x = UniformReal(rng, -o.max_aim_offset_m, o.max_aim_offset_m);
+  const Eigen::Vector3d aim = centre + rt.col(0) * offset_x + rt.col(1) * offset_y;
   const double distance = UniformReal(rng, o.min_distance_m, o.max_distance_m);
   double tilt_deg = 0.0, azimuth_deg = 0.0;
   if (station == 0) {
@@ -260,8 +264,9 @@ Yang2025Scene SynthesizeYang2025(const Yang2025Options& o, std::mt19937_64& rng)
   for (int k = 0; k < o.outlier_count; ++k) {
     const std::size_t pick = static_cast<std::size_t>(k) + UniformIndex(rng, order.size() - k);
     std::swap(order[k], order[pick]);
-    const Eigen::Vector3d error =
-        RandomUnitVector(rng) * UniformReal(rng, o.outlier_min_m, o.outlier_max_m);
+    // Sequenced draws (see DrawView): the size first, as both gcc and clang evaluated it.
+    const double size = UniformReal(rng, o.outlier_min_m, o.outlier_max_m);
+    const Eigen::Vector3d error = RandomUnitVector(rng) * size;
     for (PointObservation& p : scene.train[order[k]].points) p.p_in_cam += error;
     is_outlier[order[k]] = true;
   }
