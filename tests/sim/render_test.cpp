@@ -152,6 +152,46 @@ TEST(Render, LightingBlurAndNoiseChangeTheImageAsAsked) {
   EXPECT_GT(cv::norm(d, a, cv::NORM_L1), 1000.0);                          // but changes edges
 }
 
+TEST(Render, RadianceAndFramesAreTheSameRenderInTwoSteps) {
+  // The split forms (render a view once, then draw sensor noise or depth frames per trial) must
+  // give the one-call images bit for bit from the same generator state, and leave the generator
+  // where the one-call form leaves it. Colour and grey, lighting, blur and distortion on.
+  const BoardSpec board{7, 5, 0.02};
+  CameraIntrinsics cam = Camera();
+  cam.distortion[0] = -0.1;
+  const Pose pose = MakePose(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 0.2, 0).normalized()).toRotationMatrix(),
+                             Eigen::Vector3d(-0.06, -0.04, 0.45));
+  for (bool colour : {true, false}) {
+    SCOPED_TRACE(colour);
+    ImageRenderOptions o;
+    o.colour = colour;
+    o.blur_sigma_px = 0.8;
+    o.noise_sigma_dn = 3;
+    o.lighting.gain = 0.9;
+    o.lighting.gradient_per_px = Eigen::Vector2d(2e-4, -1e-4);
+    std::mt19937_64 a(6), b(6);
+    const cv::Mat once = RenderBoardImage(cam, board, pose, o, a);
+    const cv::Mat twice = QuantiseWithSensorNoise(RenderBoardRadiance(cam, board, pose, o), o.noise_sigma_dn, b);
+    ASSERT_EQ(once.type(), twice.type());
+    EXPECT_EQ(cv::norm(once, twice, cv::NORM_INF), 0.0);
+    EXPECT_EQ(a(), b());
+  }
+  DepthRenderOptions d;
+  d.scale_m_per_unit = 1e-4;
+  std::mt19937_64 a(7), b(7);
+  const cv::Mat z = RenderTrueDepth(cam, pose);
+  for (int frame = 0; frame < 2; ++frame) {
+    const cv::Mat once = RenderDepthImage(cam, pose, d, a);
+    const cv::Mat split = RenderDepthFrame(z, d, b);
+    ASSERT_EQ(split.type(), CV_16UC1);
+    EXPECT_EQ(cv::norm(once, split, cv::NORM_INF), 0.0) << frame;
+  }
+  EXPECT_EQ(a(), b());
+  EXPECT_NEAR(z.at<double>(100, 150), TrueDepthM(cam, pose, 150, 100), 1e-12);
+  EXPECT_THROW(RenderDepthFrame(cv::Mat(), d, b), std::runtime_error);
+  EXPECT_THROW(QuantiseWithSensorNoise(cv::Mat::zeros(4, 4, CV_8UC1), 1.0, b), std::runtime_error);
+}
+
 TEST(Render, InvalidOptionsAreNamed) {
   std::mt19937_64 rng(5);
   const BoardSpec board{7, 5, 0.02};

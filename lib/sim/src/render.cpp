@@ -177,6 +177,11 @@ double DepthSigmaM(const DepthRenderOptions& o, double z_m) {
 cv::Mat RenderBoardImage(const CameraIntrinsics& camera, const BoardSpec& board,
                          const Pose& cam_from_target, const ImageRenderOptions& o,
                          std::mt19937_64& rng) {
+  return QuantiseWithSensorNoise(RenderBoardRadiance(camera, board, cam_from_target, o), o.noise_sigma_dn, rng);
+}
+
+cv::Mat RenderBoardRadiance(const CameraIntrinsics& camera, const BoardSpec& board,
+                            const Pose& cam_from_target, const ImageRenderOptions& o) {
   CheckCamera(camera);
   ValidateRenderOptions(o);
   std::string why;
@@ -237,14 +242,22 @@ cv::Mat RenderBoardImage(const CameraIntrinsics& camera, const BoardSpec& board,
     }
   }
   if (o.blur_sigma_px > 0) cv::GaussianBlur(radiance, radiance, cv::Size(0, 0), o.blur_sigma_px);
-  if (o.noise_sigma_dn > 0) {
-    for (int v = 0; v < radiance.rows; ++v) {
-      double* row = radiance.ptr<double>(v);
-      for (int k = 0; k < radiance.cols * channels; ++k) row[k] += o.noise_sigma_dn * StandardNormal(rng);
+  return radiance;
+}
+
+cv::Mat QuantiseWithSensorNoise(const cv::Mat& radiance, double noise_sigma_dn, std::mt19937_64& rng) {
+  if (radiance.depth() != CV_64F || (radiance.channels() != 1 && radiance.channels() != 3))
+    Fail("render: radiance must be CV_64FC1 or CV_64FC3 (RenderBoardRadiance)");
+  if (!FiniteNonNegative(noise_sigma_dn)) Fail("render: noise_sigma_dn must be >= 0");
+  cv::Mat noisy = radiance.clone();
+  if (noise_sigma_dn > 0) {
+    for (int v = 0; v < noisy.rows; ++v) {
+      double* row = noisy.ptr<double>(v);
+      for (int k = 0; k < noisy.cols * noisy.channels(); ++k) row[k] += noise_sigma_dn * StandardNormal(rng);
     }
   }
   cv::Mat out;
-  radiance.convertTo(out, CV_MAKETYPE(CV_8U, channels));  // rounds and saturates
+  noisy.convertTo(out, CV_MAKETYPE(CV_8U, noisy.channels()));  // rounds and saturates
   return out;
 }
 
@@ -256,8 +269,12 @@ double TrueDepthM(const CameraIntrinsics& camera, const Pose& cam_from_target, d
 
 cv::Mat RenderDepthImage(const CameraIntrinsics& camera, const Pose& cam_from_target,
                          const DepthRenderOptions& o, std::mt19937_64& rng) {
-  CheckCamera(camera);
   ValidateDepthOptions(o);
+  return RenderDepthFrame(RenderTrueDepth(camera, cam_from_target), o, rng);
+}
+
+cv::Mat RenderTrueDepth(const CameraIntrinsics& camera, const Pose& cam_from_target) {
+  CheckCamera(camera);
   std::string why;
   if (!IsFinite(cam_from_target) || !IsRotation(cam_from_target.linear(), 1e-9, &why))
     Fail("render: cam_from_target is not a finite rigid transform: " + why);
@@ -267,6 +284,22 @@ cv::Mat RenderDepthImage(const CameraIntrinsics& camera, const Pose& cam_from_ta
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) pixels.emplace_back(u, v);
   const std::vector<Eigen::Vector2d> xy = camera.Undistort(pixels);
+  cv::Mat z(h, w, CV_64F);
+  for (int v = 0; v < h; ++v) {
+    double* row = z.ptr<double>(v);
+    for (int u = 0; u < w; ++u) {
+      const Eigen::Vector2d& p = xy[static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u)];
+      row[u] = PlaneDepth(cam_from_target, p.x(), p.y());
+    }
+  }
+  return z;
+}
+
+cv::Mat RenderDepthFrame(const cv::Mat& true_depth_m, const DepthRenderOptions& o, std::mt19937_64& rng) {
+  ValidateDepthOptions(o);
+  if (true_depth_m.type() != CV_64FC1 || true_depth_m.empty())
+    Fail("render: true depth must be a non-empty CV_64FC1 image (RenderTrueDepth)");
+  const int w = true_depth_m.cols, h = true_depth_m.rows;
 
   // Unit-variance noise field: iid normals, smoothed by a Gaussian of sigma c and rescaled by the
   // kernel's norm (the smoothed field's variance is sum(k^2) for unit-sum kernel k).
@@ -286,9 +319,9 @@ cv::Mat RenderDepthImage(const CameraIntrinsics& camera, const Pose& cam_from_ta
   for (int v = 0; v < h; ++v) {
     const double* nrow = field.ptr<double>(v);
     std::uint16_t* out = depth.ptr<std::uint16_t>(v);
+    const double* zrow = true_depth_m.ptr<double>(v);
     for (int u = 0; u < w; ++u) {
-      const Eigen::Vector2d& p = xy[static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u)];
-      const double z_true = PlaneDepth(cam_from_target, p.x(), p.y());
+      const double z_true = zrow[u];
       const bool hole = Uniform01(rng) < o.hole_fraction;
       const double z = z_true + DepthSigmaM(o, z_true) * nrow[u];
       if (hole || z_true <= 0 || z < o.min_range_m || z > o.max_range_m) {

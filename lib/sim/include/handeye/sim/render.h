@@ -80,6 +80,17 @@ cv::Mat RenderBoardImage(const CameraIntrinsics& camera, const BoardSpec& board,
                          const Pose& cam_from_target, const ImageRenderOptions& options,
                          std::mt19937_64& rng);
 
+// The two halves of RenderBoardImage, for Monte Carlo over the sensor noise of one view (render
+// the view once, draw the noise per trial): RenderBoardImage(c, b, p, o, rng) is, bit for bit and
+// with the same draws, QuantiseWithSensorNoise(RenderBoardRadiance(c, b, p, o), o.noise_sigma_dn, rng).
+// The radiance is CV_64FC3 (colour) or CV_64FC1 in DN: coverage, lighting and blur, before the
+// noise and the 8-bit rounding; options.noise_sigma_dn is not used by it.
+cv::Mat RenderBoardRadiance(const CameraIntrinsics& camera, const BoardSpec& board,
+                            const Pose& cam_from_target, const ImageRenderOptions& options);
+// Adds iid Gaussian noise of noise_sigma_dn to every pixel and channel of a radiance image and
+// rounds (saturating) to 8 bit. Throws std::runtime_error for another image type or a negative sigma.
+cv::Mat QuantiseWithSensorNoise(const cv::Mat& radiance, double noise_sigma_dn, std::mt19937_64& rng);
+
 struct DepthRenderOptions {
   // Metres per unit of the 16-bit image. RealSense D415/D435: 0.001; D405: 0.0001 (its default).
   double scale_m_per_unit = 0.001;
@@ -103,6 +114,15 @@ struct DepthRenderOptions {
 // one independent frame (fresh noise and holes).
 cv::Mat RenderDepthImage(const CameraIntrinsics& camera, const Pose& cam_from_target,
                          const DepthRenderOptions& options, std::mt19937_64& rng);
+
+// The two halves of RenderDepthImage, for many frames of one view: RenderDepthImage(c, p, o, rng)
+// is, bit for bit and with the same draws, RenderDepthFrame(RenderTrueDepth(c, p), o, rng).
+// RenderTrueDepth: the noise-free z (metres, CV_64FC1) of the plane through every pixel centre,
+// 0 where the ray misses it. RenderDepthFrame: one frame of that view (noise, holes, range limits,
+// 16-bit rounding); throws std::runtime_error for an empty or non-CV_64FC1 input.
+cv::Mat RenderTrueDepth(const CameraIntrinsics& camera, const Pose& cam_from_target);
+cv::Mat RenderDepthFrame(const cv::Mat& true_depth_m, const DepthRenderOptions& options,
+                         std::mt19937_64& rng);
 
 // True z (metres) of the board plane seen through the centre of pixel (u, v) (distorted pixel
 // coordinates, undistorted exactly); 0 when the ray misses the plane in front of the camera.
