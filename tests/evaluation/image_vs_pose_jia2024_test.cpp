@@ -6,7 +6,7 @@
 // (repeatability and absolute accuracy 0): a robot error is the same in both levels, so it would
 // add the same bias to both and pull the ratio towards 1; without it the error of X comes from
 // the camera alone, which is what is compared. The camera is the scenario's 1280x1024, f = 2000 px
-// scaled by 1/4 (320x256, f = 500 px, squares of 17 px at 0.35 m) to fit the CI budget.
+// scaled by 0.2 (256x205, f = 400 px) to fit the CI budget.
 // Image level: every grid and rotation pose of the plan rendered at its true view with fresh
 // sensor noise per trial, seed 000's Harris path (harris.h) for the corners, PnP
 // (EstimateTargetPose), `grid` on the detected poses. Effective noise: the RMS per axis of the
@@ -34,6 +34,7 @@
 #include "handeye/sim/render.h"
 #include "handeye/solvers/registry.h"
 #include "image_vs_pose_stats.h"
+#include "image_vs_pose_views.h"
 
 namespace handeye {
 namespace {
@@ -45,10 +46,11 @@ using test::XErrors;
 // The 9x7 board is symmetric (cols + rows even): a view may come back in the turned order.
 // `handeye detect` resolves that from the robot motion (ResolveSymmetricBoard, tested in
 // evaluation/image_observations and end to end in cli/detect); this test is about the noise, so
-// it takes the order that matches the true projection and counts the turns.
-detection::CornerDetection Detect(const cv::Mat& image, const sim::Jia2024Options& o, const Pose& truth,
-                                  int* turned) {
-  detection::CornerDetection det = detection::DetectChessboardHarris(image, o.board);
+// it takes the order that matches the true projection and counts the turns. Each view is
+// rendered once and observed with fresh sensor noise per trial (image_vs_pose_views.h).
+detection::CornerDetection Detect(const test::RenderedView& view, double noise_dn, const sim::Jia2024Options& o,
+                                  const Pose& truth, int* turned, std::mt19937_64& rng) {
+  detection::CornerDetection det = test::DetectWithFreshNoise(view, o.board, noise_dn, rng);
   if (!det.found) return det;
   const Eigen::Vector2d first = o.camera.Project(truth * o.board.CornersInTarget().front());
   if ((det.corners_px.back() - first).norm() < (det.corners_px.front() - first).norm()) {
@@ -74,40 +76,49 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
   const MethodInfo* method = FindMethod("grid");
   ASSERT_NE(method, nullptr);
   sim::ImageRenderOptions image;
-  image.noise_sigma_dn = 4.0;
   image.colour = false;  // the detector works on grey; a grey render is a third of the work
+  // 8 DN: at 4 DN (0.017 px of corner noise) the renderer/detector bias of the noise-free views
+  // (0.005 px RMS) alone moved X by 0.12 mm against a 0.25 mm noise RMS, raising the expected
+  // image-level RMS by 12 % (bias_inflation below), so the comparison measured the bias as much
+  // as the noise; at 8 DN its share is asserted below 10 % (as in PlainEyeInHandScenePark).
+  const double noise_dn = 8.0;
   const std::vector<Eigen::Vector3d> corners = o.board.CornersInTarget();
+  std::vector<test::RenderedView> rendered;
+  for (const sim::Jia2024Sample* s : views)
+    rendered.push_back(test::RenderView(o.camera, o.board, s->cam_from_target_true, image, nullptr));
 
   // Noise-free: the renderer/detector pair alone, for the record (the part of the corner error
   // that is the same in every trial).
   double ss_bias = 0;
   int n_bias = 0, turned = 0;
+  std::vector<PoseSample> clean_samples;  // the noise-free detections, through PnP
   {
-    sim::ImageRenderOptions clean;
-    clean.colour = false;
-    for (const sim::Jia2024Sample* s : views) {
-      const detection::CornerDetection det =
-          Detect(sim::RenderBoardImage(o.camera, o.board, s->cam_from_target_true, clean, rng), o, s->cam_from_target_true, &turned);
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      const sim::Jia2024Sample* s = views[v];
+      const detection::CornerDetection det = Detect(rendered[v], 0.0, o, s->cam_from_target_true, &turned, rng);
       ASSERT_TRUE(det.found) << s->id << ": " << det.reason;
       for (std::size_t k = 0; k < corners.size(); ++k) {
         ss_bias += (det.corners_px[k] - o.camera.Project(s->cam_from_target_true * corners[k])).squaredNorm();
         n_bias += 2;
       }
+      const detection::TargetPoseEstimate est = detection::EstimateTargetPose(det.corners_px, o.board, o.camera);
+      ASSERT_TRUE(est.ok) << est.reason;
+      clean_samples.push_back({s->id, s->base_from_flange, est.cam_from_target});
     }
   }
+  XErrors bias_x;
+  bias_x.Add(method->solve(clean_samples, SolverOptions{}).flange_from_cam, scene.flange_from_cam);
 
   XErrors img;
-  double ss_px = 0;
-  int n_px = 0;
+  test::ViewNoise pixel(views.size());
   for (int t = 0; t < kImageTrials; ++t) {
     std::vector<PoseSample> samples;
-    for (const sim::Jia2024Sample* s : views) {
-      const cv::Mat im = sim::RenderBoardImage(o.camera, o.board, s->cam_from_target_true, image, rng);
-      const detection::CornerDetection det = Detect(im, o, s->cam_from_target_true, &turned);
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      const sim::Jia2024Sample* s = views[v];
+      const detection::CornerDetection det = Detect(rendered[v], noise_dn, o, s->cam_from_target_true, &turned, rng);
       ASSERT_TRUE(det.found) << s->id << ": " << det.reason;
       for (std::size_t k = 0; k < corners.size(); ++k) {
-        ss_px += (det.corners_px[k] - o.camera.Project(s->cam_from_target_true * corners[k])).squaredNorm();
-        n_px += 2;
+        pixel.Add(v, (det.corners_px[k] - o.camera.Project(s->cam_from_target_true * corners[k])).squaredNorm(), 2);
       }
       const detection::TargetPoseEstimate est = detection::EstimateTargetPose(det.corners_px, o.board, o.camera);
       ASSERT_TRUE(est.ok) << est.reason;
@@ -117,9 +128,10 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
     ASSERT_TRUE(r.usable()) << r.message;
     img.Add(r.flange_from_cam, scene.flange_from_cam);
   }
-  const double sigma_px = std::sqrt(ss_px / n_px);
+  const double sigma_px = pixel.Pooled();
   const double bias_px = std::sqrt(ss_bias / n_bias);
   ::testing::Test::RecordProperty("effective_pixel_sigma_px", std::to_string(sigma_px));
+  ::testing::Test::RecordProperty("effective_pixel_sigma_px_views", std::to_string(pixel.Min()) + "-" + std::to_string(pixel.Max()));
   ::testing::Test::RecordProperty("noise_free_corner_rms_px", std::to_string(bias_px));
   ::testing::Test::RecordProperty("views_in_turned_order", std::to_string(turned));
 
@@ -127,8 +139,12 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
   std::vector<Eigen::Vector2d> noise(corners.size());
   for (int t = 0; t < kPoseTrials; ++t) {
     std::vector<PoseSample> samples;
-    for (const sim::Jia2024Sample* s : views) {
-      for (auto& n : noise) n = sigma_px * Eigen::Vector2d(sim::StandardNormal(rng), sim::StandardNormal(rng));
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      const sim::Jia2024Sample* s = views[v];
+      for (auto& n : noise) {
+        const double nu = sim::StandardNormal(rng), nv = sim::StandardNormal(rng);  // sequenced draws
+        n = pixel.Sigma(v) * Eigen::Vector2d(nu, nv);
+      }
       samples.push_back({s->id, s->base_from_flange, sim::FirstOrderPnp(o.camera, corners, s->cam_from_target_true, noise)});
     }
     const HandEyeResult r = method->solve(samples, SolverOptions{});
@@ -136,8 +152,16 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
     pose.Add(r.flange_from_cam, scene.flange_from_cam);
   }
 
-  for (const auto& [name, a, b] : {std::make_tuple("rotation", &img.rot_deg, &pose.rot_deg),
-                                   std::make_tuple("translation", &img.trans_mm, &pose.trans_mm)}) {
+  for (const auto& [name, a, b, c] : {std::make_tuple("rotation", &img.rot_deg, &pose.rot_deg, &bias_x.rot_deg),
+                                      std::make_tuple("translation", &img.trans_mm, &pose.trans_mm, &bias_x.trans_mm)}) {
+    // The bias's own error of X (the noise-free views, solved) adds as a fixed vector to the random
+    // error: it raises the expected RMS by sqrt(1 + |b_X|^2 / RMS^2); below 1.1, half the bound.
+    const double inflation = std::sqrt(1.0 + std::pow(test::Rms(*c) / test::Rms(*b), 2));
+    ::testing::Test::RecordProperty(std::string(name) + "_bias_inflation", std::to_string(inflation));
+    EXPECT_LT(inflation, 1.1) << name << ": the noise-free views give an error of X of " << test::Rms(*c);
+    ::testing::Test::RecordProperty(std::string(name) + "_image", std::to_string(test::Rms(*a)));
+    ::testing::Test::RecordProperty(std::string(name) + "_pose", std::to_string(test::Rms(*b)));
+    ::testing::Test::RecordProperty(std::string(name) + "_noise_free", std::to_string(test::Rms(*c)));
     const double ratio = test::Rms(*a) / test::Rms(*b);
     const double dof = test::EffectiveDof(*b);
     const double se = test::RatioStandardError(*a, *b);

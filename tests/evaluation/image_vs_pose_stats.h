@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -43,5 +44,39 @@ inline double RatioStandardError(const std::vector<Eigen::Vector3d>& a, const st
   const double d = EffectiveDof(b);
   return std::sqrt(1.0 / (2.0 * a.size() * d) + 1.0 / (2.0 * b.size() * d));
 }
+
+// Effective noise per view: the RMS of the measured errors of each view (pixel error per axis, or
+// depth error over the model sigma), pooled over the corners and trials of that view. The corner
+// noise of the renders differs between views (foreshortening, square size in pixels: 0.027-0.037 px
+// across the plain scene's views at 8 DN), so the pose level draws each view's noise at that
+// view's sigma; a single pooled sigma overstates the noise of the quieter views.
+struct ViewNoise {
+  std::vector<double> ss;
+  std::vector<long> n;
+  explicit ViewNoise(std::size_t views) : ss(views, 0.0), n(views, 0) {}
+  void Add(std::size_t view, double squared_error, long count) {
+    ss[view] += squared_error;
+    n[view] += count;
+  }
+  double Sigma(std::size_t view) const { return std::sqrt(ss[view] / static_cast<double>(n[view])); }
+  double Pooled() const {
+    double a = 0, b = 0;
+    for (std::size_t v = 0; v < ss.size(); ++v) {
+      a += ss[v];
+      b += static_cast<double>(n[v]);
+    }
+    return std::sqrt(a / b);
+  }
+  double Min() const {
+    double m = 1e300;
+    for (std::size_t v = 0; v < ss.size(); ++v) m = std::min(m, Sigma(v));
+    return m;
+  }
+  double Max() const {
+    double m = 0;
+    for (std::size_t v = 0; v < ss.size(); ++v) m = std::max(m, Sigma(v));
+    return m;
+  }
+};
 
 }  // namespace handeye::test
