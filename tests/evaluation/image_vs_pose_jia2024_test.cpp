@@ -6,7 +6,12 @@
 // (repeatability and absolute accuracy 0): a robot error is the same in both levels, so it would
 // add the same bias to both and pull the ratio towards 1; without it the error of X comes from
 // the camera alone, which is what is compared. The camera is the scenario's 1280x1024, f = 2000 px
-// scaled by 0.2 (256x205, f = 400 px) to fit the CI budget.
+// scaled by 1/4 (320x256, f = 500 px, squares of 17 px at 0.35 m) to fit the CI budget. At 0.2
+// (squares of 14 px) the detector's corner errors are no longer independent across the corners
+// of a view: their spatial arrangement alone raised the translation error of X by 20 % (the
+// "shuffled" property below: the same errors permuted among the corners of each view give the
+// pose level's RMS), a gap of the iid pose-level model, not of the noise. Env
+// HANDEYE_IMAGE_VS_POSE_JIA_SCALE overrides the scale (docs/IMAGES_AND_DEPTH.md has both runs).
 // Image level: every grid and rotation pose of the plan rendered at its true view with fresh
 // sensor noise per trial, seed 000's Harris path (harris.h) for the corners, PnP
 // (EstimateTargetPose), `grid` on the detected poses. Effective noise: the RMS per axis of the
@@ -24,7 +29,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "handeye/detection/harris.h"
 #include "handeye/detection/target_pose.h"
@@ -39,7 +47,7 @@
 namespace handeye {
 namespace {
 
-constexpr int kImageTrials = 42;
+constexpr int kImageTrials = 45;
 constexpr int kPoseTrials = 20 * kImageTrials;
 using test::XErrors;
 
@@ -62,7 +70,8 @@ detection::CornerDetection Detect(const test::RenderedView& view, double noise_d
 
 TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
   sim::Jia2024Options o;
-  o.camera = sim::Jia2024Camera().Scaled(0.2);
+  const char* scale = std::getenv("HANDEYE_IMAGE_VS_POSE_JIA_SCALE");
+  o.camera = sim::Jia2024Camera().Scaled(scale != nullptr ? std::atof(scale) : 0.25);
   o.repeatability_m = o.repeatability_deg = 0;
   o.absolute_offset_m = o.absolute_gradient = o.absolute_rotation_deg = 0;
   o.baseline_samples = 3;
@@ -77,10 +86,10 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
   ASSERT_NE(method, nullptr);
   sim::ImageRenderOptions image;
   image.colour = false;  // the detector works on grey; a grey render is a third of the work
-  // 8 DN: at 4 DN (0.017 px of corner noise) the renderer/detector bias of the noise-free views
-  // (0.005 px RMS) alone moved X by 0.12 mm against a 0.25 mm noise RMS, raising the expected
-  // image-level RMS by 12 % (bias_inflation below), so the comparison measured the bias as much
-  // as the noise; at 8 DN its share is asserted below 10 % (as in PlainEyeInHandScenePark).
+  // 8 DN: the renderer/detector bias of the noise-free views (0.005 px RMS) must stay a small part
+  // of the corner noise. At 4 DN and scale 0.2 (0.017 px of noise) it alone moved X by 0.12 mm
+  // against a 0.25 mm noise RMS, raising the expected image-level RMS by 12 %; its share is
+  // asserted below 10 % (bias_inflation, as in PlainEyeInHandScenePark).
   const double noise_dn = 8.0;
   const std::vector<Eigen::Vector3d> corners = o.board.CornersInTarget();
   std::vector<test::RenderedView> rendered;
@@ -111,6 +120,8 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
 
   XErrors img;
   test::ViewNoise pixel(views.size());
+  // Each trial's corner errors per view, for the shuffle diagnostic.
+  std::vector<std::vector<std::vector<Eigen::Vector2d>>> errors(kImageTrials, std::vector<std::vector<Eigen::Vector2d>>(views.size()));
   for (int t = 0; t < kImageTrials; ++t) {
     std::vector<PoseSample> samples;
     for (std::size_t v = 0; v < views.size(); ++v) {
@@ -118,7 +129,8 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
       const detection::CornerDetection det = Detect(rendered[v], noise_dn, o, s->cam_from_target_true, &turned, rng);
       ASSERT_TRUE(det.found) << s->id << ": " << det.reason;
       for (std::size_t k = 0; k < corners.size(); ++k) {
-        pixel.Add(v, (det.corners_px[k] - o.camera.Project(s->cam_from_target_true * corners[k])).squaredNorm(), 2);
+        errors[t][v].push_back(det.corners_px[k] - o.camera.Project(s->cam_from_target_true * corners[k]));
+        pixel.Add(v, errors[t][v].back().squaredNorm(), 2);
       }
       const detection::TargetPoseEstimate est = detection::EstimateTargetPose(det.corners_px, o.board, o.camera);
       ASSERT_TRUE(est.ok) << est.reason;
@@ -134,6 +146,23 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
   ::testing::Test::RecordProperty("effective_pixel_sigma_px_views", std::to_string(pixel.Min()) + "-" + std::to_string(pixel.Max()));
   ::testing::Test::RecordProperty("noise_free_corner_rms_px", std::to_string(bias_px));
   ::testing::Test::RecordProperty("views_in_turned_order", std::to_string(turned));
+
+  // Diagnostic (recorded, not asserted): the image level's own corner errors through the
+  // first-order PnP, as detected ("linear": must reproduce the image level, PnP is linear at this
+  // noise) and permuted at random among the corners of each view ("shuffled": the same values
+  // without their spatial arrangement, which an iid pose-level model cannot represent).
+  XErrors linear, shuffled;
+  for (int t = 0; t < kImageTrials; ++t) {
+    std::vector<PoseSample> as_detected, permuted;
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      std::vector<Eigen::Vector2d> e = errors[t][v];
+      as_detected.push_back({views[v]->id, views[v]->base_from_flange, sim::FirstOrderPnp(o.camera, corners, views[v]->cam_from_target_true, e)});
+      for (std::size_t k = e.size() - 1; k > 0; --k) std::swap(e[k], e[sim::UniformIndex(rng, k + 1)]);
+      permuted.push_back({views[v]->id, views[v]->base_from_flange, sim::FirstOrderPnp(o.camera, corners, views[v]->cam_from_target_true, e)});
+    }
+    linear.Add(method->solve(as_detected, SolverOptions{}).flange_from_cam, scene.flange_from_cam);
+    shuffled.Add(method->solve(permuted, SolverOptions{}).flange_from_cam, scene.flange_from_cam);
+  }
 
   XErrors pose;
   std::vector<Eigen::Vector2d> noise(corners.size());
@@ -154,6 +183,11 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
 
   for (const auto& [name, a, b, c] : {std::make_tuple("rotation", &img.rot_deg, &pose.rot_deg, &bias_x.rot_deg),
                                       std::make_tuple("translation", &img.trans_mm, &pose.trans_mm, &bias_x.trans_mm)}) {
+    const bool rot = std::string(name) == "rotation";
+    ::testing::Test::RecordProperty(std::string(name) + "_linear_over_image",
+                                    std::to_string(test::Rms(rot ? linear.rot_deg : linear.trans_mm) / test::Rms(*a)));
+    ::testing::Test::RecordProperty(std::string(name) + "_shuffled_ratio",
+                                    std::to_string(test::Rms(rot ? shuffled.rot_deg : shuffled.trans_mm) / test::Rms(*b)));
     // The bias's own error of X (the noise-free views, solved) adds as a fixed vector to the random
     // error: it raises the expected RMS by sqrt(1 + |b_X|^2 / RMS^2); below 1.1, half the bound.
     const double inflation = std::sqrt(1.0 + std::pow(test::Rms(*c) / test::Rms(*b), 2));

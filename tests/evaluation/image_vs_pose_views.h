@@ -17,6 +17,7 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "handeye/detection/harris.h"
@@ -75,8 +76,11 @@ inline int DepthMarginPx(const sim::DepthRenderOptions& d) {
   return 3 + static_cast<int>(std::ceil(4.0 * d.noise_correlation_px)) + 1;
 }
 
+// Constant lighting only: the renderer takes a lighting gradient about the centre of the image it
+// renders, which for a crop is not the full image's centre.
 inline RenderedView RenderView(const CameraIntrinsics& camera, const BoardSpec& board, const Pose& cam_from_target,
                                const sim::ImageRenderOptions& image, const sim::DepthRenderOptions* depth) {
+  if (!image.lighting.gradient_per_px.isZero()) throw std::logic_error("RenderView: a crop needs constant lighting");
   RenderedView v;
   v.cam_from_target = cam_from_target;
   v.image_roi = BoardRoi(camera, board, cam_from_target, 3.0, 2);
