@@ -51,7 +51,8 @@ TEST(DetectCli, Seed000ScenarioFromDepthImagesAloneRunsEveryFixedPointMethod) {
   // Bound: depth noise 2.5 mm (1 sigma at 0.5 m) per pixel, about 0.7 of it after the window
   // fit (tests/evaluation/image_vs_pose_test.cpp measures the factor), over sqrt(5) frames: 0.8 mm
   // per point; 88 points in 8 views pin X to a fraction of that. 1 mm / 0.2 deg is several times
-  // the RMS error that test measures for method-b on one frame (docs/IMAGES_AND_DEPTH.md).
+  // the RMS error that test measures for method-b (0.21 mm / 0.056 deg on one frame, 0.095 mm /
+  // 0.025 deg on five; docs/IMAGES_AND_DEPTH.md).
   for (const char* m : {"yang2025", "method-a", "method-b", "closed-loop"}) {
     SCOPED_TRACE(m);
     const nlohmann::json j = Result(root + "/res", m);
@@ -76,8 +77,8 @@ TEST(DetectCli, PlainSceneWithLightingAndNoiseCalibratesFromImages) {
   const nlohmann::json j = Result(root + "/res", "opencv-park");
   ASSERT_TRUE(j.at("usable").get<bool>()) << j.at("message");
   // Corner noise here is a few hundredths of a pixel (tests/evaluation/image_vs_pose_test.cpp
-  // measures 0.02 px at 8 DN); DESIGN.md's full-board methods reach 0.05 deg / 0.5 mm at 0.3 px,
-  // so 0.05 deg / 0.5 mm is a loose bound at a tenth of that noise.
+  // measures 0.03 px on grey images at 8 DN); DESIGN.md's full-board methods reach 0.05 deg /
+  // 0.5 mm at 0.3 px, so 0.05 deg / 0.5 mm is a loose bound at a tenth of that noise.
   EXPECT_LT(j.at("error_vs_truth").at("translation_m").get<double>(), 5e-4);
   EXPECT_LT(j.at("error_vs_truth").at("rotation_deg").get<double>(), 0.05);
 }
