@@ -183,6 +183,126 @@ TEST(Reprojection, RobotPoseNoiseIsEstimatedAndCoveredByTheReportedSigma) {
   EXPECT_LT(rep_exact, 0.5 * rms_exact);
 }
 
+// The other robot noise models (ReprojectionOptions::robot_noise_model, robot_noise_frame) on the
+// same data as above: more accurate than the pixel-only likelihood and their reported 1-sigma
+// within 30 % of the empirical RMS (the relative standard error of a 30-trial RMS is 7.5 %, see
+// above). The simulated rotation error is a hand-frame one (R_true Exp(w)) and the translation
+// error isotropic, so the world-frame model is misspecified in rotation (a rotation about the
+// world origin also moves the hand by w x t): it is held to the same bound, which it meets since
+// the injected rotation (0.05 deg over a 0.5 m lever, 0.4 mm) is of the order of the translation.
+struct NoiseModelCase {
+  RobotNoiseModel model;
+  RobotNoiseFrame frame;
+};
+class RobotNoiseModels : public ::testing::TestWithParam<NoiseModelCase> {};
+
+TEST_P(RobotNoiseModels, EstimateTheRobotNoiseAndCoverTheError) {
+  std::mt19937_64 rng(test::TestSeed());
+  constexpr int kTrials = 30;
+  double sq = 0.0, sq_exact = 0.0, sigma = 0.0;
+  SolverOptions options;
+  options.reprojection.robot_noise_model = GetParam().model;
+  options.reprojection.robot_noise_frame = GetParam().frame;
+  SolverOptions exact;
+  exact.reprojection.robot_noise = false;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng);
+    sim::NoiseOptions noise;
+    noise.pixel_sigma_px = 0.3;
+    noise.robot_rotation_sigma_deg = 0.05;
+    noise.robot_translation_sigma_m = 0.0005;
+    sim::AddNoise(noise, rng, &scene);
+    const CornerDataset data = sim::SceneCorners(scene);
+    const HandEyeResult r = SolveReprojection(data, options);
+    const HandEyeResult e = SolveReprojection(data, exact);
+    ASSERT_TRUE(r.usable() && r.uncertainty.available) << r.message << r.uncertainty.message;
+    ASSERT_TRUE(e.usable()) << e.message;
+    const Pose truth = test::TrueCameraMount(scene);
+    const double t = TranslationDistanceM(r.flange_from_cam, truth);
+    const double te = TranslationDistanceM(e.flange_from_cam, truth);
+    sq += t * t;
+    sq_exact += te * te;
+    sigma += r.uncertainty.translation_sigma_m * r.uncertainty.translation_sigma_m;
+  }
+  const double rms = std::sqrt(sq / kTrials), rms_exact = std::sqrt(sq_exact / kTrials);
+  const double reported = std::sqrt(sigma / kTrials);
+  RecordProperty("rms_mm", std::to_string(1e3 * rms));
+  RecordProperty("sigma_mm", std::to_string(1e3 * reported));
+  EXPECT_LT(rms, rms_exact);
+  if (GetParam().model == RobotNoiseModel::kFullCovariance) {
+    // The full 6x6 covariance (21 numbers) from 20 stations: its maximum-likelihood estimate is
+    // biased low (by (m - 1) / m for a sample covariance and more for the parameters the stations
+    // share with X and W), so the reported sigma is allowed down to 0.6 (measured: 0.84 in the
+    // hand frame, 0.71 in the world frame; `--gtest_output=xml` records rms_mm and sigma_mm).
+    EXPECT_GT(reported / rms, 0.6);
+    EXPECT_LT(reported / rms, 1.3);
+  } else {
+    EXPECT_NEAR(reported / rms, 1.0, 0.3);
+  }
+}
+
+// Noise-free data: every model and frame recovers the mounts to 1e-9 in both setups (the
+// corrections stay at zero, the optimum does not depend on the prior).
+TEST_P(RobotNoiseModels, RecoverNoiseFreeMountsInBothSetups) {
+  for (handeye::Setup setup : {handeye::Setup::kEyeInHand, handeye::Setup::kEyeToHand}) {
+    SCOPED_TRACE(setup == Setup::kEyeInHand ? "eye-in-hand" : "eye-to-hand");
+    std::mt19937_64 rng(test::TestSeed());
+    const sim::Scene scene = NoiseFree(setup, rng, /*distortion=*/true);
+    SolverOptions options;
+    options.setup = setup;
+    options.reprojection.robot_noise_model = GetParam().model;
+    options.reprojection.robot_noise_frame = GetParam().frame;
+    const HandEyeResult r = SolveReprojection(sim::SceneCorners(scene), options);
+    ASSERT_TRUE(r.usable()) << r.message;
+    EXPECT_TRUE(test::IsNearPose(r.camera_mount(), test::TrueCameraMount(scene), 1e-9, 1e-9));
+    EXPECT_LE(r.reprojection_rms_px, 1e-8);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Reprojection, RobotNoiseModels,
+    ::testing::Values(NoiseModelCase{RobotNoiseModel::kPerAxis, RobotNoiseFrame::kHand},
+                      NoiseModelCase{RobotNoiseModel::kFullCovariance, RobotNoiseFrame::kHand},
+                      NoiseModelCase{RobotNoiseModel::kIsotropic, RobotNoiseFrame::kWorld}),
+    [](const ::testing::TestParamInfo<NoiseModelCase>& info) {
+      std::string name = std::string(ToString(info.param.model)) + "_" + ToString(info.param.frame);
+      for (char& c : name)
+        if (c == '-') c = '_';
+      return name;
+    });
+
+// A known robot accuracy replaces the estimate: a vanishing one (1e-9 rad and m, 5e-8 deg and
+// 1e-6 mm) pins every correction to zero, so the fit is the pixel-only one (robot_noise off) to
+// far below its 1-sigma (1e-6 of it: the corrections the prior still allows move the corners by
+// ~1e-9 * 0.5 m * 600 px/m ~ 1e-6 px against 0.3 px of noise).
+TEST(Reprojection, KnownRobotNoiseLevelsReplaceTheEstimate) {
+  std::mt19937_64 rng(test::TestSeed());
+  const sim::Scene scene = NoisyPixels(0.3, rng);
+  const CornerDataset data = sim::SceneCorners(scene);
+  SolverOptions known, exact;
+  known.reprojection.robot_rotation_sigma_rad = 1e-9;
+  known.reprojection.robot_translation_sigma_m = 1e-9;
+  exact.reprojection.robot_noise = false;
+  const HandEyeResult k = SolveReprojection(data, known);
+  const HandEyeResult e = SolveReprojection(data, exact);
+  ASSERT_TRUE(k.usable() && e.usable()) << k.message << e.message;
+  ASSERT_TRUE(e.uncertainty.available) << e.uncertainty.message;
+  EXPECT_LE(RotationDistanceRad(k.flange_from_cam, e.flange_from_cam) * 180.0 / M_PI,
+            1e-6 * e.uncertainty.rotation_sigma_deg + 1e-12);
+  EXPECT_LE(TranslationDistanceM(k.flange_from_cam, e.flange_from_cam),
+            1e-6 * e.uncertainty.translation_sigma_m + 1e-12);
+  // Invalid: a negative level, and a known level with the full covariance model.
+  SolverOptions bad;
+  bad.reprojection.robot_translation_sigma_m = -1e-3;
+  EXPECT_EQ(SolveReprojection(data, bad).status, SolveStatus::kInvalidInput);
+  bad = {};
+  bad.reprojection.robot_noise_model = RobotNoiseModel::kFullCovariance;
+  bad.reprojection.robot_rotation_sigma_rad = 1e-4;
+  const HandEyeResult r = SolveReprojection(data, bad);
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("full-covariance"), std::string::npos) << r.message;
+}
+
 TEST(Reprojection, RobustLossesResistGrossCornerErrors) {
   std::mt19937_64 rng(test::TestSeed());
   const sim::Scene scene = NoisyPixels(0.3, rng);

@@ -128,19 +128,20 @@ struct State {
   std::vector<Vector6d> station;
 };
 
-// Gaussian prior on the station corrections in cost units (px^2): cost += rotation * |a|^2 +
-// translation * |b|^2, i.e. sigma_px^2 / sigma_r^2 and sigma_px^2 / sigma_t^2.
+// Gaussian prior on the station corrections d = (a, b) in cost units (px^2): cost += d^T P d with
+// P = sigma_px^2 Sigma^-1, Sigma the covariance of the robot's pose error (diagonal for the
+// isotropic and per-axis models).
 struct StationPrior {
-  double rotation = 0.0;
-  double translation = 0.0;
-  Vector6d Diagonal() const {
-    Vector6d d;
-    d << rotation, rotation, rotation, translation, translation, translation;
-    return d;
-  }
+  Matrix6d information = Matrix6d::Zero();
 };
 
 Pose StationCorrection(const Vector6d& d) { return MakePose(ExpSO3(d.head<3>()), d.tail<3>()); }
+
+// The robot pose with its station correction, in the frame of ReprojectionOptions.
+Pose CorrectedHand(const Pose& world_from_hand, const Vector6d& d, RobotNoiseFrame frame) {
+  const Pose c = StationCorrection(d);
+  return frame == RobotNoiseFrame::kHand ? Pose(world_from_hand * c) : Pose(c * world_from_hand);
+}
 
 // IRLS weight of a corner with squared pixel error s, and its robust cost rho(s).
 void Robust(const ReprojectionOptions& o, double s, double* weight, double* rho) {
@@ -171,7 +172,6 @@ struct Evaluation {
   double cost = 0.0;     // sum of rho, plus the station prior
   double sum_sq = 0.0;   // sum of squared pixel errors (unweighted)
   double weighted_sq = 0.0;  // sum of weight * squared error
-  double station_rotation_sq = 0.0, station_translation_sq = 0.0;  // sum |a|^2, sum |b|^2
   std::size_t corners = 0;
   Eigen::MatrixXd normal;  // sum w J^T J
   Eigen::VectorXd gradient;  // sum w J^T e
@@ -203,18 +203,14 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
     Pose hand = world_from_hand[i];
     Eigen::Matrix3d jr = Eigen::Matrix3d::Identity(), r_d_t = Eigen::Matrix3d::Identity();
     if (stations) {
-      const Pose d = StationCorrection(s.station[i]);
-      hand = hand * d;
-      jr = RightJacobianSO3(s.station[i].head<3>());
-      r_d_t = d.linear().transpose();
       const Vector6d& st = s.station[i];
-      ev.station_rotation_sq += st.head<3>().squaredNorm();
-      ev.station_translation_sq += st.tail<3>().squaredNorm();
-      ev.cost += prior.rotation * st.head<3>().squaredNorm() +
-                 prior.translation * st.tail<3>().squaredNorm();
+      hand = CorrectedHand(hand, st, o.robot_noise_frame);
+      jr = RightJacobianSO3(st.head<3>());
+      r_d_t = StationCorrection(st).linear().transpose();
+      ev.cost += st.dot(prior.information * st);
       if (jacobians) {
-        ev.local[i] = prior.Diagonal().asDiagonal();
-        ev.local_gradient[i] = prior.Diagonal().cwiseProduct(st);
+        ev.local[i] = prior.information;
+        ev.local_gradient[i] = prior.information * st;
       }
     }
     for (std::size_t k = 0; k < data.points_in_target.size(); ++k) {
@@ -237,11 +233,19 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
       ev.normal.noalias() += weight * j.transpose() * j;
       ev.gradient.noalias() += weight * j.transpose() * e;
       if (!stations) continue;
-      // Station correction: p_hand' = Exp(-a') R_D^T (p_hand - b), p_cam = R_x^T (p_hand' - t_x),
-      // with R_D <- R_D Exp(a') and Exp(a + da) = Exp(a) Exp(Jr(a) da).
+      // Station correction in the hand frame: p_hand' = Exp(-a') R_D^T (p_hand - b), p_cam =
+      // R_x^T (p_hand' - t_x), with R_D <- R_D Exp(a') and Exp(a + da) = Exp(a) Exp(Jr(a) da).
+      // In the world frame: p_hand' = R_H^T (y - t_H), y = Exp(-a') R_D^T (p_world - b), so the
+      // same with y = H p_hand' in place of p_hand' and R_H^T in front.
       const Eigen::Matrix<double, 2, 3> d_hand = c.d_cam_point * r_x_t;
-      js.leftCols<3>() = d_hand * Skew(s.x * c.p_cam) * jr;
-      js.rightCols<3>() = -d_hand * r_d_t;
+      if (o.robot_noise_frame == RobotNoiseFrame::kHand) {
+        js.leftCols<3>() = d_hand * Skew(s.x * c.p_cam) * jr;
+        js.rightCols<3>() = -d_hand * r_d_t;
+      } else {
+        const Eigen::Matrix<double, 2, 3> d_y = d_hand * world_from_hand[i].linear().transpose();
+        js.leftCols<3>() = d_y * Skew(world_from_hand[i] * (s.x * c.p_cam)) * jr;
+        js.rightCols<3>() = -d_y * r_d_t;
+      }
       ev.cross[i].noalias() += weight * j.transpose() * js;
       ev.local[i].noalias() += weight * js.transpose() * js;
       ev.local_gradient[i].noalias() += weight * js.transpose() * e;
@@ -396,6 +400,23 @@ const char* ToString(RobustLoss loss) {
   return "unknown";
 }
 
+const char* ToString(RobotNoiseModel model) {
+  switch (model) {
+    case RobotNoiseModel::kIsotropic: return "isotropic";
+    case RobotNoiseModel::kPerAxis: return "per-axis";
+    case RobotNoiseModel::kFullCovariance: return "full-covariance";
+  }
+  return "unknown";
+}
+
+const char* ToString(RobotNoiseFrame frame) {
+  switch (frame) {
+    case RobotNoiseFrame::kHand: return "hand";
+    case RobotNoiseFrame::kWorld: return "world";
+  }
+  return "unknown";
+}
+
 bool ParseRobustLoss(const std::string& name, RobustLoss* loss) {
   for (RobustLoss l : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}) {
     if (name == ToString(l)) {
@@ -418,6 +439,15 @@ bool ReprojectionOptions::IsValid(std::string* why) const {
     os << "noise_tolerance must be finite and > 0, got " << noise_tolerance;
   else if (!(step_tolerance > 0.0))
     os << "step_tolerance must be > 0, got " << step_tolerance;
+  else if (!(robot_rotation_sigma_rad >= 0.0) || !std::isfinite(robot_rotation_sigma_rad))
+    os << "robot_rotation_sigma_rad must be finite and >= 0 (0: estimated), got " << robot_rotation_sigma_rad;
+  else if (!(robot_translation_sigma_m >= 0.0) || !std::isfinite(robot_translation_sigma_m))
+    os << "robot_translation_sigma_m must be finite and >= 0 (0: estimated), got " << robot_translation_sigma_m;
+  else if (robot_noise_model == RobotNoiseModel::kFullCovariance &&
+           (robot_rotation_sigma_rad > 0.0 || robot_translation_sigma_m > 0.0))
+    os << "a known robot noise level needs the isotropic or per-axis model, not full-covariance";
+  else if (!(settle_fraction >= 0.0) || !std::isfinite(settle_fraction))
+    os << "settle_fraction must be finite and >= 0, got " << settle_fraction;
   else
     return true;
   if (why) *why = os.str();
@@ -497,74 +527,131 @@ HandEyeResult SolveReprojection(const CornerDataset& data, const SolverOptions& 
   int iteration = 0;
   bool converged = Fit(data, world_from_hand, o, {}, &state, &ev, &iteration);
 
-  // Robot pose noise: estimate the pixel variance s2 and the station variances r2, t2 by the
-  // fixed point s2 = sum w|e|^2 / (2N - gamma_px), r2 = sum |a|^2 / gamma_r, t2 = sum |b|^2 /
-  // gamma_t, where the gammas are the numbers of parameters each part of the data determines
-  // (gamma_r = 3m - tr(P_r H^-1), ...; they add up to the number of unknowns): the empirical-Bayes
-  // (type-II maximum likelihood) estimate. Started from the spread of the per-image PnP poses
-  // about the pixel-only fit, which is an upper bound on the robot's error.
+  // Robot pose noise: estimate the pixel variance s2 and the covariance Sigma of the station
+  // corrections by empirical Bayes (type-II maximum likelihood). Isotropic and per-axis models:
+  // MacKay's fixed point s2 = sum w|e|^2 / (2N - gamma_px), and per variance group g (rotation and
+  // translation; or each axis) var_g = sum_i |d_ig|^2 / gamma_g, where gamma_g = (components of g)
+  // - tr(P_g C) is the number of those parameters the data determine (C = H^-1, the posterior
+  // covariance over s2) and gamma_px the rest of the 12 + 6m unknowns. Full covariance: the EM
+  // update Sigma = (1/m) sum_i (d_i d_i^T + s2 C_ii), same s2. Started from the spread of the
+  // per-image PnP poses about the pixel-only fit, an upper bound on the robot's error.
   double s2 = ev.weighted_sq / std::max(1.0, 2.0 * static_cast<double>(ev.corners) - n);
-  double r2 = 0.0, t2 = 0.0, pixel_dof = 2.0 * static_cast<double>(ev.corners) - n;
+  double pixel_dof = 2.0 * static_cast<double>(ev.corners) - n;
+  Matrix6d sigma = Matrix6d::Zero();  // covariance of the robot's pose error (rad, m)
   StationPrior prior;
   int noise_iterations = 0;
   bool noise_converged = !o.robot_noise;
   // Floors keep the prior finite when a variance vanishes (noise-free data): far below any
   // real robot's error, and the noise-free optimum (every correction zero) does not depend on them.
   constexpr double kMinVariance = 1e-30;
+  const bool full = o.robot_noise_model == RobotNoiseModel::kFullCovariance;
+  // Variance group of each station component (isotropic: rotation 0, translation 1).
+  std::array<int, 6> group{0, 0, 0, 1, 1, 1};
+  if (o.robot_noise_model == RobotNoiseModel::kPerAxis) group = {0, 1, 2, 3, 4, 5};
+  std::array<double, 6> fixed_variance{};  // > 0: a known level (ReprojectionOptions)
+  for (int k = 0; k < 6; ++k) {
+    const double sig = k < 3 ? o.robot_rotation_sigma_rad : o.robot_translation_sigma_m;
+    fixed_variance[static_cast<std::size_t>(k)] = sig * sig;
+  }
+  const auto set_prior = [&]() {
+    prior.information = s2 * sigma.ldlt().solve(Matrix6d::Identity());
+    prior.information = 0.5 * (prior.information + prior.information.transpose()).eval();
+  };
   if (o.robot_noise && converged) {
+    Vector6d spread = Vector6d::Zero();
     for (std::size_t i = 0; i < data.samples.size(); ++i) {
-      const Pose d = world_from_hand[i].inverse() * state.w *
-                     (state.x * data.samples[i].cam_from_target).inverse();
-      r2 += LogSO3(d.linear()).squaredNorm();
-      t2 += d.translation().squaredNorm();
+      // The correction that would make image i's PnP pose agree with the pixel-only fit.
+      const Pose x_cam = state.x * data.samples[i].cam_from_target;
+      const Pose d = o.robot_noise_frame == RobotNoiseFrame::kHand
+                         ? Pose(world_from_hand[i].inverse() * state.w * x_cam.inverse())
+                         : Pose(state.w * x_cam.inverse() * world_from_hand[i].inverse());
+      Vector6d v;
+      v << LogSO3(d.linear()), d.translation();
+      spread += v.cwiseAbs2();
     }
-    r2 = std::max(r2 / (3.0 * m), kMinVariance);
-    t2 = std::max(t2 / (3.0 * m), kMinVariance);
+    // Per-group mean of the squared spread, on the diagonal.
+    const auto group_mean = [&](const Vector6d& sq) {
+      Vector6d sum = Vector6d::Zero(), count = Vector6d::Zero(), out;
+      for (int k = 0; k < 6; ++k) {
+        sum[group[k]] += sq[k];
+        count[group[k]] += 1.0;
+      }
+      for (int k = 0; k < 6; ++k) {
+        const double fixed = fixed_variance[static_cast<std::size_t>(k)];
+        out[k] = fixed > 0.0 ? fixed : std::max(sum[group[k]] / count[group[k]], kMinVariance);
+      }
+      return out;
+    };
+    sigma = group_mean(spread / m).asDiagonal();
     s2 = std::max(s2, kMinVariance);
     state.station.assign(data.samples.size(), Vector6d::Zero());
     for (; noise_iterations < o.max_noise_iterations && !noise_converged && converged;
          ++noise_iterations) {
-      prior.rotation = s2 / r2;
-      prior.translation = s2 / t2;
+      set_prior();
       const Pose x_before = state.x;
       converged = Fit(data, world_from_hand, o, prior, &state, &ev, &iteration);
       const Reduced h = Reduce(ev, 0.0);
       const Eigen::MatrixXd h_inv = h.normal.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
-      double tr_r = 0.0, tr_t = 0.0;  // tr(P H^-1) over the station blocks
+      // Posterior covariance (over s2) of each station, and the sums the updates need.
+      Vector6d trace = Vector6d::Zero(), sq = Vector6d::Zero();
+      Matrix6d em = Matrix6d::Zero();
+      double explained = 0.0;  // tr(P C) over every station: the parameters the prior determines
       for (int i = 0; i < m; ++i) {
         const Matrix6d li = h.local_inverse[i];
-        const Matrix6d block =
-            li + li * ev.cross[i].transpose() * h_inv * ev.cross[i] * li;
-        tr_r += prior.rotation * block.topLeftCorner<3, 3>().trace();
-        tr_t += prior.translation * block.bottomRightCorner<3, 3>().trace();
+        const Matrix6d c = li + li * ev.cross[i].transpose() * h_inv * ev.cross[i] * li;
+        const Vector6d& d = state.station[i];
+        const Vector6d pc = (prior.information * c).diagonal();
+        for (int k = 0; k < 6; ++k) {
+          trace[group[k]] += pc[k];
+          sq[group[k]] += d[k] * d[k];
+        }
+        explained += pc.sum();
+        em += d * d.transpose() + s2 * c;
       }
-      const double gamma_r = std::max(3.0 * m - tr_r, 1e-9), gamma_t = std::max(3.0 * m - tr_t, 1e-9);
-      const double gamma_px = n + 6.0 * m - (3.0 * m - gamma_r) - (3.0 * m - gamma_t);
-      pixel_dof = std::max(1.0, 2.0 * static_cast<double>(ev.corners) - gamma_px);
+      pixel_dof = std::max(1.0, 2.0 * static_cast<double>(ev.corners) - (n + 6.0 * m - explained));
       const double s2_new = std::max(ev.weighted_sq / pixel_dof, kMinVariance);
-      const double r2_new = std::max(ev.station_rotation_sq / gamma_r, kMinVariance);
-      const double t2_new = std::max(ev.station_translation_sq / gamma_t, kMinVariance);
+      Matrix6d sigma_new;
+      if (full) {
+        sigma_new = em / m;
+        sigma_new = 0.5 * (sigma_new + sigma_new.transpose()).eval();
+      } else {
+        Vector6d count = Vector6d::Zero(), diag;
+        for (int k = 0; k < 6; ++k) count[group[k]] += m;
+        for (int k = 0; k < 6; ++k) {
+          const double gamma = std::max(count[group[k]] - trace[group[k]], 1e-9);
+          const double fixed = fixed_variance[static_cast<std::size_t>(k)];
+          diag[k] = fixed > 0.0 ? fixed : std::max(sq[group[k]] / gamma, kMinVariance);
+        }
+        sigma_new = diag.asDiagonal();
+      }
       const auto changed = [&](double a, double b) {
         return std::abs(a - b) > o.noise_tolerance * std::max(a, b) && std::max(a, b) > 1e3 * kMinVariance;
       };
-      // Also done when the refit moved X by less than 1e-2 of its 1-sigma: a variance that keeps
-      // shrinking towards zero (an exact robot) changes nothing that is reported any more.
+      bool any_changed = changed(s2, s2_new);
+      if (full) {
+        any_changed = any_changed || (sigma_new - sigma).norm() > o.noise_tolerance * sigma.norm();
+      } else {
+        for (int k = 0; k < 6; ++k) any_changed = any_changed || changed(sigma(k, k), sigma_new(k, k));
+      }
+      // Also done when the refit moved X by less than settle_fraction of its 1-sigma: a variance
+      // that keeps shrinking towards zero (an exact robot) changes nothing that is reported any more.
       Vector6d dx;
       dx << LogSO3(x_before.linear().transpose() * state.x.linear()),
           state.x.translation() - x_before.translation();
       const Matrix6d cov_x = s2 * h_inv.topLeftCorner<6, 6>();
-      const bool x_settled = noise_iterations > 0 && dx.dot(cov_x.ldlt().solve(dx)) < 1e-4;
-      noise_converged = x_settled || (!changed(s2, s2_new) && !changed(r2, r2_new) &&
-                                      !changed(t2, t2_new));
+      const double f2 = o.settle_fraction * o.settle_fraction;
+      const bool x_settled = noise_iterations > 0 && dx.dot(cov_x.ldlt().solve(dx)) < f2;
+      noise_converged = x_settled || !any_changed;
       s2 = s2_new;
-      r2 = r2_new;
-      t2 = t2_new;
+      sigma = sigma_new;
     }
     // The final fit under the final estimates.
-    prior.rotation = s2 / r2;
-    prior.translation = s2 / t2;
+    set_prior();
     if (converged) converged = Fit(data, world_from_hand, o, prior, &state, &ev, &iteration);
   }
+  // Per-axis RMS levels of the robot's estimated pose error (rotation rad, translation m).
+  const double r2 = sigma.topLeftCorner<3, 3>().trace() / 3.0;
+  const double t2 = sigma.bottomRightCorner<3, 3>().trace() / 3.0;
 
   std::ostringstream msg;
   msg << "maximum-likelihood reprojection fit over " << ev.corners << " corners (loss "
@@ -607,7 +694,8 @@ HandEyeResult SolveReprojection(const CornerDataset& data, const SolverOptions& 
       std::ostringstream um;
       if (o.robot_noise) {
         um << "sigma^2 (J^T J)^-1 at the optimum, robot stations eliminated; noise estimated from "
-              "the residuals: pixel " << std::sqrt(s2) << " px, robot rotation "
+              "the residuals (robot: " << ToString(o.robot_noise_model) << ", " << ToString(o.robot_noise_frame)
+           << " frame): pixel " << std::sqrt(s2) << " px, robot rotation "
            << std::sqrt(r2) * kDegPerRad << " deg, robot translation " << 1e3 * std::sqrt(t2)
            << " mm per axis (" << noise_iterations << " refits"
            << (noise_converged ? "" : ", not converged") << ")";

@@ -192,6 +192,16 @@ enum class RobustLoss { kNone, kHuber, kCauchy };
 const char* ToString(RobustLoss loss);
 bool ParseRobustLoss(const std::string& name, RobustLoss* loss);
 
+// The covariance of the robot's pose error in the reprojection method (docs/METHOD_REPROJECTION.md,
+// "Robot pose noise"): one rotation and one translation level (isotropic), one level per axis,
+// or a full 6x6 covariance (rotation-translation correlations included).
+enum class RobotNoiseModel { kIsotropic, kPerAxis, kFullCovariance };
+// The frame of the correction of a robot pose: the hand (world_from_hand * D: an error of the
+// flange pose about the flange) or the world (D * world_from_hand: about the world origin).
+enum class RobotNoiseFrame { kHand, kWorld };
+const char* ToString(RobotNoiseModel model);
+const char* ToString(RobotNoiseFrame frame);
+
 struct ReprojectionOptions {
   // Maximum likelihood under Gaussian pixel noise (no robust loss) by default: the Cramer-Rao
   // bound holds for it.
@@ -205,6 +215,15 @@ struct ReprojectionOptions {
   // (sigma_r) and in translation (sigma_t); sigma_r, sigma_t and the pixel sigma are estimated
   // from the data. Off: the robot poses are taken as exact (pixel noise only).
   bool robot_noise = true;
+  RobotNoiseModel robot_noise_model = RobotNoiseModel::kIsotropic;
+  RobotNoiseFrame robot_noise_frame = RobotNoiseFrame::kHand;
+  // A known robot accuracy (1-sigma per axis, rotation in rad, translation in m) instead of the
+  // estimated level; 0 = estimated from the data. Isotropic and per-axis models only.
+  double robot_rotation_sigma_rad = 0.0;
+  double robot_translation_sigma_m = 0.0;
+  // The refits also stop once X moved by less than this fraction of its 1-sigma (Mahalanobis)
+  // between two refits; 0: only the variance tolerance below stops them.
+  double settle_fraction = 1e-2;
   // Estimation of the three noise levels: at most this many refits, stopped when none of the
   // three variances changes by more than the relative tolerance.
   int max_noise_iterations = 30;
