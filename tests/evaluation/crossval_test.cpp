@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
 #include <random>
 
 #include "handeye/evaluation/observations.h"
@@ -97,6 +99,48 @@ TEST(CrossValidate, NoiseFreePredictionsAreExactAndFailuresAreCounted) {
   CrossValidationOptions one;
   one.folds = 1;
   EXPECT_FALSE(CrossValidate(fp.samples, method->solve_points, SolverOptions{}, one).ok);
+}
+
+// Hand-made fold errors: sample "a" has errors 1 and 3 (MSE 5) under the first method and 1, 1
+// (MSE 1) under the second, sample "b" 2 (MSE 4) and 1 (MSE 1), sample "c" 0 and 1 (MSE 0 and 1):
+// differences 4, 3, -1, mean 2, sample variance ((2)^2 + 1 + 3^2) / 2 = 7, standard error sqrt(7/3).
+TEST(ComparePerSample, MeanAndStandardErrorOfThePerSampleDifferences) {
+  CrossValidationResult x, y;
+  x.errors_m = {1, 3, 2, 0};
+  x.error_sample_ids = {"a", "a", "b", "c"};
+  y.errors_m = {1, 1, 1, 1};
+  y.error_sample_ids = {"a", "a", "b", "c"};
+  const PairedComparison p = ComparePerSample(x, y);
+  ASSERT_TRUE(p.ok) << p.message;
+  EXPECT_EQ(p.samples, 3);
+  EXPECT_EQ(p.a_better, 1);
+  EXPECT_NEAR(p.mean_difference_m2, 2.0, 1e-15);
+  EXPECT_NEAR(p.standard_error_m2, std::sqrt(7.0 / 3.0), 1e-15);
+  // A sample only one of them scored is left out; fewer than two in common is not a comparison.
+  y.error_sample_ids = {"a", "a", "d", "e"};
+  EXPECT_FALSE(ComparePerSample(x, y).ok);
+}
+
+// CrossValidate labels every error with its held-out sample.
+TEST(CrossValidate, EveryErrorNamesItsHeldOutSample) {
+  std::mt19937_64 rng(test::TestSeed());
+  const sim::Scene scene = sim::SynthesizeScene({}, rng);
+  const FixedPointObservations fp = FixedPointsFromTargetPoses(TargetObservations(scene), scene.options.board);
+  const MethodInfo* method = nullptr;
+  for (const MethodInfo& m : Methods())
+    if (m.input == MethodInput::kFixedPoints && !method) method = &m;
+  ASSERT_NE(method, nullptr);
+  const CrossValidationResult cv = CrossValidate(fp.samples, method->solve_points, SolverOptions{});
+  ASSERT_TRUE(cv.ok) << cv.message;
+  ASSERT_EQ(cv.error_sample_ids.size(), cv.errors_m.size());
+  std::map<std::string, std::size_t> count;
+  for (const std::string& id : cv.error_sample_ids) ++count[id];
+  ASSERT_EQ(count.size(), fp.samples.size());
+  for (const FixedPointSample& s : fp.samples) EXPECT_EQ(count[s.id], s.points.size()) << s.id;
+  const PairedComparison self = ComparePerSample(cv, cv);
+  ASSERT_TRUE(self.ok);
+  EXPECT_EQ(self.mean_difference_m2, 0.0);
+  EXPECT_EQ(self.a_better, 0);
 }
 
 }  // namespace

@@ -106,6 +106,16 @@ void CheckDataset(const std::string& dir, const Case& c, double margin) {
   ::testing::Test::RecordProperty(std::string(c.name) + "_reprojection_rms_mm", std::to_string(1e3 * ml.rms_m));
   ::testing::Test::RecordProperty(std::string(c.name) + "_best_baseline", best_name);
   EXPECT_LE(ml.rms_m, margin * best) << "best baseline: " << best_name;
+  // Paired per held-out image (crossval.h, ComparePerSample): the difference of the images' mean
+  // squared errors and its standard error over the images. Not significantly worse than the best
+  // baseline: the mean difference below 2 standard errors (a one-sided test at about 2.3 %).
+  const evaluation::PairedComparison paired = evaluation::ComparePerSample(ml, cv.at(best_name));
+  ASSERT_TRUE(paired.ok) << paired.message;
+  std::cout << "  paired against " << best_name << ": MSE difference " << std::setprecision(3)
+            << 1e6 * paired.mean_difference_m2 << " +- " << 1e6 * paired.standard_error_m2
+            << " mm^2 (1 s.e.) over " << paired.samples << " images, reprojection better on "
+            << paired.a_better << "\n";
+  EXPECT_LE(paired.mean_difference_m2, 2.0 * paired.standard_error_m2);
 }
 
 TEST(ReprojectionRealData, VispPanda2022PredictsAsWellAsTheBestBaseline) {
@@ -121,16 +131,25 @@ TEST(ReprojectionRealData, VispPanda2022PredictsAsWellAsTheBestBaseline) {
 
 // Met, by a hair: 5.871 mm RMS against 5.873 mm (opencv-horaud) in the recorded run (6.52 mm,
 // +11 %, with the robot poses taken as exact). With the robot's pose noise in the model the fit
-// no longer follows the robot error of the images with the largest board. The data and the
-// methods are deterministic, so the test asserts the criterion itself.
+// no longer follows the robot error of the images with the largest board. The margin is tiny but
+// the assertion is not flaky: detection, folds and solvers are deterministic (no random numbers,
+// the same result on every run with the same OpenCV build), and the one tolerance the result
+// depends on, where the noise refits stop (settle_fraction), moves it by less than 1e-4 mm
+// (settle_fraction 0, i.e. refits until the variances converge: 5.8714 mm as well,
+// docs/METHOD_REPROJECTION.md, handeye_reprojection_study). A different OpenCV (other corner
+// subpixel results) could move both sides by more than the margin; the paired comparison below
+// is the statistical form of "no worse" that does not hang on it.
 TEST(ReprojectionRealData, VispFranka2025PredictsAsWellAsTheBestBaseline) {
   HANDEYE_REQUIRE_SHARED_DATASET(dir, "visp-franka-d435-2025");
   CheckDataset(dir, {"visp-franka-d435-2025", {}, false}, 1.0);
 }
 
-// Not met: 1.931 mm RMS against 1.868 mm (opencv-park / park), +3.4 % (2.004 mm, +7 %, with the
-// robot poses taken as exact); docs/METHOD_REPROJECTION.md, "Real data". The test holds the
-// recorded margin (allowed +5 %) so that a regression shows.
+// Not met in RMS: 1.931 mm against 1.868 mm (opencv-park / park), +3.4 % (2.004 mm, +7 %, with
+// the robot poses taken as exact); docs/METHOD_REPROJECTION.md, "Real data": no robot noise
+// model (per-axis, full covariance, world frame, known levels over a grid) reaches Park there.
+// The paired per-image difference is 0.24 +- 0.29 mm^2 (reprojection better on 13 of the 27
+// images): the 27 images do not resolve the difference. The test holds the recorded RMS margin
+// (allowed +5 %) so that a regression shows, and asserts "not significantly worse" (below).
 TEST(ReprojectionRealData, RwheKuka1WithinFivePercentOfTheBestBaseline) {
   HANDEYE_REQUIRE_SHARED_DATASET(dir, "rwhe-kuka1");
   io::LoadOptions load;

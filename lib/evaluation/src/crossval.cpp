@@ -106,6 +106,7 @@ CrossValidationResult CrossValidate(const std::vector<FixedPointSample>& samples
         const auto it = mean.find(p.point_id);
         if (it == mean.end()) continue;
         cv.errors_m.push_back((PredictInWorld(s, p.p_in_cam, x, solver_options.setup) - it->second).norm());
+        cv.error_sample_ids.push_back(s.id);
       }
     }
   }
@@ -130,6 +131,44 @@ CrossValidationResult CrossValidate(const std::vector<FixedPointSample>& samples
     cv.message = "ok";
   }
   return cv;
+}
+
+PairedComparison ComparePerSample(const CrossValidationResult& a, const CrossValidationResult& b) {
+  PairedComparison out;
+  const auto per_sample = [](const CrossValidationResult& r) {
+    std::map<std::string, std::pair<double, int>> mse;  // sum of squares, count
+    for (std::size_t k = 0; k < r.errors_m.size() && k < r.error_sample_ids.size(); ++k) {
+      auto& e = mse[r.error_sample_ids[k]];
+      e.first += r.errors_m[k] * r.errors_m[k];
+      ++e.second;
+    }
+    return mse;
+  };
+  const auto ma = per_sample(a), mb = per_sample(b);
+  std::vector<double> d;
+  for (const auto& [id, ea] : ma) {
+    const auto it = mb.find(id);
+    if (it == mb.end()) continue;
+    const double mse_a = ea.first / ea.second, mse_b = it->second.first / it->second.second;
+    d.push_back(mse_a - mse_b);
+    if (mse_a < mse_b) ++out.a_better;
+  }
+  out.samples = static_cast<int>(d.size());
+  if (d.size() < 2) {
+    out.message = "a paired comparison needs at least 2 samples scored by both, got " + std::to_string(d.size());
+    return out;
+  }
+  double mean = 0.0;
+  for (double x : d) mean += x;
+  mean /= static_cast<double>(d.size());
+  double var = 0.0;
+  for (double x : d) var += (x - mean) * (x - mean);
+  var /= static_cast<double>(d.size() - 1);
+  out.mean_difference_m2 = mean;
+  out.standard_error_m2 = std::sqrt(var / static_cast<double>(d.size()));
+  out.ok = true;
+  out.message = "ok";
+  return out;
 }
 
 }  // namespace handeye::evaluation

@@ -64,6 +64,7 @@ struct CrossValidationResult {
   // One per held-out sample and point id that the training samples also see: the distance of
   // the held-out prediction to the mean of the training predictions of that point.
   std::vector<double> errors_m;
+  std::vector<std::string> error_sample_ids;  // the held-out sample of each error, same order
   double mean_m = 0.0, rms_m = 0.0, max_m = 0.0;
 };
 
@@ -72,5 +73,20 @@ struct CrossValidationResult {
 CrossValidationResult CrossValidate(const std::vector<FixedPointSample>& samples,
                                     const PointSolver& solve, const SolverOptions& solver_options,
                                     const CrossValidationOptions& options = {});
+
+// Whether one method's k-fold error differs from another's by more than the samples resolve: per
+// held-out sample, the mean squared error of its points under `a` minus that under `b`, and the
+// mean and standard error (n - 1) of those differences over the samples both scored. A paired
+// comparison: the common part of the two errors (robot and PnP error of the held-out image)
+// cancels, so it resolves smaller differences than the two RMS values alone.
+struct PairedComparison {
+  bool ok = false;
+  std::string message;
+  int samples = 0;                    // samples scored by both
+  double mean_difference_m2 = 0.0;    // mean over samples of MSE_a - MSE_b (m^2)
+  double standard_error_m2 = 0.0;     // its standard error
+  int a_better = 0;                   // samples with MSE_a < MSE_b
+};
+PairedComparison ComparePerSample(const CrossValidationResult& a, const CrossValidationResult& b);
 
 }  // namespace handeye::evaluation
