@@ -232,8 +232,8 @@ TEST_P(RobotNoiseModels, EstimateTheRobotNoiseAndCoverTheError) {
   if (GetParam().model == RobotNoiseModel::kFullCovariance) {
     // The full 6x6 covariance (21 numbers) from 20 stations: its maximum-likelihood estimate is
     // biased low (by (m - 1) / m for a sample covariance and more for the parameters the stations
-    // share with X and W), so the reported sigma is allowed down to 0.6 (measured: 0.84 in the
-    // hand frame, 0.71 in the world frame; `--gtest_output=xml` records rms_mm and sigma_mm).
+    // share with X and W), so the reported sigma is allowed down to 0.6 (measured: 0.84; the
+    // test records rms_mm and sigma_mm, `--gtest_output=xml:FILE`).
     EXPECT_GT(reported / rms, 0.6);
     EXPECT_LT(reported / rms, 1.3);
   } else {

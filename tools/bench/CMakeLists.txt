@@ -4,3 +4,8 @@ find_package(benchmark REQUIRED)
 add_executable(handeye_bench bench_main.cpp)
 target_link_libraries(handeye_bench PRIVATE handeye::solvers handeye::sim benchmark::benchmark)
 handeye_set_warnings(handeye_bench)
+
+# The real-data study of the reprojection method's noise models (docs/METHOD_REPROJECTION.md).
+add_executable(handeye_reprojection_study reprojection_study.cpp)
+target_link_libraries(handeye_reprojection_study PRIVATE handeye::evaluation)
+handeye_set_warnings(handeye_reprojection_study)
