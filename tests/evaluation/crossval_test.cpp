@@ -69,7 +69,7 @@ TEST(FixedPointSpread, MeanRangeAndStdOfKnownPredictions) {
   EXPECT_NEAR(s.max_distance_m, 0.002, 1e-15);
 }
 
-TEST(CrossValidate, NoiseFreePredictionsAreExactAndFailuresAreCounted) {
+TEST(CrossValidate, NoiseFreePredictionsAreExactLabelledAndFailuresAreCounted) {
   std::mt19937_64 rng(test::TestSeed());
   const sim::Scene scene = sim::SynthesizeScene({}, rng);
   const FixedPointObservations fp = FixedPointsFromTargetPoses(TargetObservations(scene), scene.options.board);
@@ -83,6 +83,16 @@ TEST(CrossValidate, NoiseFreePredictionsAreExactAndFailuresAreCounted) {
   EXPECT_EQ(cv.failed_folds, 0);
   EXPECT_EQ(cv.errors_m.size(), fp.samples.size() * fp.samples[0].points.size());
   EXPECT_LT(cv.max_m, 1e-9);
+  // Every error names its held-out sample; each sample is scored once per point.
+  ASSERT_EQ(cv.error_sample_ids.size(), cv.errors_m.size());
+  std::map<std::string, std::size_t> count;
+  for (const std::string& id : cv.error_sample_ids) ++count[id];
+  ASSERT_EQ(count.size(), fp.samples.size());
+  for (const FixedPointSample& s : fp.samples) EXPECT_EQ(count[s.id], s.points.size()) << s.id;
+  const PairedComparison self = ComparePerSample(cv, cv);
+  ASSERT_TRUE(self.ok) << self.message;
+  EXPECT_EQ(self.mean_difference_m2, 0.0);
+  EXPECT_EQ(self.a_better, 0);
 
   // A solver that never gives a usable answer: every fold fails, nothing is scored.
   const PointSolver failing = [](const std::vector<FixedPointSample>&, const SolverOptions&) {
@@ -119,28 +129,6 @@ TEST(ComparePerSample, MeanAndStandardErrorOfThePerSampleDifferences) {
   // A sample only one of them scored is left out; fewer than two in common is not a comparison.
   y.error_sample_ids = {"a", "a", "d", "e"};
   EXPECT_FALSE(ComparePerSample(x, y).ok);
-}
-
-// CrossValidate labels every error with its held-out sample.
-TEST(CrossValidate, EveryErrorNamesItsHeldOutSample) {
-  std::mt19937_64 rng(test::TestSeed());
-  const sim::Scene scene = sim::SynthesizeScene({}, rng);
-  const FixedPointObservations fp = FixedPointsFromTargetPoses(TargetObservations(scene), scene.options.board);
-  const MethodInfo* method = nullptr;
-  for (const MethodInfo& m : Methods())
-    if (m.input == MethodInput::kFixedPoints && !method) method = &m;
-  ASSERT_NE(method, nullptr);
-  const CrossValidationResult cv = CrossValidate(fp.samples, method->solve_points, SolverOptions{});
-  ASSERT_TRUE(cv.ok) << cv.message;
-  ASSERT_EQ(cv.error_sample_ids.size(), cv.errors_m.size());
-  std::map<std::string, std::size_t> count;
-  for (const std::string& id : cv.error_sample_ids) ++count[id];
-  ASSERT_EQ(count.size(), fp.samples.size());
-  for (const FixedPointSample& s : fp.samples) EXPECT_EQ(count[s.id], s.points.size()) << s.id;
-  const PairedComparison self = ComparePerSample(cv, cv);
-  ASSERT_TRUE(self.ok);
-  EXPECT_EQ(self.mean_difference_m2, 0.0);
-  EXPECT_EQ(self.a_better, 0);
 }
 
 }  // namespace

@@ -64,6 +64,19 @@ sim::Scene NoisyPixels(double sigma_px, std::mt19937_64& rng) {
   return scene;
 }
 
+// The default eye-in-hand scene with 0.3 px of pixel noise and robot pose noise of 0.05 deg and
+// 0.5 mm per axis (sim::NoiseOptions), and its corners.
+CornerDataset NoisyRobot(std::mt19937_64& rng, Pose* truth) {
+  sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng);
+  sim::NoiseOptions noise;
+  noise.pixel_sigma_px = 0.3;
+  noise.robot_rotation_sigma_deg = 0.05;
+  noise.robot_translation_sigma_m = 0.0005;
+  sim::AddNoise(noise, rng, &scene);
+  *truth = test::TrueCameraMount(scene);
+  return sim::SceneCorners(scene);
+}
+
 class BothSetups : public ::testing::TestWithParam<Setup> {};
 
 TEST_P(BothSetups, RecoversNoiseFreeMountsToMachinePrecision) {
@@ -148,20 +161,14 @@ TEST(Reprojection, RobotPoseNoiseIsEstimatedAndCoveredByTheReportedSigma) {
   constexpr int kTrials = 30;
   double sq_default = 0.0, sq_exact = 0.0, sigma_default = 0.0, sigma_exact = 0.0;
   for (int trial = 0; trial < kTrials; ++trial) {
-    sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng);
-    sim::NoiseOptions noise;
-    noise.pixel_sigma_px = 0.3;
-    noise.robot_rotation_sigma_deg = 0.05;
-    noise.robot_translation_sigma_m = 0.0005;
-    sim::AddNoise(noise, rng, &scene);
-    const CornerDataset data = sim::SceneCorners(scene);
+    Pose truth;
+    const CornerDataset data = NoisyRobot(rng, &truth);
     SolverOptions exact;
     exact.reprojection.robot_noise = false;
     const HandEyeResult d = SolveReprojection(data, {});
     const HandEyeResult e = SolveReprojection(data, exact);
     ASSERT_TRUE(d.usable() && d.uncertainty.available) << d.message << d.uncertainty.message;
     ASSERT_TRUE(e.usable() && e.uncertainty.available) << e.message << e.uncertainty.message;
-    const Pose truth = test::TrueCameraMount(scene);
     const double td = TranslationDistanceM(d.flange_from_cam, truth);
     const double te = TranslationDistanceM(e.flange_from_cam, truth);
     sq_default += td * td;
@@ -206,18 +213,12 @@ TEST_P(RobotNoiseModels, EstimateTheRobotNoiseAndCoverTheError) {
   SolverOptions exact;
   exact.reprojection.robot_noise = false;
   for (int trial = 0; trial < kTrials; ++trial) {
-    sim::Scene scene = NoiseFree(Setup::kEyeInHand, rng);
-    sim::NoiseOptions noise;
-    noise.pixel_sigma_px = 0.3;
-    noise.robot_rotation_sigma_deg = 0.05;
-    noise.robot_translation_sigma_m = 0.0005;
-    sim::AddNoise(noise, rng, &scene);
-    const CornerDataset data = sim::SceneCorners(scene);
+    Pose truth;
+    const CornerDataset data = NoisyRobot(rng, &truth);
     const HandEyeResult r = SolveReprojection(data, options);
     const HandEyeResult e = SolveReprojection(data, exact);
     ASSERT_TRUE(r.usable() && r.uncertainty.available) << r.message << r.uncertainty.message;
     ASSERT_TRUE(e.usable()) << e.message;
-    const Pose truth = test::TrueCameraMount(scene);
     const double t = TranslationDistanceM(r.flange_from_cam, truth);
     const double te = TranslationDistanceM(e.flange_from_cam, truth);
     sq += t * t;
