@@ -18,3 +18,5 @@ handeye_add_test(NAME solvers/reprojection_monte_carlo SOURCES reprojection_mont
                  DEPS handeye::solvers handeye::sim handeye::evaluation)
 handeye_add_test(NAME solvers/guard SOURCES guard_test.cpp DEPS handeye::solvers handeye::sim)
 handeye_add_test(NAME solvers/properties SOURCES properties_test.cpp DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/fixed_point_uncertainty SOURCES fixed_point_uncertainty_test.cpp
+                 DEPS handeye::solvers handeye::sim)

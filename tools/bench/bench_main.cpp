@@ -87,11 +87,11 @@ void Run(benchmark::State& state, const MethodInfo* method) {
 // Largest n each method runs at, so that one solve stays under a minute (measured on this
 // machine, docs/benchmarks.md): the pair-based baselines grow as n^2 (OpenCV 4.6 Tsai: 16 s CPU at
 // 1000, so about 30 min at 1e4); ViSP 3.5 takes 5 s at 100 and 78 s at 200 (DESIGN.md section 8);
-// closed-loop's leave-one-out screening is quadratic (13 s at 1000); method-a took over 2 min at
-// 1000.
+// method-a took over 2 min at 1000. closed-loop screens by deletion diagnostics on its fit (linear
+// in n, docs/METHOD_YANG2025.md section 3) and runs to 1e5.
 int MaxSamples(const std::string& name) {
   if (name == "visp" || name == "method-a") return 100;
-  if (name.rfind("opencv-", 0) == 0 || name == "closed-loop") return 1000;
+  if (name.rfind("opencv-", 0) == 0) return 1000;
   return 100000;
 }
 

@@ -44,6 +44,24 @@ nlohmann::json UncertaintyToJson(const MountUncertainty& u) {
   return j;
 }
 
+// Fixed-point methods: the 1-sigma of every fixed point in the world frame (P_B), by point id.
+nlohmann::json PointUncertaintyToJson(const std::vector<PointUncertainty>& points) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const PointUncertainty& p : points) {
+    nlohmann::json cov = nlohmann::json::array();
+    for (int r = 0; r < 3; ++r)
+      cov.push_back({p.covariance(r, 0), p.covariance(r, 1), p.covariance(r, 2)});
+    out.push_back({{"point_id", p.point_id},
+                   {"p_in_world_m", {p.p_in_world_m.x(), p.p_in_world_m.y(), p.p_in_world_m.z()}},
+                   {"sigma_mm", 1000.0 * p.sigma_m},
+                   {"axis_sigma_mm",
+                    {1000.0 * p.axis_sigma_m.x(), 1000.0 * p.axis_sigma_m.y(),
+                     1000.0 * p.axis_sigma_m.z()}},
+                   {"covariance_m2", cov}});
+  }
+  return out;
+}
+
 nlohmann::json ScreeningToJson(const std::vector<ScreeningIteration>& iterations) {
   nlohmann::json out = nlohmann::json::array();
   for (std::size_t k = 0; k < iterations.size(); ++k) {
@@ -116,6 +134,7 @@ nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
   j["screening"] = ScreeningToJson(r.screening);
   j["iterations"] = r.iterations;
   j["uncertainty"] = UncertaintyToJson(r.uncertainty);
+  if (!r.point_uncertainty.empty()) j["point_uncertainty"] = PointUncertaintyToJson(r.point_uncertainty);
   if (r.reprojection_rms_px > 0.0) j["reprojection_rms_px"] = r.reprojection_rms_px;
   j["elapsed_s"] = r.elapsed_s;
   return j;

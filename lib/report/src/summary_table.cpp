@@ -1,5 +1,6 @@
 #include "handeye/report/summary_table.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -65,6 +66,24 @@ std::string FormatSummaryTable(const std::vector<HandEyeResult>& results,
                   r.uncertainty.translation_sigma_m * 1000.0, r.uncertainty.noise_sigma,
                   r.uncertainty.noise_unit.c_str(), r.uncertainty.dof);
     os << buf;
+    if (r.point_uncertainty.empty()) continue;
+    // P_B per point id (fixed-point methods); a board of hundreds of corners lists the first 24.
+    constexpr std::size_t kListed = 24;
+    os << "1-sigma of P_B (" << r.method << ") [mm]:";
+    double largest = 0.0;
+    for (std::size_t k = 0; k < r.point_uncertainty.size(); ++k) {
+      const PointUncertainty& p = r.point_uncertainty[k];
+      largest = std::max(largest, p.sigma_m);
+      if (k >= kListed) continue;
+      std::snprintf(buf, sizeof(buf), " %d: %.3f", p.point_id, p.sigma_m * 1000.0);
+      os << buf;
+    }
+    if (r.point_uncertainty.size() > kListed) {
+      std::snprintf(buf, sizeof(buf), " ... (%zu ids, largest %.3f)", r.point_uncertainty.size(),
+                    largest * 1000.0);
+      os << buf;
+    }
+    os << "\n";
   }
   for (const HandEyeResult& r : results)
     for (const std::string& w : r.warnings) os << "warning (" << r.method << "): " << w << "\n";

@@ -100,15 +100,20 @@ struct State {
   std::vector<Eigen::Vector3d> points;  // per slot, world frame
 };
 
+// unweighted: whiten = I (the paper's eq. 25 cost, in metres), for the uncertainty of yang2025 and
+// method-b.
 Observation MakeObservation(const FixedPointSample& s, std::size_t sample, int slot,
-                            const Eigen::Vector3d& p_in_cam, const SolverOptions& options) {
+                            const Eigen::Vector3d& p_in_cam, const SolverOptions& options,
+                            bool unweighted = false) {
   Observation o;
   o.sample = sample;
   o.slot = slot;
   o.p_in_cam = p_in_cam;
-  const Eigen::Matrix3d sigma = PointCovarianceInCam(p_in_cam, options.fixed_point);
-  const Eigen::LLT<Eigen::Matrix3d> llt(sigma);
-  o.whiten = llt.matrixL().solve(Eigen::Matrix3d::Identity());
+  if (!unweighted) {
+    const Eigen::Matrix3d sigma = PointCovarianceInCam(p_in_cam, options.fixed_point);
+    const Eigen::LLT<Eigen::Matrix3d> llt(sigma);
+    o.whiten = llt.matrixL().solve(Eigen::Matrix3d::Identity());
+  }
   const Pose w = WorldFromHand(s, options.setup);
   o.world_from_hand_rotation = w.linear();
   o.world_from_hand_translation = w.translation();
@@ -129,14 +134,16 @@ struct Problem {
 };
 
 Problem BuildProblem(const std::vector<FixedPointSample>& samples,
-                     const std::vector<std::size_t>& indices, const SolverOptions& options) {
+                     const std::vector<std::size_t>& indices, const SolverOptions& options,
+                     bool unweighted = false) {
   Problem problem;
   problem.slots = SharedPointSlots(samples, indices);
   for (std::size_t i : indices)
     for (const PointObservation& p : samples[i].points) {
       const auto it = problem.slots.find(p.point_id);
       if (it != problem.slots.end())
-        problem.obs.push_back(MakeObservation(samples[i], i, it->second, p.p_in_cam, options));
+        problem.obs.push_back(
+            MakeObservation(samples[i], i, it->second, p.p_in_cam, options, unweighted));
     }
   return problem;
 }
@@ -209,10 +216,26 @@ struct FitResult {
   std::string message;
   int iterations = 0;
   double cost = 0.0;
-  Eigen::Matrix<double, 6, 6> cov_xx = Eigen::Matrix<double, 6, 6>::Zero();  // S^-1 at the end
+  // The information matrix at the end, in its block form: S the Schur complement of the point
+  // blocks (X block of the inverse: S^-1), and the point blocks Hpp, their inverses and Hxp.
+  Eigen::Matrix<double, 6, 6> schur = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 6> cov_xx = Eigen::Matrix<double, 6, 6>::Zero();  // S^-1
+  std::vector<Eigen::Matrix3d> hpp;
   std::vector<Eigen::Matrix3d> hpp_inv;
   std::vector<Eigen::Matrix<double, 6, 3>> hxp;
 };
+
+// True when a 6x6 Schur complement determines X (positive definite, well conditioned).
+bool DeterminesX(const Eigen::Matrix<double, 6, 6>& s) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(s);
+  return eig.eigenvalues()(0) > 1e-14 * eig.eigenvalues()(5);
+}
+
+void FillInformation(const Normal& n, FitResult* fit) {
+  fit->schur = Schur(n, 0.0, &fit->hpp_inv);
+  fit->hpp = n.hpp;
+  fit->hxp = n.hxp;
+}
 
 // Levenberg-Marquardt on SO(3) x R^3 x R^(3K) with the P blocks eliminated by the Schur complement.
 FitResult Fit(const Problem& problem, State x, const FixedPointOptions& options) {
@@ -257,18 +280,15 @@ FitResult Fit(const Problem& problem, State x, const FixedPointOptions& options)
   }
   fit.state = x;
   fit.cost = n.cost;
-  const Eigen::Matrix<double, 6, 6> s = Schur(n, 0.0, &fit.hpp_inv);
-  fit.hxp = n.hxp;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(s);
-  const double min_eig = eig.eigenvalues()(0), max_eig = eig.eigenvalues()(5);
-  if (!(min_eig > 1e-14 * max_eig)) {
+  FillInformation(n, &fit);
+  if (!DeterminesX(fit.schur)) {
     fit.status = SolveStatus::kDegenerate;
     fit.message =
         "the fixed-point problem does not determine the hand-eye transform (information "
         "matrix singular): too few samples or too little rotation";
     return fit;
   }
-  fit.cov_xx = s.inverse();
+  fit.cov_xx = fit.schur.inverse();
   return fit;
 }
 
@@ -290,38 +310,118 @@ State InitialState(const Problem& problem, const Pose& hand_from_cam) {
 
 Pose HandFromCam(const State& x) { return MakePose(x.rotation, x.translation); }
 
-// Predictive chi-square of sample i against a fit that did not use it: whitened residuals with the
-// covariance I + J C J^T (measurement noise + estimation uncertainty). dof = 3 per point used.
-double PredictiveChiSquare(const std::vector<FixedPointSample>& samples, std::size_t i,
-                           const Problem& fit_problem, const FitResult& fit,
-                           const SolverOptions& options, int* dof) {
-  std::vector<Observation> obs;
+// Predictive chi-square of sample i against the fit without it, from the fit alone (deletion
+// diagnostics, docs/METHOD_YANG2025.md section 3). With e the sample's whitened residual at the fit,
+// J its Jacobian over (omega, dt, P), g = J^T e, H_i = J^T J and H the information of the fit:
+//   in the fit:     e^T (I - J H^-1 J^T)^-1 e = e^T e + g^T (H - H_i)^-1 g,
+//   not in it:      e^T (I + J H^-1 J^T)^-1 e = e^T e - g^T (H + H_i)^-1 g     (Woodbury).
+// The first is the predictive chi-square e_(i)^T (I + J H_(i)^-1 J^T)^-1 e_(i) of the sample against
+// the fit without it (e_(i) = (I - J H^-1 J^T)^-1 e, the deletion residual): exact for a linear
+// model, the Gauss-Newton step of a refit here. The second is the same test for a sample that is
+// not in the fit. H +- H_i keeps the block-arrow form (a sample sees each point id once), so only
+// the blocks of the sample's points change and the Schur complement is updated in O(m): the
+// screening costs O(observations), not a refit per sample. dof = 3 per point used; false when the
+// fit without the sample does not determine X (the sample cannot be tested).
+bool DeletionChiSquare(const std::vector<FixedPointSample>& samples, std::size_t i, bool in_fit,
+                       const Problem& fit_problem, const FitResult& fit,
+                       const SolverOptions& options, double* stat, int* dof) {
+  *stat = 0.0;
+  *dof = 0;
+  const double sign = in_fit ? -1.0 : 1.0;
+  double ee = 0.0;
+  Eigen::Matrix<double, 6, 6> s = fit.schur;
+  Eigen::Matrix<double, 6, 1> v = Eigen::Matrix<double, 6, 1>::Zero();  // g_x, then reduced
+  double q_points = 0.0;
+  Eigen::Matrix<double, 3, 6> j_x;
+  Eigen::Matrix3d j_p;
+  int used = 0;
   for (const PointObservation& p : samples[i].points) {
     const auto it = fit_problem.slots.find(p.point_id);
-    if (it != fit_problem.slots.end())
-      obs.push_back(MakeObservation(samples[i], i, it->second, p.p_in_cam, options));
+    if (it == fit_problem.slots.end()) continue;
+    const Observation o = MakeObservation(samples[i], i, it->second, p.p_in_cam, options);
+    const int k = o.slot;
+    const Eigen::Vector3d pred = Predict(o, fit.state);
+    const Eigen::Vector3d e = o.whiten * (pred - o.p_in_cam);
+    ObservationJacobian(o, fit.state, pred, &j_x, &j_p);
+    ee += e.squaredNorm();
+    const Eigen::Matrix3d hpp = fit.hpp[k] + sign * (j_p.transpose() * j_p);
+    const Eigen::Matrix<double, 6, 3> hxp = fit.hxp[k] + sign * (j_x.transpose() * j_p);
+    const Eigen::LLT<Eigen::Matrix3d> llt(hpp);
+    if (llt.info() != Eigen::Success) return false;
+    const Eigen::Matrix3d hpp_inv = llt.solve(Eigen::Matrix3d::Identity());
+    const Eigen::Vector3d g_p = j_p.transpose() * e;
+    // S' = S + sign H_i,xx + sum over the sample's points of (old - new) Hxp Hpp^-1 Hpx.
+    s += sign * (j_x.transpose() * j_x) + fit.hxp[k] * fit.hpp_inv[k] * fit.hxp[k].transpose() -
+         hxp * hpp_inv * hxp.transpose();
+    v += j_x.transpose() * e - hxp * (hpp_inv * g_p);
+    q_points += g_p.dot(hpp_inv * g_p);
+    ++used;
   }
-  *dof = 3 * static_cast<int>(obs.size());
-  if (obs.empty()) return 0.0;
-  const int m = static_cast<int>(obs.size());
-  Eigen::VectorXd e(3 * m);
-  Eigen::MatrixXd a(3 * m, 6);  // J_x - J_p B^T
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Identity(3 * m, 3 * m);
-  std::vector<Eigen::Matrix3d> j_p(m);
-  Eigen::Matrix<double, 3, 6> j_x;
-  for (int r = 0; r < m; ++r) {
-    const Eigen::Vector3d pred = Predict(obs[r], fit.state);
-    e.segment<3>(3 * r) = obs[r].whiten * (pred - obs[r].p_in_cam);
-    ObservationJacobian(obs[r], fit.state, pred, &j_x, &j_p[r]);
-    const int k = obs[r].slot;
-    a.middleRows<3>(3 * r) = j_x - j_p[r] * fit.hpp_inv[k] * fit.hxp[k].transpose();
+  if (used == 0) return false;
+  if (in_fit && !DeterminesX(s)) return false;
+  const double q = q_points + v.dot(s.ldlt().solve(v));
+  *stat = ee - sign * q;
+  *dof = 3 * used;
+  return std::isfinite(*stat);
+}
+
+// 1-sigma of X and of every P_B (issue 7; docs/METHOD_YANG2025.md, "Uncertainty"): the covariance
+// sigma^2 H^-1 at the optimum, H = J^T J of the problem's (whitened) residuals, with the noise level
+// estimated from the residuals, sigma^2 = cost / (3 observations - 6 - 3 K). The point block of the
+// inverse of the block-arrow H is Hpp^-1 + Hpp^-1 Hpx S^-1 Hxp Hpp^-1. `unit_scale` turns sigma into
+// `unit` (1e3 and "mm" for the unweighted problem in metres; 1 for the ratio of the residuals to
+// the noise model).
+void FillUncertainty(const Problem& problem, const FitResult& fit, const std::string& unit,
+                     double unit_scale, HandEyeResult* result) {
+  MountUncertainty& u = result->uncertainty;
+  u = MountUncertainty{};
+  result->point_uncertainty.clear();
+  u.dof = 3 * static_cast<int>(problem.obs.size()) - 6 - 3 * problem.num_slots();
+  if (u.dof <= 0) {
+    u.message = "too few measurements for a noise estimate (" + std::to_string(u.dof) + " dof)";
+    return;
   }
-  for (int r = 0; r < m; ++r)
-    for (int c = 0; c < m; ++c)
-      if (obs[r].slot == obs[c].slot)
-        cov.block<3, 3>(3 * r, 3 * c) += j_p[r] * fit.hpp_inv[obs[r].slot] * j_p[c].transpose();
-  cov += a * fit.cov_xx * a.transpose();
-  return e.dot(cov.ldlt().solve(e));
+  if (!DeterminesX(fit.schur) || !fit.cov_xx.allFinite()) {
+    u.message = "the information matrix is singular (the transform is not observable)";
+    return;
+  }
+  constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+  const double sigma2 = fit.cost / u.dof;
+  u.available = true;
+  u.message = "sigma^2 (J^T J)^-1 at the optimum, sigma from the residuals";
+  u.covariance = sigma2 * fit.cov_xx;
+  u.rotation_sigma_deg = std::sqrt(u.covariance.topLeftCorner<3, 3>().trace()) * kDegPerRad;
+  u.translation_sigma_m = std::sqrt(u.covariance.bottomRightCorner<3, 3>().trace());
+  u.rotation_axis_sigma_deg = u.covariance.diagonal().head<3>().cwiseSqrt() * kDegPerRad;
+  u.translation_axis_sigma_m = u.covariance.diagonal().tail<3>().cwiseSqrt();
+  u.noise_sigma = std::sqrt(sigma2) * unit_scale;
+  u.noise_unit = unit;
+  for (const auto& [id, k] : problem.slots) {
+    const Eigen::Matrix<double, 6, 3> b = fit.hxp[k] * fit.hpp_inv[k];
+    PointUncertainty pu;
+    pu.point_id = id;
+    pu.p_in_world_m = fit.state.points[k];
+    pu.covariance = sigma2 * (fit.hpp_inv[k] + b.transpose() * fit.cov_xx * b);
+    pu.sigma_m = std::sqrt(pu.covariance.trace());
+    pu.axis_sigma_m = pu.covariance.diagonal().cwiseSqrt();
+    result->point_uncertainty.push_back(pu);
+  }
+}
+
+// The information at a given estimate with no iteration (yang2025, method-b: their LM solves for X,
+// the points are the means of eq. 23, which is the optimum of the unweighted problem for that X).
+FitResult AtEstimate(const Problem& problem, const Pose& hand_from_cam) {
+  FitResult fit;
+  fit.state = InitialState(problem, hand_from_cam);
+  const Normal n = BuildNormal(problem, fit.state);
+  fit.cost = n.cost;
+  FillInformation(n, &fit);
+  if (!DeterminesX(fit.schur)) {
+    fit.status = SolveStatus::kDegenerate;
+    return fit;
+  }
+  fit.cov_xx = fit.schur.inverse();
+  return fit;
 }
 
 // P_B of the first point of each sample under hand_from_cam.
@@ -545,6 +645,11 @@ HandEyeResult SolvePaper(const std::vector<FixedPointSample>& samples, const Sol
                              std::to_string(samples.size()) + " samples, LM " +
                              (lm.status == SolveStatus::kConverged ? "converged" : "at its limit"),
                          options, &result);
+  if (result.usable()) {
+    // The unweighted eq. (25) problem at the answer, the points at their means (eq. 23).
+    const Problem problem = BuildProblem(samples, accepted, options, true);
+    FillUncertainty(problem, AtEstimate(problem, lm.hand_from_cam), "mm", 1e3, &result);
+  }
   return result;
 }
 
@@ -801,6 +906,7 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
     return result;
   }
   x = HandFromCam(fit.state);
+  std::map<int, double> threshold_of;  // chi-square quantile by dof
   for (int it = 0; it < fp.max_screening_iterations; ++it) {
     ScreeningIteration record;
     record.rule = "chi-square";
@@ -810,22 +916,21 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
     double worst_stat = 0.0, worst_threshold = 0.0;
     std::vector<std::size_t> readmit;
     for (std::size_t i = 0; i < samples.size(); ++i) {
+      // Leave-one-out by deletion diagnostics on the current fit (no refit per sample); a sample
+      // without which X is not determined cannot be tested (dof stays 0).
       int dof = 0;
       double stat = 0.0;
-      if (in[i]) {
-        // Leave-one-out: the sample against a fit that did not use it.
-        std::vector<std::size_t> others;
-        for (std::size_t j : accepted)
-          if (j != i) others.push_back(j);
-        Problem loo_problem;
-        const FitResult loo = fit_on(others, x, &loo_problem);
-        // A set that does not determine X without this sample cannot test it (dof stays 0).
-        if (loo.status != SolveStatus::kDegenerate)
-          stat = PredictiveChiSquare(samples, i, loo_problem, loo, options, &dof);
-      } else {
-        stat = PredictiveChiSquare(samples, i, problem, fit, options, &dof);
+      if (!DeletionChiSquare(samples, i, in[i], problem, fit, options, &stat, &dof)) {
+        stat = 0.0;
+        dof = 0;
       }
-      const double threshold = dof > 0 ? ChiSquareQuantile(dof, fp.outlier_false_alarm) : 0.0;
+      auto cached = threshold_of.find(dof);
+      if (cached == threshold_of.end())
+        cached =
+            threshold_of
+                .emplace(dof, dof > 0 ? ChiSquareQuantile(dof, fp.outlier_false_alarm) : 0.0)
+                .first;
+      const double threshold = cached->second;
       ScreeningSample ss;
       ss.id = samples[i].id;
       ss.p_in_base = FirstPointInWorld(samples[i], x, options.setup);
@@ -851,8 +956,7 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
     if (worst < samples.size()) {
       std::ostringstream why;
       why << "chi-square screening iteration " << it + 1 << ": leave-one-out chi2 = " << worst_stat
-          << " > " << worst_threshold << " (" << 3 * samples[worst].points.size()
-          << " dof, false-alarm rate " << fp.outlier_false_alarm << ")";
+          << " > " << worst_threshold << " (" << record.samples[worst].dof << " dof, false-alarm rate " << fp.outlier_false_alarm << ")";
       record.removed.push_back({samples[worst].id, why.str()});
       in[worst] = false;
     }
@@ -886,6 +990,7 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
                          "closed-loop: " + std::to_string(accepted.size()) + " of " +
                              std::to_string(samples.size()) + " samples, weighted LM on SO(3)",
                          options, &result);
+  if (result.usable()) FillUncertainty(problem, fit, "x the noise model", 1.0, &result);
   return result;
 }
 

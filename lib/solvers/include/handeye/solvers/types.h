@@ -94,6 +94,17 @@ struct MountUncertainty {
   int dof = 0;
 };
 
+// 1-sigma uncertainty of one fixed point in the world frame (eye-in-hand: base; seed 000's P_B),
+// from the same covariance as MountUncertainty (the point block of sigma^2 (J^T J)^-1, the noise
+// level estimated from the residuals). Fixed-point methods only.
+struct PointUncertainty {
+  int point_id = 0;
+  Eigen::Vector3d p_in_world_m = Eigen::Vector3d::Zero();  // the estimate
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();    // square metres, world frame
+  double sigma_m = 0.0;                                    // sqrt(trace): expected RMS error
+  Eigen::Vector3d axis_sigma_m = Eigen::Vector3d::Zero();  // sqrt of the diagonal, per axis
+};
+
 // What every solver returns. For eye-in-hand, flange_from_cam and base_from_target are the
 // answer; for eye-to-hand, base_from_cam and flange_from_target. The pair that does not belong to
 // `setup` is left at identity and is never written out.
@@ -113,8 +124,12 @@ struct HandEyeResult {
   double elapsed_s = 0.0;
   // Fixed-point methods with an outlier screening: every iteration, in order (empty otherwise).
   std::vector<ScreeningIteration> screening;
-  // Covariance of the camera mount (methods that compute one: reprojection).
+  // Covariance of the camera mount (methods that compute one: reprojection, yang2025, method-b,
+  // closed-loop).
   MountUncertainty uncertainty;
+  // Fixed-point methods (yang2025, method-b, closed-loop): the 1-sigma of every fixed point, by
+  // point id (empty when uncertainty.available is false).
+  std::vector<PointUncertainty> point_uncertainty;
   // Reprojection method: RMS reprojection error over every corner at the optimum, pixels (0 when
   // not computed).
   double reprojection_rms_px = 0.0;
