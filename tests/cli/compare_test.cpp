@@ -107,10 +107,10 @@ TEST_F(CompareRejects, MissingGnuplotIsAnInternalErrorThatSaysWhatToInstall) {
 // The four real recordings in one report (docs/RESULTS.md tells how each is calibrated): ViSP's
 // Franka (its chessboard-data.txt gives the board), Jin et al.'s D415 point dataset (fixed points
 // only), ViSP's Panda (board 9x6 of 26.2 mm, which its files do not say) and the rwhe KUKA
-// recording (board 28x17, no intrinsics: calibrated from its own 27 images). closed-loop is
-// skipped on rwhe-kuka1: 27 samples x 476 corners take it about six minutes (measured:
-// `handeye calibrate --dataset ../shared/datasets/rwhe-kuka1 --board 28x17 --calibrate-intrinsics`
-// printed 368433 ms for closed-loop), far beyond a test's budget; the report says so.
+// recording (board 28x17, no intrinsics: calibrated from its own 27 images). Every method runs on
+// every recording, closed-loop on rwhe-kuka1 too (27 samples x 476 corners: it took six minutes
+// while its screening refitted once per sample, well under a second since it screens by deletion
+// diagnostics; docs/METHOD_YANG2025.md section 3).
 TEST(CompareRealDatasets, AllFourRecordingsInOneReport) {
   HANDEYE_REQUIRE_SHARED_DATASET(franka, "visp-franka-d435-2025");
   HANDEYE_REQUIRE_SHARED_DATASET(jin3d, "jin3d-eyeinhand-d415");
@@ -119,7 +119,7 @@ TEST(CompareRealDatasets, AllFourRecordingsInOneReport) {
   const std::string out = test::ScratchDir("cli_compare_real") + "/report";
   const test::CliRun r = RunCli({"compare", "--dataset", franka, "--dataset", jin3d, "--dataset",
                                  panda + ",board=9x6,square=0.0262", "--dataset",
-                                 kuka + ",board=28x17,calibrate-intrinsics,skip=closed-loop", "--out", out});
+                                 kuka + ",board=28x17,calibrate-intrinsics", "--out", out});
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json s = ReadJson(out + "/summary.json");
   ASSERT_EQ(s.at("datasets").size(), 4u);
@@ -208,17 +208,12 @@ TEST(CompareRealDatasets, AllFourRecordingsInOneReport) {
   for (const nlohmann::json& m : p.at("methods")) EXPECT_NE(m.at("status"), "not-run") << m.at("method");
   const Pose panda_park = test::PoseFromJson(MethodIn(p, "opencv-park").at("flange_from_cam"));
   EXPECT_LT((panda_park.translation() - Eigen::Vector3d(-0.036095, -0.058724, 0.030310)).norm(), 0.001);
-  // rwhe-kuka1, board and intrinsics from the command line: everything but the skipped method ran;
-  // Park lands within 5 mm of PROVENANCE.md's t = (259.3, 32.6, -103.6) mm with a target spread
-  // under 3 mm, and the three stations without an image are rejected by id at the input stage.
-  for (const nlohmann::json& m : k.at("methods")) {
-    if (m.at("method") == "closed-loop") {
-      EXPECT_EQ(m.at("status"), "not-run");
-      EXPECT_NE(m.at("message").get<std::string>().find("skip=closed-loop"), std::string::npos) << m.at("message");
-    } else {
-      EXPECT_TRUE(m.at("usable").get<bool>()) << m.at("method") << ": " << m.at("message");
-    }
-  }
+  // rwhe-kuka1, board and intrinsics from the command line: every method ran, closed-loop
+  // included; Park lands within 5 mm of PROVENANCE.md's t = (259.3, 32.6, -103.6) mm with a target
+  // spread under 3 mm, and the three stations without an image are rejected by id at the input
+  // stage.
+  for (const nlohmann::json& m : k.at("methods"))
+    EXPECT_TRUE(m.at("usable").get<bool>()) << m.at("method") << ": " << m.at("message");
   const nlohmann::json& kuka_park = MethodIn(k, "opencv-park");
   EXPECT_LT((test::PoseFromJson(kuka_park.at("flange_from_cam")).translation() - Eigen::Vector3d(0.2593, 0.0326, -0.1036)).norm(), 0.005);
   EXPECT_LT(kuka_park.at("target_spread").at("mean_translation_m").get<double>(), 0.003);

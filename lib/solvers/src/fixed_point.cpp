@@ -358,8 +358,12 @@ bool DeletionChiSquare(const std::vector<FixedPointSample>& samples, std::size_t
     ++used;
   }
   if (used == 0) return false;
-  if (in_fit && !DeterminesX(s)) return false;
-  const double q = q_points + v.dot(s.ldlt().solve(v));
+  // Without the sample, X must still be determined: S' positive definite and well conditioned
+  // (the Cholesky factor's reciprocal condition estimate, cheaper than DeterminesX's eigenvalues,
+  // which took a third of the screening's time).
+  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt_s(s);
+  if (llt_s.info() != Eigen::Success || !(llt_s.rcond() > 1e-14)) return false;
+  const double q = q_points + v.dot(llt_s.solve(v));
   *stat = ee - sign * q;
   *dof = 3 * used;
   return std::isfinite(*stat);
@@ -422,6 +426,12 @@ FitResult AtEstimate(const Problem& problem, const Pose& hand_from_cam) {
   }
   fit.cov_xx = fit.schur.inverse();
   return fit;
+}
+
+double Median(std::vector<double> v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
 }
 
 // P_B of the first point of each sample under hand_from_cam.
@@ -907,56 +917,78 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
   }
   x = HandFromCam(fit.state);
   std::map<int, double> threshold_of;  // chi-square quantile by dof
+  const std::size_t n = samples.size();
   for (int it = 0; it < fp.max_screening_iterations; ++it) {
     ScreeningIteration record;
     record.rule = "chi-square";
     const std::vector<std::size_t> accepted = accepted_indices();
-    double worst_excess = 0.0;
-    std::size_t worst = samples.size();
-    double worst_stat = 0.0, worst_threshold = 0.0;
-    std::vector<std::size_t> readmit;
-    for (std::size_t i = 0; i < samples.size(); ++i) {
+    std::vector<double> stat(n, 0.0), threshold(n, 0.0);
+    std::vector<int> dof(n, 0);
+    std::vector<double> per_dof;  // stat / dof of the tested samples in the fit
+    for (std::size_t i = 0; i < n; ++i) {
       // Leave-one-out by deletion diagnostics on the current fit (no refit per sample); a sample
       // without which X is not determined cannot be tested (dof stays 0).
-      int dof = 0;
-      double stat = 0.0;
-      if (!DeletionChiSquare(samples, i, in[i], problem, fit, options, &stat, &dof)) {
-        stat = 0.0;
-        dof = 0;
+      if (!DeletionChiSquare(samples, i, in[i], problem, fit, options, &stat[i], &dof[i])) {
+        stat[i] = 0.0;
+        dof[i] = 0;
       }
-      auto cached = threshold_of.find(dof);
+      auto cached = threshold_of.find(dof[i]);
       if (cached == threshold_of.end())
-        cached =
-            threshold_of
-                .emplace(dof, dof > 0 ? ChiSquareQuantile(dof, fp.outlier_false_alarm) : 0.0)
-                .first;
-      const double threshold = cached->second;
+        cached = threshold_of
+                     .emplace(dof[i], dof[i] > 0 ? ChiSquareQuantile(dof[i], fp.outlier_false_alarm)
+                                                 : 0.0)
+                     .first;
+      threshold[i] = cached->second;
+      if (in[i] && dof[i] > 0) per_dof.push_back(stat[i] / dof[i]);
+    }
+    // Robust location and scale of the statistics among the samples (median, 1.4826 MAD).
+    double med = 0.0, mad = 0.0;
+    if (!per_dof.empty()) {
+      med = Median(per_dof);
+      std::vector<double> dev;
+      for (double v : per_dof) dev.push_back(std::abs(v - med));
+      mad = 1.4826 * Median(dev);
+    }
+    auto robust_z = [&](std::size_t i) {
+      const double v = stat[i] / dof[i];
+      return mad > 0.0 ? (v - med) / mad : (v > med ? std::numeric_limits<double>::infinity() : 0.0);
+    };
+    // An outlier: above its chi-square threshold and, when sample_robust_z > 0, also far from the
+    // other samples' statistics.
+    auto outlying = [&](std::size_t i) {
+      return stat[i] > threshold[i] && (fp.sample_robust_z <= 0.0 || robust_z(i) > fp.sample_robust_z);
+    };
+    double worst_excess = 0.0;
+    std::size_t worst = n;
+    std::vector<std::size_t> readmit;
+    for (std::size_t i = 0; i < n; ++i) {
       ScreeningSample ss;
       ss.id = samples[i].id;
       ss.p_in_base = FirstPointInWorld(samples[i], x, options.setup);
-      ss.statistic = stat;
-      ss.dof = dof;
-      ss.threshold = threshold;
+      ss.statistic = stat[i];
+      ss.dof = dof[i];
+      ss.threshold = threshold[i];
       ss.accepted = in[i];
       record.samples.push_back(ss);
-      if (dof == 0) continue;
-      if (in[i] && stat > threshold && stat / threshold > worst_excess) {
-        worst_excess = stat / threshold;
+      if (dof[i] == 0) continue;
+      if (in[i] && outlying(i) && stat[i] / threshold[i] > worst_excess) {
+        worst_excess = stat[i] / threshold[i];
         worst = i;
-        worst_stat = stat;
-        worst_threshold = threshold;
       }
-      if (!in[i] && stat <= threshold) readmit.push_back(i);
+      if (!in[i] && !outlying(i)) readmit.push_back(i);
     }
-    if (worst < samples.size() && accepted.size() <= kMinAccepted) {
+    if (worst < n && accepted.size() <= kMinAccepted) {
       result.warnings.push_back("chi-square screening stopped: removing sample " +
                                 samples[worst].id + " would leave fewer than 5 samples");
-      worst = samples.size();
+      worst = n;
     }
-    if (worst < samples.size()) {
+    if (worst < n) {
       std::ostringstream why;
-      why << "chi-square screening iteration " << it + 1 << ": leave-one-out chi2 = " << worst_stat
-          << " > " << worst_threshold << " (" << record.samples[worst].dof << " dof, false-alarm rate " << fp.outlier_false_alarm << ")";
+      why << "chi-square screening iteration " << it + 1 << ": leave-one-out chi2 = " << stat[worst]
+          << " > " << threshold[worst] << " (" << dof[worst] << " dof, false-alarm rate "
+          << fp.outlier_false_alarm << ")";
+      if (fp.sample_robust_z > 0.0)
+        why << ", robust z among the samples " << robust_z(worst) << " > " << fp.sample_robust_z;
       record.removed.push_back({samples[worst].id, why.str()});
       in[worst] = false;
     }

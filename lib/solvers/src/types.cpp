@@ -63,6 +63,9 @@ bool FixedPointOptions::IsValid(std::string* why) const {
     os << "z_range_m must be >= 0, got " << z_range_m;
   } else if (!(outlier_false_alarm > 0.0 && outlier_false_alarm < 0.5)) {
     os << "outlier_false_alarm must be in (0, 0.5), got " << outlier_false_alarm;
+  } else if (!(sample_robust_z >= 0.0) || !std::isfinite(sample_robust_z)) {
+    os << "sample_robust_z must be finite and >= 0 (0: the chi-square test alone), got "
+       << sample_robust_z;
   } else if (max_screening_iterations < 1) {
     os << "max_screening_iterations must be at least 1, got " << max_screening_iterations;
   } else if (max_lm_iterations < 1) {

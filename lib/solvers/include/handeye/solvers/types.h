@@ -167,6 +167,11 @@ struct FixedPointOptions {
   // Closed-loop screening: a good sample is removed with this probability (chi-square false alarm
   // rate per sample). 1e-3 over 20 samples removes 0.02 good samples per calibration.
   double outlier_false_alarm = 1e-3;
+  // Closed-loop: a sample above its chi-square threshold is removed only when its statistic (per
+  // dof) is also this many robust sigmas (1.4826 MAD) above the median of the samples in the fit
+  // (Iglewicz and Hoaglin's 3.5), so that a noise the model underestimates for every sample does
+  // not remove half of them. 0: the chi-square test alone.
+  double sample_robust_z = 3.5;
   // Upper bound on screening iterations (each removes at most one sample in closed-loop).
   int max_screening_iterations = 20;
   // Levenberg-Marquardt refinement: iteration limit and relative step tolerance.
