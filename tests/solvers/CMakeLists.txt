@@ -20,3 +20,5 @@ handeye_add_test(NAME solvers/guard SOURCES guard_test.cpp DEPS handeye::solvers
 handeye_add_test(NAME solvers/properties SOURCES properties_test.cpp DEPS handeye::solvers handeye::sim)
 handeye_add_test(NAME solvers/opencv_park_pnp SOURCES opencv_park_pnp_test.cpp
                  DEPS handeye::solvers handeye::sim handeye::detection)
+handeye_add_test(NAME solvers/fixed_point_uncertainty SOURCES fixed_point_uncertainty_test.cpp
+                 DEPS handeye::solvers handeye::sim)
