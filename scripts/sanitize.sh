@@ -39,10 +39,10 @@ incomplete() {
 }
 if [ "$(left)" -le 0 ]; then incomplete "no time left before the deadline: nothing built or run"; fi
 set +e
-timeout "$(left)" cmake --build build-asan -j"$(nproc)"
+timeout -s KILL "$(left)" cmake --build build-asan -j"$(nproc)"
 rc=$?
 set -e
-if [ $rc = 124 ]; then incomplete "the instrumented build did not finish before the deadline: no test ran"; fi
+if [ $rc = 124 ] || [ $rc = 137 ]; then incomplete "the instrumented build did not finish before the deadline: no test ran"; fi
 if [ $rc != 0 ]; then exit $rc; fi
 
 # detect_leaks: every test binary is checked for leaks at exit. Suppressions (one line each,
@@ -56,19 +56,29 @@ cost=build-asan/Testing/Temporary/CTestCostData.txt
 if [ ! -s "$cost" ] || [ "$(wc -l < "$cost")" -lt 100 ]; then
   mkdir -p "$(dirname "$cost")" && cp scripts/sanitize-costs.txt "$cost"
 fi
+# Under a deadline (CI), the tests in scripts/sanitize-ci-skip.txt are left out and named: Monte
+# Carlo and real-data statistics whose instrumented run alone exceeds CI's budget (each over 12
+# minutes of CPU under the sanitizers). The full run, without a deadline, runs them too.
+skip=()
+if [ -n "$deadline" ]; then
+  skip_regex=$(grep -vE '^(#|$)' scripts/sanitize-ci-skip.txt | paste -sd'|')
+  skip=(-E "$skip_regex")
+  echo "sanitize.sh: under the deadline, not run here (bash scripts/sanitize.sh runs them):"
+  grep -vE '^(#|$)' scripts/sanitize-ci-skip.txt | sed 's/^/  skipped: /'
+fi
 log=build-asan/sanitize-ctest.log
 set +e
-timeout "$(left)" ctest --test-dir build-asan --output-on-failure -j2 "$@" 2>&1 | tee "$log"
+timeout -s KILL "$(left)" ctest --test-dir build-asan --output-on-failure -j2 "${skip[@]}" "$@" 2>&1 | tee "$log"
 rc=${PIPESTATUS[0]}
 set -e
-if [ $rc = 124 ]; then
+if [ $rc = 124 ] || [ $rc = 137 ]; then
   if grep -qE '\*\*\*(Failed|Exception)|Failed +[0-9.]+ sec|\(Failed\)|SEGFAULT|Timeout' "$log"; then
     echo "sanitize.sh: a test failed before the deadline" >&2
     exit 1
   fi
   ran=$(grep -cE 'Test +#[0-9]+: .* Passed' "$log" || true)
   echo "sanitize.sh: tests cut off by the deadline (every test that finished, $ran, passed):" >&2
-  ctest --test-dir build-asan -N "$@" | grep -oE 'Test +#[0-9]+: [^ ]+' | sed 's/Test *#[0-9]*: //' | sort > "$log.all"
+  ctest --test-dir build-asan -N "${skip[@]}" "$@" | grep -oE 'Test +#[0-9]+: [^ ]+' | sed 's/Test *#[0-9]*: //' | sort > "$log.all"
   grep -oE 'Test +#[0-9]+: [^ ]+ \.+ *Passed' "$log" | sed -E 's/Test *#[0-9]*: ([^ ]+).*/\1/' | sort > "$log.passed"
   comm -23 "$log.all" "$log.passed" | sed 's/^/  not finished: /' >&2
   incomplete "$ran tests passed; the rest were cut off by the deadline"
