@@ -57,7 +57,7 @@ TEST(FuzzRegressions, OpenCvCameraYamlWithAHugeMatrixSize) {
   // cv::FileStorage allocated a matrix of the size the file claims (48 GB) before reading it.
   // The file itself is not valid YAML ("rows:(3"); the size check is tested on a valid one too.
   ExpectIoError(Regression("camera_yaml_huge_matrix.yaml"), [](const std::string& p) { ReadOpenCvCameraYaml(p); },
-                "malformed OpenCV YAML at line 7");
+                "malformed YAML at line 7");
   const std::string huge = test::ScratchDir("fuzz_camera_yaml_huge") + "/intrinsics.yaml";
   WriteFileAtomic(huge, "camera_matrix: !!opencv-matrix\n  rows: 300000000\n  cols: 3\n  dt: d\n  data: [1]\n");
   ExpectIoError(huge, [](const std::string& p) { ReadOpenCvCameraYaml(p); },

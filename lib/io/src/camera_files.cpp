@@ -424,15 +424,7 @@ CameraIntrinsics ReadOpenCvCameraYaml(const std::string& path) {
   std::string text = ReadFileToString(path);
   // OpenCV writes "%YAML:1.0", which is not a YAML directive; it becomes a comment (same line count).
   if (text.rfind("%YAML", 0) == 0) text[0] = '#';
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    std::ostringstream os;
-    os << "malformed OpenCV YAML at line " << e.mark.line + 1 << ", column " << e.mark.column + 1 << ": "
-       << e.msg;
-    throw IoError(path, "", os.str());
-  }
+  const YAML::Node root = internal::ParseYamlText(text, path);
   if (!root.IsMap()) throw IoError(path, "", "expected an OpenCV FileStorage map with 'camera_matrix'");
   // Other keys (calibration_time, board_width, ...) are OpenCV's and ignored, but a misspelt
   // camera_matrix or distortion_coefficients would silently mean "no distortion": refused.

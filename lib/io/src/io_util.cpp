@@ -9,7 +9,10 @@
 namespace handeye::io::internal {
 
 YAML::Node LoadYamlFile(const std::string& path, const std::string& sample_id) {
-  const std::string text = ReadFileToString(path, sample_id);
+  return ParseYamlText(ReadFileToString(path, sample_id), path, sample_id);
+}
+
+YAML::Node ParseYamlText(const std::string& text, const std::string& path, const std::string& sample_id) {
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {

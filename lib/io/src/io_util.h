@@ -14,6 +14,8 @@ namespace handeye::io::internal {
 
 // Reads and parses a YAML file; syntax errors become IoError with line and column.
 YAML::Node LoadYamlFile(const std::string& path, const std::string& sample_id = "");
+// Parses YAML text read from `path` (for readers that adjust the text first); errors as above.
+YAML::Node ParseYamlText(const std::string& text, const std::string& path, const std::string& sample_id = "");
 
 // Strict number parsing: the whole text must be a number. NaN/inf are parsed (so the caller can
 // say "NaN" rather than "not a number"); returns false on anything else.
