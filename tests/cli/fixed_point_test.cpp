@@ -149,7 +149,9 @@ TEST(FixedPointCli, TcpRecoversTheToolTipAndFeedsEvaluate) {
   std::normal_distribution<double> n(0.0, 1.0);
   std::string text = "# x y z qx qy qz qw\n";
   for (int i = 0; i < 6; ++i) {
-    const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    Eigen::Vector3d axis;
+    for (int k = 0; k < 3; ++k) axis[k] = n(rng);  // sequenced draws: the same poses on every compiler
+    axis.normalize();
     const Eigen::Matrix3d r = (Eigen::AngleAxisd(3.14159265358979, Eigen::Vector3d::UnitX()) *
                                Eigen::AngleAxisd(0.5, axis)).toRotationMatrix();
     const Eigen::Vector3d t = point - r * tip;

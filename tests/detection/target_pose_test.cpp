@@ -19,14 +19,19 @@ CameraIntrinsics D435Like() { return test::VispPandaCamera(); }
 Pose RandomBoardPose(const BoardSpec& board, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::uniform_real_distribution<double> depth(0.3, 0.8);
-  const Eigen::Vector3d axis = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
+  // One draw per statement, so the scene is the same on every compiler (argument order is unspecified).
+  Eigen::Vector3d axis;
+  for (int k = 0; k < 3; ++k) axis[k] = unit(rng);
+  axis.normalize();
   const double tilt_rad = 40.0 * M_PI / 180.0 * std::abs(unit(rng));
   const double spin_rad = M_PI * unit(rng);
   const Eigen::Matrix3d r =
       ExpSO3(Eigen::Vector3d(axis.x(), axis.y(), 0).normalized() * tilt_rad) *
       ExpSO3(Eigen::Vector3d(0, 0, spin_rad));
   // Board centre on the optical axis at the chosen depth, plus a small lateral offset.
-  const Eigen::Vector3d centre_in_cam(0.03 * unit(rng), 0.03 * unit(rng), depth(rng));
+  const double cx = 0.03 * unit(rng);
+  const double cy = 0.03 * unit(rng);
+  const Eigen::Vector3d centre_in_cam(cx, cy, depth(rng));
   return MakePose(r, centre_in_cam - r * board.Centre());
 }
 
@@ -87,7 +92,10 @@ TEST(EstimateTargetPose, NoisyCornersGiveRmsOfTheNoise) {
   for (int trial = 0; trial < 50; ++trial) {
     const Pose truth = RandomBoardPose(board, rng);
     std::vector<Eigen::Vector2d> px = ProjectBoard(truth, board, camera);
-    for (Eigen::Vector2d& p : px) p += Eigen::Vector2d(noise(rng), noise(rng));
+    for (Eigen::Vector2d& p : px) {
+      p.x() += noise(rng);
+      p.y() += noise(rng);
+    }
     const TargetPoseEstimate est = EstimateTargetPose(px, board, camera);
     ASSERT_TRUE(est.ok) << est.reason;
     sum_sq += est.reprojection_rms_px * est.reprojection_rms_px;

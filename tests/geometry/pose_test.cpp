@@ -16,7 +16,9 @@ constexpr double kPi = 3.14159265358979323846;
 Eigen::Vector3d RandomRotationVector(std::mt19937_64& rng, double max_angle_rad) {
   std::normal_distribution<double> n(0.0, 1.0);
   std::uniform_real_distribution<double> u(0.0, max_angle_rad);
-  return Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized() * u(rng);
+  Eigen::Vector3d axis;
+  for (int k = 0; k < 3; ++k) axis[k] = n(rng);  // one draw per statement: a fixed order on every compiler
+  return axis.normalized() * u(rng);
 }
 
 TEST(ExpLogSO3, RoundTripIdentityNearIdentityRandomAndNearPi) {
@@ -88,7 +90,8 @@ TEST(Euler, RoundTripForAllSixOrders) {
     SCOPED_TRACE(name);
     const EulerConvention c = *ParseEulerConvention(name);
     for (int i = 0; i < 100; ++i) {
-      Eigen::Vector3d angles(u(rng), u(rng), u(rng));
+      Eigen::Vector3d angles;
+      for (int k = 0; k < 3; ++k) angles[k] = u(rng);  // sequenced draws
       angles[c.order[1]] = half(rng);  // middle angle in (-pi/2, pi/2): the unique branch
       const Eigen::Matrix3d r = EulerToRotation(c, angles);
       const Eigen::Vector3d back = RotationToEuler(c, r);

@@ -23,10 +23,14 @@ inline void WriteText(const std::string& path, const std::string& text) {
 // and a translation in the unit cube.
 inline Pose RandomPose(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+  // One draw per statement: function arguments are evaluated in an unspecified order, so
+  // Vector3d(u(rng), u(rng), u(rng)) would give a different pose per compiler.
+  Eigen::Vector3d axis, t;
+  for (int k = 0; k < 3; ++k) axis[k] = u(rng);
   axis.normalize();
   const double angle = 3.1 * std::abs(u(rng));
-  return MakePose(ExpSO3(angle * axis), Eigen::Vector3d(u(rng), u(rng), u(rng)));
+  for (int k = 0; k < 3; ++k) t[k] = u(rng);
+  return MakePose(ExpSO3(angle * axis), t);
 }
 
 inline std::string ReadText(const std::string& path) {
