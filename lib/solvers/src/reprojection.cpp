@@ -195,7 +195,19 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
       ev.local_gradient.assign(data.samples.size(), Vector6d::Zero());
     }
   }
-  Eigen::Matrix<double, 2, Eigen::Dynamic> j(2, n);
+  // At most 18 global parameters: the Jacobian row pair and the per-image accumulators have a
+  // fixed maximum size, so the per-corner products below allocate nothing and are evaluated
+  // coefficient by coefficient (lazyProduct) rather than by the blocked matrix-product kernel,
+  // whose set-up dominates at 2 x 18.
+  constexpr int kMax = kReprojectionPoseParams + kReprojectionIntrinsicParams;
+  using RowPair = Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor, 2, kMax>;
+  using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
+  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
+  using Cross = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMax, 6>;
+  RowPair j(2, n);
+  Square normal = Square::Zero(n, n);
+  Column gradient = Column::Zero(n);
+  Cross cross(n, 6);
   Eigen::Matrix<double, 2, 6> js;
   const Eigen::Matrix3d r_x_t = s.x.linear().transpose();
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
@@ -213,6 +225,7 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
         ev.local_gradient[i] = prior.information * st;
       }
     }
+    if (stations && jacobians) cross.setZero();
     for (std::size_t k = 0; k < data.points_in_target.size(); ++k) {
       const CornerJacobian c = CornerModel(s.camera, hand, s.x, s.w, data.points_in_target[k]);
       if (!c.in_front) {
@@ -230,8 +243,9 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
       if (!jacobians) continue;
       j.leftCols<12>() = c.d_pose;
       if (o.refine_intrinsics) j.rightCols<6>() = c.d_intrinsics;
-      ev.normal.noalias() += weight * j.transpose() * j;
-      ev.gradient.noalias() += weight * j.transpose() * e;
+      const RowPair wj = weight * j;
+      normal.noalias() += wj.transpose().lazyProduct(j);
+      gradient.noalias() += wj.transpose() * e;
       if (!stations) continue;
       // Station correction in the hand frame: p_hand' = Exp(-a') R_D^T (p_hand - b), p_cam =
       // R_x^T (p_hand' - t_x), with R_D <- R_D Exp(a') and Exp(a + da) = Exp(a) Exp(Jr(a) da).
@@ -246,10 +260,15 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
         js.leftCols<3>() = d_y * Skew(world_from_hand[i] * (s.x * c.p_cam)) * jr;
         js.rightCols<3>() = -d_y * r_d_t;
       }
-      ev.cross[i].noalias() += weight * j.transpose() * js;
+      cross.noalias() += wj.transpose().lazyProduct(js);
       ev.local[i].noalias() += weight * js.transpose() * js;
       ev.local_gradient[i].noalias() += weight * js.transpose() * e;
     }
+    if (stations && jacobians) ev.cross[i] = cross;
+  }
+  if (jacobians) {
+    ev.normal = normal;
+    ev.gradient = gradient;
   }
   return ev;
 }
