@@ -17,6 +17,7 @@
 #include "handeye/evaluation/observations.h"
 #include "handeye/io/dataset.h"
 #include "handeye/solvers/registry.h"
+#include "handeye/test/budget.h"
 #include "handeye/test/datasets.h"
 
 namespace handeye {
@@ -66,9 +67,10 @@ void CheckDataset(const std::string& dir, const Case& c, double margin) {
       continue;
     }
     cv[m.name] = evaluation::CrossValidate(fp.samples, solve, options);
-    if (m.input == MethodInput::kCorners) {
+    if (m.input == MethodInput::kCorners && !test::kSanitized) {
       // Variants, reported for the docs: the robot poses taken as exact (pixel noise only),
-      // refined intrinsics, and a Huber loss.
+      // refined intrinsics, and a Huber loss. Nothing is asserted on them, so the instrumented
+      // build (test/budget.h), where each costs minutes, leaves them out.
       SolverOptions variant = options;
       variant.reprojection.robot_noise = false;
       cv["reprojection-exact-robot"] = evaluation::CrossValidate(fp.samples, solve, variant);

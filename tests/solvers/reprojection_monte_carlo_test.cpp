@@ -19,13 +19,16 @@
 #include "handeye/sim/yang2025.h"
 #include "handeye/solvers/baselines.h"
 #include "handeye/solvers/reprojection.h"
+#include "handeye/test/budget.h"
 #include "handeye/test/seed.h"
 
 namespace handeye {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-constexpr int kTrials = 200;
+constexpr int kFullTrials = 200;
+// 20 under the sanitizers (test/budget.h): the instrumented run of 200 takes 27 minutes.
+const int kTrials = test::Trials(kFullTrials, 20);
 
 struct Accumulator {
   double rot_sq = 0.0, trans_sq = 0.0;
@@ -109,28 +112,32 @@ TEST(ReprojectionMonteCarlo, ReachesTheFullBoardBoundAndReportsItsSpread) {
   RecordProperty("park_rot_rms_deg", std::to_string(park.RotRmsDeg()));
   RecordProperty("park_trans_rms_mm", std::to_string(1e3 * park.TransRmsM()));
 
+  // Under the sanitizers, 20 trials: every bound below grows by 3 times the growth of the RMS's
+  // relative standard error, 3 * (1/sqrt(120) - 1/sqrt(1200)) = 0.19 (test/budget.h); zero here.
+  const double slack = test::ExtraSlack(kTrials, kFullTrials, 3);
   // Issue 7's criteria. The RMS of 200 trials of a 3-dof Gaussian error has a relative standard
   // error of about 1/sqrt(2 * 3 * 200) = 3 %, so an efficient estimator sits at 1.00 +- 0.06 of
   // the bound (2 sigma); 1.2 allows for the non-linearity at 0.3 px and still fails an estimator
   // that wastes information (OpenCV's Park is 3-7x above).
-  EXPECT_LE(ml.RotRmsDeg(), 1.2 * bound.RotRmsDeg());
-  EXPECT_LE(ml.TransRmsM(), 1.2 * bound.TransRmsM());
+  EXPECT_LE(ml.RotRmsDeg(), (1.2 + slack) * bound.RotRmsDeg());
+  EXPECT_LE(ml.TransRmsM(), (1.2 + slack) * bound.TransRmsM());
   // Against OpenCV's Park on the same trials: issue 7 asks for 3x in both. Translation: 5.6x in
   // the recorded run. Rotation: 2.8x, and no estimator can do better here, since ours is already
   // at 1.03x the bound and Park is 2.9x the bound (docs/METHOD_REPROJECTION.md says so); the
   // test holds the measured margin (2.5x) so a regression of either method fails it.
-  EXPECT_GE(park.RotRmsDeg(), 2.5 * ml.RotRmsDeg());
-  EXPECT_GE(park.TransRmsM(), 3.0 * ml.TransRmsM());
+  // (With fewer trials, the ratio of two RMS has sqrt(2) times their relative standard error.)
+  EXPECT_GE(park.RotRmsDeg(), 2.5 * (1.0 - std::sqrt(2.0) * slack) * ml.RotRmsDeg());
+  EXPECT_GE(park.TransRmsM(), 3.0 * (1.0 - std::sqrt(2.0) * slack) * ml.TransRmsM());
   // The reported 1-sigma (sqrt of the trace of the covariance, the expected RMS error) within 25 %
   // of the empirical RMS: the estimate of sigma from 1748 dof varies by 2 %, the empirical RMS by
   // 3 % (above), so 25 % is a test of the covariance formula, not of luck.
-  EXPECT_NEAR(reported.RotRmsDeg() / ml.RotRmsDeg(), 1.0, 0.25);
-  EXPECT_NEAR(reported.TransRmsM() / ml.TransRmsM(), 1.0, 0.25);
+  EXPECT_NEAR(reported.RotRmsDeg() / ml.RotRmsDeg(), 1.0, 0.25 + slack);
+  EXPECT_NEAR(reported.TransRmsM() / ml.TransRmsM(), 1.0, 0.25 + slack);
   // The exact-robot variant (the plain pixel likelihood) meets the same criteria.
-  EXPECT_LE(ml_exact.RotRmsDeg(), 1.2 * bound.RotRmsDeg());
-  EXPECT_LE(ml_exact.TransRmsM(), 1.2 * bound.TransRmsM());
-  EXPECT_NEAR(reported_exact.RotRmsDeg() / ml_exact.RotRmsDeg(), 1.0, 0.25);
-  EXPECT_NEAR(reported_exact.TransRmsM() / ml_exact.TransRmsM(), 1.0, 0.25);
+  EXPECT_LE(ml_exact.RotRmsDeg(), (1.2 + slack) * bound.RotRmsDeg());
+  EXPECT_LE(ml_exact.TransRmsM(), (1.2 + slack) * bound.TransRmsM());
+  EXPECT_NEAR(reported_exact.RotRmsDeg() / ml_exact.RotRmsDeg(), 1.0, 0.25 + slack);
+  EXPECT_NEAR(reported_exact.TransRmsM() / ml_exact.TransRmsM(), 1.0, 0.25 + slack);
 }
 
 }  // namespace
