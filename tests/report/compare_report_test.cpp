@@ -37,7 +37,7 @@ std::size_t Count(const std::string& text, const std::string& needle) {
 }
 
 void WritesEveryFileAndEveryPlot(const std::string* dir_) {
-  for (const char* f : {"index.html", "report.md", "summary.json", "methods.csv", "table2.csv", "agreement.csv",
+  for (const char* f : {"index.html", "report.md", "summary.json", "methods.csv", "table2.csv", "agreement.csv", "point_uncertainty.csv",
                         "rejected.csv", "montecarlo.csv", "repeatability.csv"})
     EXPECT_TRUE(fs::is_regular_file(fs::path(*dir_) / f)) << f;
   const std::vector<Plot> plots = ReportPlots(test::SmallReport());
@@ -116,6 +116,103 @@ std::vector<std::vector<std::string>> HtmlTable(const std::string& html, const s
     rows.push_back(cells);
   }
   return rows;
+}
+
+std::string Fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+// Issue 7: the 1-sigma of the camera mount of every method next to its result (HTML columns,
+// methods.csv, report.md) and the 1-sigma of every P_B of the fixed-point methods (HTML table,
+// point_uncertainty.csv, report.md) are the numbers of its result.json; a method without one
+// says "n/a: <why>" (its result.json message), never a blank or a 0. The fixture has one of each:
+// yang2025 (a covariance and P_B sigmas), opencv-park (closed form: none), method-a (a fixed-point
+// method without one), and a method that did not run.
+void UncertaintyIsInTheReportAsInResultJson(const std::string* dir_) {
+  const std::string html = Read(fs::path(*dir_) / "index.html");
+  const std::string md = Read(fs::path(*dir_) / "report.md");
+  const auto csv = ReadCsv(fs::path(*dir_) / "methods.csv");
+  const auto table = HtmlTable(html, "methods-sim-eye-in-hand");
+  // Header + the usable methods' rows (HtmlTable reads plain <tr> rows: the not-run row has a class).
+  ASSERT_EQ(table.size(), 1u + 3u);
+  std::map<std::string, std::vector<std::string>> by_method;
+  for (std::size_t k = 1; k < table.size(); ++k) by_method[table[k].at(0)] = table[k];
+  const std::vector<std::string>& head = table[0];
+  const std::size_t col_rot = static_cast<std::size_t>(std::find(head.begin(), head.end(), "1-sigma rotation [deg]") - head.begin());
+  ASSERT_LT(col_rot + 1, head.size());
+  EXPECT_EQ(head[col_rot + 1], "1-sigma t [mm]");
+  int with = 0, without = 0;
+  for (std::size_t k = 0; k < csv.size(); ++k) {
+    const std::string m = csv[k].at("method");
+    SCOPED_TRACE("method=" + m);
+    const nlohmann::json result = nlohmann::json::parse(Read(fs::path(*dir_) / "sim-eye-in-hand" / m / "result.json"));
+    if (!result.at("usable").get<bool>()) {
+      EXPECT_EQ(csv[k].at("uncertainty"), "");  // no mount, no uncertainty column: the message says why
+      EXPECT_EQ(by_method.count(m), 0u);
+      continue;
+    }
+    ASSERT_EQ(by_method.count(m), 1u);
+    const std::vector<std::string>& row = by_method.at(m);
+    const nlohmann::json& u = result.at("uncertainty");
+    if (u.at("available").get<bool>()) {
+      ++with;
+      const double rot = u.at("rotation_sigma_deg").get<double>(), t = u.at("translation_sigma_mm").get<double>();
+      ASSERT_GT(rot, 0.0);
+      ASSERT_GT(t, 0.0);
+      EXPECT_NEAR(std::stod(csv[k].at("sigma_rotation_deg")), rot, 5.1e-7);  // 6 decimals
+      EXPECT_NEAR(std::stod(csv[k].at("sigma_translation_mm")), t, 5.1e-7);
+      EXPECT_EQ(csv[k].at("uncertainty"), "computed");
+      EXPECT_EQ(row[col_rot], Fixed(rot, 4));  // the HTML columns: 4 and 3 decimals
+      EXPECT_EQ(row[col_rot + 1], Fixed(t, 3));
+      EXPECT_NE(md.find("| " + Fixed(rot, 4) + ", " + Fixed(t, 3) + " |"), std::string::npos);
+    } else {
+      ++without;
+      const std::string note = "n/a: " + u.at("message").get<std::string>();
+      EXPECT_EQ(csv[k].at("sigma_rotation_deg"), "");
+      EXPECT_EQ(csv[k].at("uncertainty"), note);
+      EXPECT_EQ(row[col_rot], note);           // one cell over both columns
+      EXPECT_EQ(row[col_rot + 1], Fixed(1000.0 * result.at("target_spread").at("mean_translation_m").get<double>(), 3));
+      EXPECT_NE(md.find("| " + note + " |"), std::string::npos);
+    }
+  }
+  EXPECT_EQ(with, 1);     // yang2025
+  EXPECT_EQ(without, 2);  // opencv-park, method-a
+
+  // P_B of the fixed-point methods.
+  const nlohmann::json yang = nlohmann::json::parse(Read(fs::path(*dir_) / "sim-eye-in-hand/yang2025/result.json"));
+  const auto& points = yang.at("point_uncertainty");
+  ASSERT_GE(points.size(), 1u);
+  const auto pt = HtmlTable(html, "pointsigma-sim-eye-in-hand-yang2025");
+  ASSERT_EQ(pt.size(), 1u + points.size());
+  const auto pcsv = ReadCsv(fs::path(*dir_) / "point_uncertainty.csv");
+  ASSERT_EQ(pcsv.size(), points.size());  // only yang2025 computes them in the fixture
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& p = points[i];
+    const double sigma = p.at("sigma_mm").get<double>();
+    ASSERT_GT(sigma, 0.0);
+    EXPECT_EQ(pt[i + 1][0], std::to_string(p.at("point_id").get<int>()));
+    EXPECT_EQ(pt[i + 1][1], Fixed(1000.0 * p.at("p_in_world_m")[0].get<double>(), 3));
+    EXPECT_EQ(pt[i + 1][4], Fixed(sigma, 4));
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(pt[i + 1][5 + a], Fixed(p.at("axis_sigma_mm")[a].get<double>(), 4));
+    EXPECT_EQ(pcsv[i].at("method"), "yang2025");
+    EXPECT_EQ(pcsv[i].at("point_id"), std::to_string(p.at("point_id").get<int>()));
+    EXPECT_NEAR(std::stod(pcsv[i].at("sigma_mm")), sigma, 5.1e-7);
+    EXPECT_NEAR(std::stod(pcsv[i].at("sigma_z_mm")), p.at("axis_sigma_mm")[2].get<double>(), 5.1e-7);
+    EXPECT_NEAR(std::stod(pcsv[i].at("z_mm")), 1000.0 * p.at("p_in_world_m")[2].get<double>(), 5.1e-7);
+  }
+  EXPECT_NE(md.find("1-sigma of P_B (yang2025) [mm]: point " + std::to_string(points[0].at("point_id").get<int>()) + ": " +
+                    Fixed(points[0].at("sigma_mm").get<double>(), 4)),
+            std::string::npos);
+  // method-a is a fixed-point method without a covariance: it says so for P_B too.
+  const nlohmann::json a = nlohmann::json::parse(Read(fs::path(*dir_) / "sim-eye-in-hand/method-a/result.json"));
+  EXPECT_FALSE(a.contains("point_uncertainty"));
+  const std::string a_note = "n/a: " + a.at("uncertainty").at("message").get<std::string>();
+  EXPECT_NE(html.find("P_B 1-sigma (method-a): " + a_note), std::string::npos);
+  EXPECT_NE(md.find("1-sigma of P_B (method-a) [mm]: " + a_note), std::string::npos);
+  // A closed-form method is no fixed-point method: no P_B line for it.
+  EXPECT_EQ(html.find("P_B 1-sigma (opencv-park)"), std::string::npos);
 }
 
 // Seed 000 Table 2 (HTML, table2.csv) and Fig. 9 (the plot's data) are the same rows: each test
@@ -267,6 +364,10 @@ TEST(CompareReportFiles, OneRunWritesEveryFileConsistentAndSelfContained) {
   {
     SCOPED_TRACE("Table2AndFig9AreTheSameRowsAsResultJson");
     Table2AndFig9AreTheSameRowsAsResultJson(&dir);
+  }
+  {
+    SCOPED_TRACE("UncertaintyIsInTheReportAsInResultJson");
+    UncertaintyIsInTheReportAsInResultJson(&dir);
   }
   {
     SCOPED_TRACE("TouchPointErrorsAreEveryPointInEveryFormat");

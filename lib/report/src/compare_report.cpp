@@ -35,6 +35,7 @@ void WriteCompareReport(const CompareReport& report, const std::string& dir) {
   io::WriteFileAtomic((root / "methods.csv").string(), MethodsCsv(report));
   io::WriteFileAtomic((root / "table2.csv").string(), Table2Csv(report));
   io::WriteFileAtomic((root / "agreement.csv").string(), AgreementCsv(report));
+  io::WriteFileAtomic((root / "point_uncertainty.csv").string(), PointUncertaintyCsv(report));
   io::WriteFileAtomic((root / "rejected.csv").string(), RejectedCsv(report));
   if (report.monte_carlo) io::WriteFileAtomic((root / "montecarlo.csv").string(), MonteCarloCsv(*report.monte_carlo));
   if (!report.repeatability.empty()) io::WriteFileAtomic((root / "repeatability.csv").string(), RepeatabilityCsv(report));

@@ -43,15 +43,19 @@ std::string MethodsCsv(const CompareReport& report) {
   std::ostringstream out;
   out << "dataset,method,input,status,usable,t_x_mm,t_y_mm,t_z_mm,rotvec_x_deg,rotvec_y_deg,rotvec_z_deg,"
          "target_spread_mm,point_spread_mm,crossval_mm,truth_rotation_deg,truth_translation_mm,"
-         "table2_mean_mm,table2_variance_mm2,rejected,screening_iterations,solver_ms,wall_ms,message\n";
+         "table2_mean_mm,table2_variance_mm2,sigma_rotation_deg,sigma_translation_mm,uncertainty,rejected,"
+         "screening_iterations,solver_ms,wall_ms,message\n";
   for (const evaluation::DatasetComparison& d : report.datasets) {
     for (const MethodRow& r : internal::MethodRows(d)) {
       out << Csv(r.dataset) << "," << r.method << "," << r.input << "," << r.status << "," << (r.usable ? 1 : 0);
       for (int k = 0; k < 3; ++k) out << "," << (r.usable ? Num(r.t_mm[k], 6) : "");
       for (int k = 0; k < 3; ++k) out << "," << (r.usable ? Num(r.rotvec_deg[k], 6) : "");
       for (const auto* v : {&r.target_spread_mm, &r.point_spread_mm, &r.crossval_mm, &r.truth_rotation_deg,
-                            &r.truth_translation_mm, &r.table2_mean_mm, &r.table2_variance_mm2})
+                            &r.truth_translation_mm, &r.table2_mean_mm, &r.table2_variance_mm2, &r.sigma_rotation_deg,
+                            &r.sigma_translation_mm})
         out << "," << (*v ? Num(**v, 6) : "");
+      // Empty only when the method did not produce a mount; otherwise "computed" or "n/a: why".
+      out << "," << (r.sigma_rotation_deg ? "computed" : Csv(r.uncertainty_note));
       out << "," << r.rejected << "," << r.screening_iterations << "," << Num(r.solver_ms, 3) << ","
           << Num(r.wall_ms, 3) << "," << Csv(r.message) << "\n";
     }
@@ -73,6 +77,19 @@ std::string Table2Csv(const CompareReport& report) {
             << Num(1000.0 * p.distance_m, 6) << "\n";
     }
   }
+  return out.str();
+}
+
+std::string PointUncertaintyCsv(const CompareReport& report) {
+  std::ostringstream out;
+  out << "dataset,method,point_id,x_mm,y_mm,z_mm,sigma_mm,sigma_x_mm,sigma_y_mm,sigma_z_mm\n";
+  for (const evaluation::DatasetComparison& d : report.datasets)
+    for (const evaluation::MethodRun& run : d.runs)
+      for (const PointUncertainty& p : run.result.point_uncertainty)
+        out << Csv(d.name) << "," << run.method << "," << p.point_id << "," << Num(1000.0 * p.p_in_world_m.x(), 6) << ","
+            << Num(1000.0 * p.p_in_world_m.y(), 6) << "," << Num(1000.0 * p.p_in_world_m.z(), 6) << ","
+            << Num(1000.0 * p.sigma_m, 6) << "," << Num(1000.0 * p.axis_sigma_m.x(), 6) << ","
+            << Num(1000.0 * p.axis_sigma_m.y(), 6) << "," << Num(1000.0 * p.axis_sigma_m.z(), 6) << "\n";
   return out.str();
 }
 
@@ -148,22 +165,40 @@ std::string MarkdownReport(const CompareReport& report, const std::vector<Plot>&
     if (!d.truth_points_source.empty()) md << " True points: " << d.truth_points_source << "; test samples: " << d.test_source << ".";
     md << "\n\n";
     for (const std::string& n : d.notes) md << "- note: " << n << "\n";
-    md << "| method | input | status | t [mm] | rotation vector [deg] | target spread [mm] | point spread [mm] | "
-          "k-fold [mm] | error vs truth [deg, mm] | rejected | time [ms] |\n";
-    md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    md << "| method | input | status | t [mm] | rotation vector [deg] | 1-sigma [deg, mm] | target spread [mm] | "
+          "point spread [mm] | k-fold [mm] | error vs truth [deg, mm] | rejected | time [ms] |\n";
+    md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const MethodRow& r : internal::MethodRows(d)) {
       md << "| " << r.method << " | " << r.input << " | " << r.status << " | ";
       if (r.usable) {
         md << Num(r.t_mm[0], 3) << ", " << Num(r.t_mm[1], 3) << ", " << Num(r.t_mm[2], 3) << " | "
            << Num(r.rotvec_deg[0], 4) << ", " << Num(r.rotvec_deg[1], 4) << ", " << Num(r.rotvec_deg[2], 4) << " | "
-           << Opt(r.target_spread_mm, 3) << " | " << Opt(r.point_spread_mm, 3) << " | " << Opt(r.crossval_mm, 3) << " | ";
+           << (r.sigma_rotation_deg ? Num(*r.sigma_rotation_deg, 4) + ", " + Num(*r.sigma_translation_mm, 3)
+                                    : MdCell(r.uncertainty_note))
+           << " | " << Opt(r.target_spread_mm, 3) << " | " << Opt(r.point_spread_mm, 3) << " | " << Opt(r.crossval_mm, 3) << " | ";
         md << (r.truth_rotation_deg ? Num(*r.truth_rotation_deg, 4) + ", " + Num(*r.truth_translation_mm, 3) : "-");
         md << " | " << r.rejected << " | " << Num(r.wall_ms, 2) << " |\n";
       } else {
-        md << MdCell(r.message) << " | | | | | | | " << (r.ran ? Num(r.wall_ms, 2) : "") << " |\n";
+        md << MdCell(r.message) << " | | | | | | | | " << (r.ran ? Num(r.wall_ms, 2) : "") << " |\n";
       }
     }
     md << "\n";
+    // 1-sigma of P_B per fixed-point method (the first points; every point in point_uncertainty.csv).
+    const std::vector<MethodRow> rows = internal::MethodRows(d);
+    for (std::size_t k = 0; k < d.runs.size(); ++k) {
+      if (!rows[k].fixed_points || !rows[k].usable) continue;
+      const std::vector<PointUncertainty>& points = d.runs[k].result.point_uncertainty;
+      md << "1-sigma of P_B (" << rows[k].method << ") [mm]: ";
+      if (points.empty()) {
+        md << MdCell(internal::NoUncertaintyNote(d.runs[k].result)) << "\n\n";
+        continue;
+      }
+      constexpr std::size_t kListed = 24;
+      for (std::size_t i = 0; i < points.size() && i < kListed; ++i)
+        md << (i ? ", " : "") << "point " << points[i].point_id << ": " << Num(1000.0 * points[i].sigma_m, 4);
+      if (points.size() > kListed) md << ", ... (" << points.size() << " points, all in point_uncertainty.csv)";
+      md << "\n\n";
+    }
     const internal::DistanceTable t2 = internal::DistanceTableOf(d);
     if (!t2.empty()) {
       md << (t2.truth ? "Seed 000 Table 2: distance of each test sample's P_B to the true point [mm]"

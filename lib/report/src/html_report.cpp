@@ -25,7 +25,7 @@ table { border-collapse: collapse; margin: 8px 0 16px 0; font-size: 13px; }
 th, td { border: 1px solid #ccc; padding: 3px 7px; text-align: right; vertical-align: top; }
 th { background: #eef2f7; } td.l, th.l { text-align: left; }
 tr.bad td { color: #a33; } tr.notrun td { color: #777; font-style: italic; }
-td.best { background: #e3f4e3; font-weight: bold; }
+td.best { background: #e3f4e3; font-weight: bold; } td.na, p.na { color: #777; font-style: italic; }
 figure.plot { margin: 12px 0 24px 0; border: 1px solid #ddd; padding: 8px; }
 figure.plot svg { width: 100%; height: auto; display: block; }
 figcaption { font-size: 13px; color: #333; margin-top: 6px; }
@@ -61,6 +61,40 @@ void Figures(std::ostringstream& h, const std::vector<Plot>& plots, const std::v
   }
 }
 
+// The 1-sigma of P_B (every fixed point in the world frame) per fixed-point method that ran: one
+// table per method (point id, the estimate, sqrt(trace) and per-axis sigmas, millimetres), folded
+// when it has more rows than fit on a screen; a method without one says why.
+void PointUncertaintySection(std::ostringstream& h, const evaluation::DatasetComparison& d,
+                             const std::vector<MethodRow>& rows, const std::string& stem) {
+  bool any = false;
+  for (const MethodRow& r : rows) any = any || (r.fixed_points && r.usable);
+  if (!any) return;
+  h << "<h3>1-sigma of the fixed points P_B [mm]</h3>\n<p class=\"note\">Each fixed point in the "
+    << internal::WorldFrame(d.setup) << " frame as the method estimates it, with its 1-sigma from the same covariance "
+       "as the camera mount's (sqrt(trace): expected RMS error; then per axis). Also point_uncertainty.csv.</p>\n";
+  constexpr std::size_t kOpenRows = 24;
+  for (std::size_t k = 0; k < d.runs.size(); ++k) {
+    const MethodRow& r = rows[k];
+    if (!r.fixed_points || !r.usable) continue;
+    const std::vector<PointUncertainty>& points = d.runs[k].result.point_uncertainty;
+    if (points.empty()) {
+      h << "<p class=\"note na\">P_B 1-sigma (" << Esc(r.method) << "): "
+        << Esc(internal::NoUncertaintyNote(d.runs[k].result)) << "</p>\n";
+      continue;
+    }
+    h << "<details" << (points.size() <= kOpenRows ? " open" : "") << "><summary>" << Esc(r.method) << ": "
+      << points.size() << " point(s)</summary><table class=\"point-sigma\" id=\"pointsigma-" << stem << "-"
+      << internal::Stem(r.method) << "\"><tr><th>point id</th><th>P_B x [mm]</th><th>y [mm]</th><th>z [mm]</th>"
+         "<th>1-sigma [mm]</th><th>x [mm]</th><th>y [mm]</th><th>z [mm]</th></tr>\n";
+    for (const PointUncertainty& p : points)
+      h << "<tr><td>" << p.point_id << "</td><td>" << Num(1000.0 * p.p_in_world_m.x(), 3) << "</td><td>"
+        << Num(1000.0 * p.p_in_world_m.y(), 3) << "</td><td>" << Num(1000.0 * p.p_in_world_m.z(), 3) << "</td><td>"
+        << Num(1000.0 * p.sigma_m, 4) << "</td><td>" << Num(1000.0 * p.axis_sigma_m.x(), 4) << "</td><td>"
+        << Num(1000.0 * p.axis_sigma_m.y(), 4) << "</td><td>" << Num(1000.0 * p.axis_sigma_m.z(), 4) << "</td></tr>\n";
+    h << "</table></details>\n";
+  }
+}
+
 void DatasetSection(std::ostringstream& h, const evaluation::DatasetComparison& d, const std::string& stem,
                     const std::vector<Plot>& plots, const std::vector<std::string>& svgs, std::set<std::size_t>* placed) {
   const std::vector<MethodRow> rows = internal::MethodRows(d);
@@ -86,21 +120,26 @@ void DatasetSection(std::ostringstream& h, const evaluation::DatasetComparison& 
     const bool is_best = v && b && *v == *b;
     return std::string(is_best ? "<td class=\"best\">" : "<td>") + Opt(v, digits) + "</td>";
   };
-  h << "<table class=\"methods\"><tr><th class=\"l\">method</th><th class=\"l\">input</th><th class=\"l\">status</th>"
-       "<th>" << internal::MountName(d.setup) << " t [mm]</th><th>rotation vector [deg]</th><th>target spread [mm]</th>"
+  h << "<table class=\"methods\" id=\"methods-" << stem << "\"><tr><th class=\"l\">method</th><th class=\"l\">input</th><th class=\"l\">status</th>"
+       "<th>" << internal::MountName(d.setup) << " t [mm]</th><th>rotation vector [deg]</th>"
+       "<th>1-sigma rotation [deg]</th><th>1-sigma t [mm]</th><th>target spread [mm]</th>"
        "<th>fixed-point spread [mm]</th><th>k-fold error [mm]</th><th>error vs truth rot [deg]</th>"
        "<th>error vs truth t [mm]</th><th>rejected</th><th>solver [ms]</th><th>wall [ms]</th></tr>\n";
   for (const MethodRow& r : rows) {
     if (!r.usable) {
       h << "<tr class=\"" << (r.ran ? "bad" : "notrun") << "\"><td class=\"l\">" << Esc(r.method) << "</td><td class=\"l\">"
-        << Esc(r.input) << "</td><td class=\"l\">" << Esc(r.status) << "</td><td class=\"l\" colspan=\"9\">"
+        << Esc(r.input) << "</td><td class=\"l\">" << Esc(r.status) << "</td><td class=\"l\" colspan=\"11\">"
         << Esc(r.message) << "</td><td>" << (r.ran ? Num(r.wall_ms, 2) : "-") << "</td></tr>\n";
       continue;
     }
     h << "<tr><td class=\"l\">" << Esc(r.method) << "</td><td class=\"l\">" << Esc(r.input) << "</td><td class=\"l\">"
       << Esc(r.status) << "</td><td>" << Num(r.t_mm[0], 3) << ", " << Num(r.t_mm[1], 3) << ", " << Num(r.t_mm[2], 3)
       << "</td><td>" << Num(r.rotvec_deg[0], 4) << ", " << Num(r.rotvec_deg[1], 4) << ", " << Num(r.rotvec_deg[2], 4)
-      << "</td>" << cell(r.target_spread_mm, b_ts, 3) << cell(r.point_spread_mm, b_ps, 3)
+      << "</td>"
+      << (r.sigma_rotation_deg ? "<td class=\"sigma\">" + Num(*r.sigma_rotation_deg, 4) + "</td><td class=\"sigma\">" +
+                                     Num(*r.sigma_translation_mm, 3) + "</td>"
+                               : "<td class=\"l sigma na\" colspan=\"2\">" + Esc(r.uncertainty_note) + "</td>")
+      << cell(r.target_spread_mm, b_ts, 3) << cell(r.point_spread_mm, b_ps, 3)
       << (r.crossval_mm ? cell(r.crossval_mm, b_cv, 3) : "<td title=\"" + Esc(r.crossval_note) + "\">-</td>")
       << "<td>" << Opt(r.truth_rotation_deg, 4) << "</td>" << cell(r.truth_translation_mm, b_tt, 3) << "<td>"
       << r.rejected << "</td><td>" << Num(r.solver_ms, 2) << "</td><td>" << Num(r.wall_ms, 2) << "</td></tr>\n";
@@ -108,10 +147,13 @@ void DatasetSection(std::ostringstream& h, const evaluation::DatasetComparison& 
   h << "</table>\n<p class=\"note\">Target spread: distance of each sample's predicted target pose to their mean "
        "(the common residual). Fixed-point spread: the same for every fixed point (board corner or measured point) in the "
     << internal::WorldFrame(d.setup)
-    << " frame. k-fold: calibrate on 4/5 of the samples, predict the fixed points of the rest. Green: best of the column.</p>\n";
+    << " frame. k-fold: calibrate on 4/5 of the samples, predict the fixed points of the rest. 1-sigma: the expected RMS error of the camera mount "
+       "from the method's own covariance (rotation: sqrt(trace) in degrees, translation in millimetres); n/a: the method "
+       "gives none, and why. Green: best of the column.</p>\n";
   for (const MethodRow& r : rows)
     for (const std::string& w : r.warnings) h << "<p class=\"note\">warning (" << Esc(r.method) << "): " << Esc(w) << "</p>\n";
-  // Uncertainty (issue 7): the methods that report a covariance, their 1-sigma of the camera mount.
+  // Uncertainty (issue 7): how each method's 1-sigma of the camera mount was obtained (the numbers
+  // are the table's columns), then the 1-sigma of every fixed point P_B of the fixed-point methods.
   for (const evaluation::MethodRun& run : d.runs) {
     const MountUncertainty& u = run.result.uncertainty;
     if (!run.result.usable() || !u.available) continue;
@@ -119,6 +161,7 @@ void DatasetSection(std::ostringstream& h, const evaluation::DatasetComparison& 
       << " deg, translation " << Num(1000.0 * u.translation_sigma_m, 3) << " mm (noise " << Num(u.noise_sigma, 3)
       << " " << Esc(u.noise_unit) << ", " << u.dof << " dof; " << Esc(u.message) << ")</p>\n";
   }
+  PointUncertaintySection(h, d, rows, stem);
 
   // Rejected samples.
   std::ostringstream rej;

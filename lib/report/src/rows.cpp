@@ -40,6 +40,10 @@ std::vector<std::string> DatasetStems(const CompareReport& report) {
 const char* WorldFrame(Setup setup) { return setup == Setup::kEyeInHand ? "base" : "flange"; }
 const char* MountName(Setup setup) { return setup == Setup::kEyeInHand ? "flange_from_cam" : "base_from_cam"; }
 
+std::string NoUncertaintyNote(const HandEyeResult& result) {
+  return "n/a: " + result.uncertainty.message;
+}
+
 std::vector<MethodRow> MethodRows(const evaluation::DatasetComparison& d) {
   std::vector<MethodRow> rows;
   for (const evaluation::MethodRun& run : d.runs) {
@@ -47,6 +51,7 @@ std::vector<MethodRow> MethodRows(const evaluation::DatasetComparison& d) {
     row.dataset = d.name;
     row.method = run.method;
     row.input = run.input;
+    row.fixed_points = run.input == "fixed points";
     row.ran = run.ran;
     if (!run.ran) {
       row.status = "not-run";
@@ -77,6 +82,12 @@ std::vector<MethodRow> MethodRows(const evaluation::DatasetComparison& d) {
       if (run.truth_error) {
         row.truth_rotation_deg = run.truth_error->rotation_deg;
         row.truth_translation_mm = 1000.0 * run.truth_error->translation_m;
+      }
+      if (r.uncertainty.available) {
+        row.sigma_rotation_deg = r.uncertainty.rotation_sigma_deg;
+        row.sigma_translation_mm = 1000.0 * r.uncertainty.translation_sigma_m;
+      } else {
+        row.uncertainty_note = NoUncertaintyNote(r);
       }
       if (run.point_accuracy && !run.point_accuracy->samples.empty()) {
         row.table2_mean_mm = 1000.0 * run.point_accuracy->mean_distance_m;

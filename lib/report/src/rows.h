@@ -20,6 +20,12 @@ struct MethodRow {
   std::string crossval_note;                 // why there is no crossval_mm
   std::optional<double> truth_rotation_deg, truth_translation_mm;
   std::optional<double> table2_mean_mm, table2_variance_mm2;
+  // 1-sigma of the camera mount (MountUncertainty: sqrt(trace) of the rotation block, degrees, and
+  // of the translation block, millimetres) when the method computed one; else `uncertainty_note`
+  // says why ("n/a: ..."), never a blank or a 0.
+  std::optional<double> sigma_rotation_deg, sigma_translation_mm;
+  std::string uncertainty_note;
+  bool fixed_points = false;                 // input "fixed points": P_B has a 1-sigma (or says why not)
   int rejected = 0;                          // input + solver
   int screening_iterations = 0;
   double solver_ms = 0.0, wall_ms = 0.0;
@@ -27,6 +33,9 @@ struct MethodRow {
 };
 
 std::vector<MethodRow> MethodRows(const evaluation::DatasetComparison& d);
+
+// "n/a: <why>" for a result without a usable covariance (its MountUncertainty::message).
+std::string NoUncertaintyNote(const HandEyeResult& result);
 
 // The P_B statistics a run carries: point_accuracy (against the true point) when there is one,
 // else point_fluctuation (against the mean of the predictions); nullptr when neither has samples.

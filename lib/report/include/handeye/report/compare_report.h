@@ -10,6 +10,7 @@
 //   methods.csv           one row per dataset and method
 //   table2.csv            seed 000 Table 2: distance of each test sample's P_B per method
 //   agreement.csv         pairwise differences between methods' camera mounts
+//   point_uncertainty.csv 1-sigma of every fixed point P_B (fixed-point methods)
 //   rejected.csv          every rejected sample with its stage and reason
 //   montecarlo.csv        Monte Carlo statistics per method and noise level (when run)
 //   repeatability.csv     repeatability tables (when given)
@@ -100,6 +101,9 @@ void WriteCompareReport(const CompareReport& report, const std::string& dir);
 std::string MethodsCsv(const CompareReport& report);
 std::string Table2Csv(const CompareReport& report);
 std::string AgreementCsv(const CompareReport& report);
+// Every fixed point's 1-sigma (fixed-point methods that computed one): dataset, method, point id,
+// P_B and its sqrt(trace) and per-axis sigmas, millimetres.
+std::string PointUncertaintyCsv(const CompareReport& report);
 std::string RejectedCsv(const CompareReport& report);
 std::string MonteCarloCsv(const evaluation::MonteCarloResult& mc);
 std::string RepeatabilityCsv(const CompareReport& report);
