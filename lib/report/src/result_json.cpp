@@ -88,6 +88,28 @@ nlohmann::json ScreeningToJson(const std::vector<ScreeningIteration>& iterations
   return out;
 }
 
+nlohmann::json ReprojectionOptionsToJson(const ReprojectionOptions& o) {
+  constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+  nlohmann::json robot = {{"modelled", o.robot_noise}};
+  if (o.robot_noise) {
+    robot["model"] = ToString(o.robot_noise_model);
+    robot["frame"] = ToString(o.robot_noise_frame);
+    robot["rotation_sigma_deg"] = o.robot_rotation_sigma_rad * kDegPerRad;
+    robot["translation_sigma_mm"] = 1000.0 * o.robot_translation_sigma_m;
+    robot["rotation_sigma"] = o.robot_rotation_sigma_rad > 0.0 ? "known (per axis)" : "estimated";
+    robot["translation_sigma"] = o.robot_translation_sigma_m > 0.0 ? "known (per axis)" : "estimated";
+    robot["settle_fraction"] = o.settle_fraction;
+    robot["max_noise_iterations"] = o.max_noise_iterations;
+    robot["noise_tolerance"] = o.noise_tolerance;
+  }
+  return {{"loss", ToString(o.loss)},
+          {"loss_scale_px", o.loss_scale_px},
+          {"refine_intrinsics", o.refine_intrinsics},
+          {"robot_noise", robot},
+          {"max_iterations", o.max_iterations},
+          {"step_tolerance", o.step_tolerance}};
+}
+
 nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
   nlohmann::json j;
   j["method"] = r.method;

@@ -28,5 +28,10 @@ nlohmann::json ScreeningToJson(const std::vector<ScreeningIteration>& iterations
 // {"available": false, "message": ...} otherwise.
 nlohmann::json UncertaintyToJson(const MountUncertainty& uncertainty);
 nlohmann::json ResultToJson(const HandEyeResult& result, const RunContext& context);
+// The options a reprojection run used (docs/METHOD_REPROJECTION.md), in the units of the command
+// line: robust loss and scale [px], intrinsics refinement, the robot pose noise model (on/off,
+// model, frame, known 1-sigma per axis in degrees and millimetres, 0 = estimated), settle
+// fraction and the iteration limits. `handeye calibrate` writes it as "reprojection_options".
+nlohmann::json ReprojectionOptionsToJson(const ReprojectionOptions& options);
 
 }  // namespace handeye::report
