@@ -41,6 +41,40 @@ TEST(Cli, MethodsListsEveryRegisteredMethodWithItsInput) {
   EXPECT_NE(r.out.find("needs:"), std::string::npos);
 }
 
+// `handeye methods` says for every method whether it reports an uncertainty (MethodInfo::uncertainty),
+// and the claim holds: on the bundled noisy dataset every usable method that claims one has
+// uncertainty.available in its result.json and every other has not. reprojection cannot run there
+// (no images); its claim is checked by ReprojectionCli.PandaResultCarriesItsUncertainty.
+TEST(Cli, MethodsSaysWhichMethodsReportAnUncertaintyAndTheyDo) {
+  const test::CliRun list = RunCli({"methods"});
+  ASSERT_EQ(list.code, 0);
+  for (const MethodInfo& m : Methods()) {
+    SCOPED_TRACE(m.name);
+    const std::size_t at = list.out.find(m.name + "\n");
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t line = list.out.find("  uncertainty: ", at);
+    ASSERT_NE(line, std::string::npos);
+    const std::string text = list.out.substr(line, list.out.find('\n', line) - line);
+    if (m.uncertainty.empty()) EXPECT_NE(text.find("none"), std::string::npos) << text;
+    else EXPECT_NE(text.find(m.uncertainty), std::string::npos) << text;
+  }
+  const std::string out = test::ScratchDir("cli_methods_uncertainty") + "/out";
+  const test::CliRun cal = RunCli({"calibrate", "--dataset", test::BundledDatasetDir("sim-eye-in-hand"), "--out", out});
+  ASSERT_EQ(cal.code, 0) << cal.err;
+  int with = 0, without = 0;
+  for (const MethodInfo& m : Methods()) {
+    if (m.needs_plan) continue;  // not in --method all
+    SCOPED_TRACE(m.name);
+    const nlohmann::json j = test::ReadJson(out + "/" + m.name + "/result.json");
+    if (!j.at("usable").get<bool>()) continue;
+    const bool available = j.at("uncertainty").at("available").get<bool>();
+    EXPECT_EQ(available, !m.uncertainty.empty()) << j.at("uncertainty");
+    (available ? with : without) += 1;
+  }
+  EXPECT_EQ(with, 3);       // yang2025, method-b, closed-loop
+  EXPECT_GE(without, 8);    // the AX = XB methods and method-a
+}
+
 // Noise-free simulated dataset through the whole command: every method within 1e-9 of truth.yaml,
 // read back from the files a user gets (result.json and the ViSP eMc.yaml).
 void CheckNoiseFreeRoundTrip(const std::string& setup) {

@@ -37,6 +37,16 @@ MethodInfo OpenCv(const char* name, const char* description, OpenCvMethod method
           nullptr, nullptr};
 }
 
+// `method` with the line `handeye methods` prints about its uncertainty (MethodInfo::uncertainty).
+MethodInfo WithUncertainty(MethodInfo method, const char* uncertainty) {
+  method.uncertainty = uncertainty;
+  return method;
+}
+
+constexpr const char* kPointUncertainty =
+    "1-sigma of X and of every P_B: sigma^2 (J^T J)^-1 at the optimum, sigma from the residuals "
+    "(docs/METHOD_YANG2025.md section 9)";
+
 std::vector<MethodInfo> GuardAll(std::vector<MethodInfo> methods) {
   for (MethodInfo& m : methods) m = GuardedMethod(std::move(m));
   return methods;
@@ -58,15 +68,15 @@ const std::vector<MethodInfo>& Methods() {
        kPoseInput, "uses all n(n-1)/2 pose pairs: slow beyond ~100 samples",
        MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveVisp(s, o); },
        nullptr, nullptr},
-      FixedPoint("yang2025",
+      WithUncertainty(FixedPoint("yang2025",
                  "Yang et al. 2025 fixed point as printed: eq. (10) + SVD + Gram-Schmidt, Z-score "
                  "screening (|Z|>3, 2 mm range), LM over (q, t)",
                  kPointInput,
                  "order-dependent with noise; the Z-score rule cannot remove two equal outliers "
                  "among 20 (docs/METHOD_YANG2025.md)",
-                 &SolveYang2025),
-      FixedPoint("method-b", "Yang et al. 2025 Method B: eq. (10) + SVD + LM, no screening",
-                 kPointInput, "no outlier screening; order-dependent with noise", &SolveMethodB),
+                 &SolveYang2025), kPointUncertainty),
+      WithUncertainty(FixedPoint("method-b", "Yang et al. 2025 Method B: eq. (10) + SVD + LM, no screening",
+                 kPointInput, "no outlier screening; order-dependent with noise", &SolveMethodB), kPointUncertainty),
       FixedPoint("method-a",
                  "Yang et al. 2025 Method A (after Xu et al. 2019): Kronecker least squares of "
                  "AX = XB + LM",
@@ -74,13 +84,13 @@ const std::vector<MethodInfo>& Methods() {
                  "sample)",
                  "no outlier screening; the points are used only for the common residual",
                  &SolveMethodA, /*needs_target_poses=*/true),
-      FixedPoint("closed-loop",
+      WithUncertainty(FixedPoint("closed-loop",
                  "fixed point, order-free: joint linear solve, SO(3) projection, noise-weighted LM "
                  "on SO(3), leave-one-out chi-square screening; every point id at once",
                  kPointInput,
                  "weights from SolverOptions::fixed_point (depth_sigma_at_1m_m, pixel_sigma_px, "
                  "focal_px); needs 5 samples for one point",
-                 &SolveClosedLoop),
+                 &SolveClosedLoop), kPointUncertainty),
       GridMethodInfo("grid", GridRotationFrom::kRegistration, GridPositionFrom::kTwoPoint, GridCompensation::kNone),
       GridMethodInfo("grid-directions-circle", GridRotationFrom::kDirections, GridPositionFrom::kCircle, GridCompensation::kNone),
       GridMethodInfo("grid-directions-two-point", GridRotationFrom::kDirections, GridPositionFrom::kTwoPoint, GridCompensation::kNone),
@@ -96,13 +106,15 @@ const std::vector<MethodInfo>& Methods() {
        kPoseInput, "pairs: all up to 200 samples, else star + consecutive (SolverOptions::motion_pairs)",
        MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolvePark(s, o); },
        nullptr, nullptr},
-      {"reprojection",
+      WithUncertainty({"reprojection",
        "maximum likelihood: camera and target mounts from the reprojection error of every corner, "
        "LM from the best of tsai/park, optional Huber/Cauchy loss, 1-sigma covariance",
        "robot poses + chessboard images (every corner detected) + intrinsics",
        "needs the images: not available from pose_cPo files alone (docs/METHOD_REPROJECTION.md)",
        MethodInput::kCorners, true, nullptr, nullptr,
        [](const CornerDataset& d, const SolverOptions& o) { return SolveReprojection(d, o); }},
+       "1-sigma of X: sigma^2 (J^T J)^-1 at the optimum, robot stations eliminated, pixel and robot "
+       "noise estimated from the residuals (docs/METHOD_REPROJECTION.md, Uncertainty)"),
   });
   return methods;
 }

@@ -11,6 +11,10 @@ Runner AddMethods(CLI::App& app) {
     for (const MethodInfo& m : Methods()) {
       out << m.name << "\n  " << m.description << "\n  needs: " << m.needs << "\n";
       if (!m.notes.empty()) out << "  note: " << m.notes << "\n";
+      out << "  uncertainty: "
+          << (m.uncertainty.empty() ? "none (no covariance is computed; result.json uncertainty.available is false)"
+                                    : m.uncertainty)
+          << "\n";
     }
     return kExitOk;
   };

@@ -31,6 +31,10 @@ struct MethodInfo {
   // The method needs a planned motion set (seed 002 grid: pure translations and rotations about the
   // flange origin); `--method all` leaves it out, since random stations never fit it.
   bool needs_plan = false;
+  // What uncertainty the method reports (HandEyeResult::uncertainty, and point_uncertainty for the
+  // fixed-point methods), one line for `handeye methods`; empty: none (uncertainty.available stays
+  // false and the report prints "n/a").
+  std::string uncertainty = {};
 };
 
 // Every entry's solve function is wrapped by GuardedMethod.
