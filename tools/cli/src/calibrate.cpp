@@ -103,13 +103,20 @@ struct ReprojectionFlags {
     o->loss_scale_px = loss_scale_px;
     o->refine_intrinsics = refine_intrinsics;
     o->robot_noise = !exact_robot_poses;
+    // The names are the library's ToString, so the flag and result.json spell them alike.
     bool model_ok = false, frame_ok = false;
-    for (RobotNoiseModel m : {RobotNoiseModel::kIsotropic, RobotNoiseModel::kPerAxis, RobotNoiseModel::kFullCovariance})
-      if (robot_noise_model == ToString(m)) o->robot_noise_model = m, model_ok = true;
+    for (RobotNoiseModel m : {RobotNoiseModel::kIsotropic, RobotNoiseModel::kPerAxis, RobotNoiseModel::kFullCovariance}) {
+      if (robot_noise_model != ToString(m)) continue;
+      o->robot_noise_model = m;
+      model_ok = true;
+    }
     if (!model_ok)
       throw InputError("--robot-noise-model " + robot_noise_model + ": expected isotropic, per-axis or full-covariance");
-    for (RobotNoiseFrame f : {RobotNoiseFrame::kHand, RobotNoiseFrame::kWorld})
-      if (robot_noise_frame == ToString(f)) o->robot_noise_frame = f, frame_ok = true;
+    for (RobotNoiseFrame f : {RobotNoiseFrame::kHand, RobotNoiseFrame::kWorld}) {
+      if (robot_noise_frame != ToString(f)) continue;
+      o->robot_noise_frame = f;
+      frame_ok = true;
+    }
     if (!frame_ok) throw InputError("--robot-noise-frame " + robot_noise_frame + ": expected hand or world");
     check_value("--robot-rotation-sigma-deg", robot_rotation_sigma_deg, "degrees per axis; 0: estimated from the data");
     check_value("--robot-translation-sigma-mm", robot_translation_sigma_mm, "millimetres per axis; 0: estimated from the data");
