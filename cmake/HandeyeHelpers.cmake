@@ -28,6 +28,12 @@ function(handeye_set_warnings target)
   endif()
 endfunction()
 
+# HANDEYE_TEST_PER_BINARY (scripts/sanitize.sh sets it): one ctest test per test binary, all of
+# its cases in one process, instead of one process per case. An instrumented process takes 0.5 s
+# to start (AddressSanitizer with the 270 shared libraries that ViSP and OpenCV load), which over
+# 600 cases is 5 minutes of CPU; per binary it is 100 starts.
+option(HANDEYE_TEST_PER_BINARY "Register each test binary as one ctest test" OFF)
+
 # handeye_add_test(NAME <layer>/<name> SOURCES ... DEPS ...)
 # Test binaries get HANDEYE_SHARED_DATASETS (../shared/datasets next to the checkout) and
 # HANDEYE_BUNDLED_DATASETS (datasets/ of this repository) as compile definitions.
@@ -37,6 +43,11 @@ function(handeye_add_test)
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_DEPS} handeye_test_support GTest::gtest)
   handeye_set_warnings(${target})
-  gtest_discover_tests(${target} TEST_PREFIX "${ARG_NAME}." DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS unit)
+  if(HANDEYE_TEST_PER_BINARY)
+    add_test(NAME ${ARG_NAME} COMMAND ${target})
+    set_tests_properties(${ARG_NAME} PROPERTIES LABELS unit)
+  else()
+    gtest_discover_tests(${target} TEST_PREFIX "${ARG_NAME}." DISCOVERY_TIMEOUT 60
+                         PROPERTIES LABELS unit)
+  endif()
 endfunction()

@@ -17,6 +17,9 @@ export CCACHE_BASEDIR="$(pwd)" CCACHE_NOHASHDIR=1
 launcher=()
 if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 
+# HANDEYE_TEST_PER_BINARY: one ctest test per test binary (cmake/HandeyeHelpers.cmake), since an
+# instrumented process takes half a second to start. The statistical tests run fewer trials in
+# this build, with bounds derived for the count they run (tests/support/include/handeye/test/budget.h).
 # No -Werror here: the normal build (scripts/build.sh, gcc) keeps -Werror with every warning; this
 # build exists to run the tests under the sanitizers, not to judge another compiler's warnings.
 cxx=${CXX:-clang++-14}
@@ -25,7 +28,7 @@ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DHANDEYE_WARNINGS_AS_ERRORS=OFF "${launcher[@]}" >/dev/null
+  -DHANDEYE_WARNINGS_AS_ERRORS=OFF -DHANDEYE_TEST_PER_BINARY=ON "${launcher[@]}" >/dev/null
 # SANITIZE_DEADLINE (seconds since the epoch; .ci/run sets it from CI's 25-minute limit): the build
 # and the tests stop there. A test that ran and failed, or a sanitizer report, fails this script
 # as always; what the deadline cut off is listed by name, and then the script exits 0, because
@@ -53,22 +56,12 @@ export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
 # ctest starts the longest tests first when it knows their costs; a clean checkout does not, so
 # it gets the costs measured in a full run (scripts/sanitize-costs.txt; ctest updates its own copy).
 cost=build-asan/Testing/Temporary/CTestCostData.txt
-if [ ! -s "$cost" ] || [ "$(wc -l < "$cost")" -lt 100 ]; then
+if [ ! -s "$cost" ] || [ "$(wc -l < "$cost")" -lt "$(wc -l < scripts/sanitize-costs.txt)" ]; then
   mkdir -p "$(dirname "$cost")" && cp scripts/sanitize-costs.txt "$cost"
-fi
-# Under a deadline (CI), the tests in scripts/sanitize-ci-skip.txt are left out and named: Monte
-# Carlo and real-data statistics whose instrumented run alone exceeds CI's budget (each over 12
-# minutes of CPU under the sanitizers). The full run, without a deadline, runs them too.
-skip=()
-if [ -n "$deadline" ]; then
-  skip_regex=$(grep -vE '^(#|$)' scripts/sanitize-ci-skip.txt | paste -sd'|')
-  skip=(-E "$skip_regex")
-  echo "sanitize.sh: under the deadline, not run here (bash scripts/sanitize.sh runs them):"
-  grep -vE '^(#|$)' scripts/sanitize-ci-skip.txt | sed 's/^/  skipped: /'
 fi
 log=build-asan/sanitize-ctest.log
 set +e
-timeout -s KILL "$(left)" ctest --test-dir build-asan --output-on-failure -j2 "${skip[@]}" "$@" 2>&1 | tee "$log"
+timeout -s KILL "$(left)" ctest --test-dir build-asan --output-on-failure -j2 "$@" 2>&1 | tee "$log"
 rc=${PIPESTATUS[0]}
 set -e
 if [ $rc = 124 ] || [ $rc = 137 ]; then
@@ -78,7 +71,7 @@ if [ $rc = 124 ] || [ $rc = 137 ]; then
   fi
   ran=$(grep -cE 'Test +#[0-9]+: .* Passed' "$log" || true)
   echo "sanitize.sh: tests cut off by the deadline (every test that finished, $ran, passed):" >&2
-  ctest --test-dir build-asan -N "${skip[@]}" "$@" | grep -oE 'Test +#[0-9]+: [^ ]+' | sed 's/Test *#[0-9]*: //' | sort > "$log.all"
+  ctest --test-dir build-asan -N "$@" | grep -oE 'Test +#[0-9]+: [^ ]+' | sed 's/Test *#[0-9]*: //' | sort > "$log.all"
   grep -oE 'Test +#[0-9]+: [^ ]+ \.+ *Passed' "$log" | sed -E 's/Test *#[0-9]*: ([^ ]+).*/\1/' | sort > "$log.passed"
   comm -23 "$log.all" "$log.passed" | sed 's/^/  not finished: /' >&2
   incomplete "$ran tests passed; the rest were cut off by the deadline"

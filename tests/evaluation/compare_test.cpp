@@ -3,10 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "handeye/evaluation/monte_carlo.h"
 #include "handeye/sim/scene.h"
+#include "handeye/test/budget.h"
 #include "handeye/test/seed.h"
 
 namespace handeye::evaluation {
@@ -142,7 +144,7 @@ TEST(StatsOf, MedianAndPercentileInterpolateBetweenOrderStatistics) {
 
 TEST(RunMonteCarlo, DeterministicBoundScalesWithNoiseAndStatisticsAreOrdered) {
   MonteCarloOptions o;
-  o.trials = 4;
+  o.trials = test::Trials(4, 2);  // 2 under the sanitizers (test/budget.h): 150 s there instead of 300
   o.noise_levels = {0.5, 1.0};
   o.scene.outlier_count = 0;
   o.seed = test::TestSeed();
@@ -150,26 +152,27 @@ TEST(RunMonteCarlo, DeterministicBoundScalesWithNoiseAndStatisticsAreOrdered) {
   const std::vector<const MethodInfo*> methods = {FindMethod("opencv-park"), FindMethod("method-b"),
                                                   FindMethod("reprojection")};
   int calls = 0;
-  const MonteCarloResult r = RunMonteCarlo(methods, o, [&](const Progress& p) { ++calls; EXPECT_EQ(p.total, 8); });
-  EXPECT_EQ(calls, 8);
+  const MonteCarloResult r = RunMonteCarlo(methods, o, [&](const Progress& p) { ++calls; EXPECT_EQ(p.total, 2 * o.trials); });
+  EXPECT_EQ(calls, 2 * o.trials);
   ASSERT_EQ(r.methods.size(), 3u);
   ASSERT_EQ(r.levels.size(), 2u);
   ASSERT_EQ(r.cells.size(), 6u);
   for (const MonteCarloCell& c : r.cells) {
     SCOPED_TRACE(c.method + " at " + std::to_string(c.noise_level));
-    EXPECT_EQ(c.trials, 4);
+    EXPECT_EQ(c.trials, o.trials);
     EXPECT_EQ(c.failed, 0) << c.first_failure;
-    EXPECT_EQ(c.rotation_deg.count, 4);
+    EXPECT_EQ(c.rotation_deg.count, o.trials);
     EXPECT_LE(c.rotation_deg.median, c.rotation_deg.p95);
     EXPECT_LE(c.rotation_deg.p95, c.rotation_deg.max);
     EXPECT_GT(c.translation_mm.median, 0.0);
   }
   // The bound is linear in the noise sigmas (all scale together; the 1e-6 m floor is 3 orders
   // below the 0.25 mm depth sigma at 0.3 m of level 0.5), and the scenes of a level depend only on
-  // the seed, so level 1 doubles level 0.5 up to the scene differences between levels: 20 %.
-  ASSERT_EQ(r.levels[0].crb_trials, 4);
+  // the seed, so level 1 doubles level 0.5 up to the scene differences between levels: 20 % for
+  // the mean over 4 scenes, sqrt(2) times that over 2.
+  ASSERT_EQ(r.levels[0].crb_trials, o.trials);
   const double ratio = r.levels[1].crb_translation_mm / r.levels[0].crb_translation_mm;
-  EXPECT_NEAR(ratio, 2.0, 0.4);
+  EXPECT_NEAR(ratio, 2.0, 0.4 * std::sqrt(4.0 / o.trials));
   const MonteCarloResult again = RunMonteCarlo(methods, o);
   EXPECT_EQ(again.cells[3].translation_errors_mm, r.cells[3].translation_errors_mm);
 

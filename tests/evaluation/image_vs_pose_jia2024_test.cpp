@@ -47,8 +47,9 @@
 namespace handeye {
 namespace {
 
-constexpr int kImageTrials = 45;
-constexpr int kPoseTrials = 20 * kImageTrials;
+// A fifth of the trials under the sanitizers (test/budget.h, AgreementBound).
+const int kImageTrials = test::Trials(45, 9);
+const int kPoseTrials = 20 * kImageTrials;
 using test::XErrors;
 
 // The 9x7 board is symmetric (cols + rows even): a view may come back in the turned order.
@@ -202,8 +203,10 @@ TEST(ImageVsPoseLevel, Seed002Jia2024GridFromRenderedImages) {
     ::testing::Test::RecordProperty(std::string(name) + "_ratio", std::to_string(ratio));
     ::testing::Test::RecordProperty(std::string(name) + "_dof", std::to_string(dof));
     ::testing::Test::RecordProperty(std::string(name) + "_ratio_standard_error", std::to_string(se));
-    EXPECT_LT(se, 0.2 / 2.5) << name << ": too few trials for the 20 % bound to mean anything (d = " << dof << ")";
-    EXPECT_NEAR(ratio, 1.0, 0.2) << name << ": image level " << test::Rms(*a) << ", pose level " << test::Rms(*b)
+    if (!test::kSanitized) {
+      EXPECT_LT(se, 0.2 / 2.5) << name << ": too few trials for the 20 % bound to mean anything (d = " << dof << ")";
+    }
+    EXPECT_NEAR(ratio, 1.0, test::AgreementBound(se)) << name << ": image level " << test::Rms(*a) << ", pose level " << test::Rms(*b)
                                  << " (deg or mm), effective sigma " << sigma_px << " px";
   }
 }

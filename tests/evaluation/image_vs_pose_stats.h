@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "handeye/geometry/pose.h"
+#include "handeye/test/budget.h"
 
 namespace handeye::test {
 
@@ -43,6 +44,15 @@ inline double EffectiveDof(const std::vector<Eigen::Vector3d>& e) {
 inline double RatioStandardError(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
   const double d = EffectiveDof(b);
   return std::sqrt(1.0 / (2.0 * a.size() * d) + 1.0 / (2.0 * b.size() * d));
+}
+
+// The agreement bound on |image / pose - 1|. Normal build: 20 %, with the tests asserting the
+// standard error of the ratio below 8 %, so the bound is at least 2.5 standard errors. Under the
+// sanitizers (test/budget.h) a fifth of the trials run, the standard error is larger, and the
+// bound is 2.5 standard errors of what ran (never below 20 %): the same test, at the power that
+// the trial count gives.
+inline double AgreementBound(double ratio_standard_error) {
+  return kSanitized ? std::max(0.2, 2.5 * ratio_standard_error) : 0.2;
 }
 
 // Effective noise per view: the RMS of the measured errors of each view (pixel error per axis, or

@@ -58,8 +58,10 @@ void ExpectAgree(const std::string& label, const XErrors& img, const XErrors& po
     ::testing::Test::RecordProperty(key + "_ratio", std::to_string(ratio));
     ::testing::Test::RecordProperty(key + "_dof", std::to_string(dof));
     ::testing::Test::RecordProperty(key + "_ratio_standard_error", std::to_string(se));
-    EXPECT_LT(se, 0.2 / 2.5) << key << ": too few trials for the 20 % bound to mean anything (d = " << dof << ")";
-    EXPECT_NEAR(ratio, 1.0, 0.2) << key << ": image level " << test::Rms(*a) << ", pose level " << test::Rms(*b)
+    if (!test::kSanitized) {
+      EXPECT_LT(se, 0.2 / 2.5) << key << ": too few trials for the 20 % bound to mean anything (d = " << dof << ")";
+    }
+    EXPECT_NEAR(ratio, 1.0, test::AgreementBound(se)) << key << ": image level " << test::Rms(*a) << ", pose level " << test::Rms(*b)
                                  << " (deg or mm)";
   }
 }
@@ -73,7 +75,9 @@ TEST(ImageVsPoseLevel, Seed000DepthScenarioMethodB) {
   // screening) so that both levels solve the same least-squares problem. The error of X comes
   // almost only from the depth (0.7 sigma_z = 1.75 mm at 0.5 m against 0.009 px of corner noise).
   // K = 70, M = 5 K: at d = 1.6 the standard error is 7.3 %.
-  constexpr int kImageTrials = 70, kPoseTrials = 5 * kImageTrials, kFrames = 5;
+  // A fifth of the trials under the sanitizers (test/budget.h, AgreementBound).
+  const int kImageTrials = test::Trials(70, 14), kPoseTrials = 5 * kImageTrials;
+  constexpr int kFrames = 5;
   sim::Yang2025Options o;
   o.train_samples = 8;
   o.test_samples = 0;
@@ -189,7 +193,7 @@ TEST(ImageVsPoseLevel, PlainEyeInHandScenePark) {
   // detection of every view is subtracted from the same trials' detections ("debiased": paired,
   // the same noise) and solved again, and the error of X that the bias causes on its own (the
   // noise-free views, solved) must raise the expected RMS by less than 10 %.
-  constexpr int kImageTrials = 90, kPoseTrials = 10 * kImageTrials;
+  const int kImageTrials = test::Trials(90, 18), kPoseTrials = 10 * kImageTrials;  // test/budget.h
   sim::SceneOptions o;
   o.samples = 8;
   o.camera = sim::DefaultCamera();

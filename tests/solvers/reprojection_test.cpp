@@ -11,6 +11,7 @@
 #include "handeye/sim/scene.h"
 #include "handeye/solvers/registry.h"
 #include "handeye/solvers/reprojection.h"
+#include "handeye/test/budget.h"
 #include "handeye/test/matchers.h"
 #include "handeye/test/scene_samples.h"
 #include "handeye/test/seed.h"
@@ -153,12 +154,18 @@ TEST(Reprojection, NoiseEstimateAndUncertaintyFollowTheInjectedNoise) {
   EXPECT_NEAR(r2.uncertainty.translation_sigma_m / r.uncertainty.translation_sigma_m, 2.0, 0.05);
 }
 
+// Trials of the two robot-noise Monte Carlo tests below (the tolerances are 4 standard errors of
+// a 30-trial RMS, 4 x 7.5 % = 0.3).
+constexpr int kRobotNoiseTrials = 30;
+
 // Robot pose noise (sim::NoiseOptions, the model of docs/METHOD_REPROJECTION.md: R = R_true Exp(w),
 // t = t_true + dt): the default estimates it and is more accurate than the pixel-only likelihood,
 // whose 1-sigma (pixel noise only) is then far too small, while the default's covers the error.
 TEST(Reprojection, RobotPoseNoiseIsEstimatedAndCoveredByTheReportedSigma) {
   std::mt19937_64 rng(test::TestSeed());
-  constexpr int kTrials = 30;
+  // 10 under the sanitizers (test/budget.h); the bounds below grow with the standard error.
+  const int kTrials = test::Trials(kRobotNoiseTrials, 10);
+  const double slack = test::ExtraSlack(kTrials, kRobotNoiseTrials, 3, 4.0);
   double sq_default = 0.0, sq_exact = 0.0, sigma_default = 0.0, sigma_exact = 0.0;
   for (int trial = 0; trial < kTrials; ++trial) {
     Pose truth;
@@ -185,7 +192,7 @@ TEST(Reprojection, RobotPoseNoiseIsEstimatedAndCoveredByTheReportedSigma) {
   // The RMS of 30 trials of a 3-dof error has a relative standard error of 1/sqrt(2 * 90) = 7.5 %:
   // the reported 1-sigma within 30 % (4 of those) of the empirical RMS.
   EXPECT_LT(rms_default, rms_exact);
-  EXPECT_NEAR(rep_default / rms_default, 1.0, 0.3);
+  EXPECT_NEAR(rep_default / rms_default, 1.0, 0.3 + slack);
   // The pixel-only 1-sigma ignores the robot's error: well below its own empirical RMS.
   EXPECT_LT(rep_exact, 0.5 * rms_exact);
 }
@@ -205,7 +212,8 @@ class RobotNoiseModels : public ::testing::TestWithParam<NoiseModelCase> {};
 
 TEST_P(RobotNoiseModels, EstimateTheRobotNoiseAndCoverTheError) {
   std::mt19937_64 rng(test::TestSeed());
-  constexpr int kTrials = 30;
+  const int kTrials = test::Trials(kRobotNoiseTrials, 10);  // as above
+  const double slack = test::ExtraSlack(kTrials, kRobotNoiseTrials, 3, 4.0);
   double sq = 0.0, sq_exact = 0.0, sigma = 0.0;
   SolverOptions options;
   options.reprojection.robot_noise_model = GetParam().model;
@@ -235,10 +243,10 @@ TEST_P(RobotNoiseModels, EstimateTheRobotNoiseAndCoverTheError) {
     // biased low (by (m - 1) / m for a sample covariance and more for the parameters the stations
     // share with X and W), so the reported sigma is allowed down to 0.6 (measured: 0.84; the
     // test records rms_mm and sigma_mm, `--gtest_output=xml:FILE`).
-    EXPECT_GT(reported / rms, 0.6);
-    EXPECT_LT(reported / rms, 1.3);
+    EXPECT_GT(reported / rms, 0.6 - slack);
+    EXPECT_LT(reported / rms, 1.3 + slack);
   } else {
-    EXPECT_NEAR(reported / rms, 1.0, 0.3);
+    EXPECT_NEAR(reported / rms, 1.0, 0.3 + slack);
   }
 }
 

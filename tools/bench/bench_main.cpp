@@ -97,6 +97,10 @@ int MaxSamples(const std::string& name) {
 
 void RegisterAll() {
   for (const MethodInfo& m : Methods()) {
+    // The space-grid methods (seed 002) need their planned motions (pure translations, then
+    // rotations about one point), which the random scene is not: they would only time how long
+    // they take to refuse it (at 1e5 samples, more than 15 minutes).
+    if (m.needs_plan) continue;
     benchmark::internal::Benchmark* b =
         benchmark::RegisterBenchmark(m.name.c_str(), [&m](benchmark::State& s) { Run(s, &m); });
     b->Unit(benchmark::kMillisecond);
