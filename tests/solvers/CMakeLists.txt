@@ -22,3 +22,5 @@ handeye_add_test(NAME solvers/opencv_park_pnp SOURCES opencv_park_pnp_test.cpp
                  DEPS handeye::solvers handeye::sim handeye::detection)
 handeye_add_test(NAME solvers/fixed_point_uncertainty SOURCES fixed_point_uncertainty_test.cpp
                  DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/fixed_point_shared_error SOURCES fixed_point_shared_error_test.cpp
+                 DEPS handeye::solvers handeye::sim)

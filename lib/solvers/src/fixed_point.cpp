@@ -369,14 +369,135 @@ bool DeletionChiSquare(const std::vector<FixedPointSample>& samples, std::size_t
   return std::isfinite(*stat);
 }
 
+// The per-sample shared error of the unweighted problem, by the method of moments
+// (docs/METHOD_YANG2025.md section 9). With r_ik the residual of point k of sample i (camera frame),
+// rbar_i its mean over the m_i points of the sample, N observations, G samples and K points:
+//   W = sum_ik |r_ik - rbar_i|^2        E[W] = sigma_w^2 df_w,              df_w = 3 (N - G - K)
+//   B = sum_i m_i rbar_i rbar_i^T       E[B] = n0 Sigma_b + (df_b / 3) sigma_w^2 I,  df_b = 3 (G - 2)
+// with n0 = (N - sum m_i^2 / N) (G - 2) / (G - 1) (the one-way ANOVA n0 of unequal group sizes).
+// The points P_B take one mean per point (3 (K - 1) within dof and 3 between), the translation of X
+// a camera-frame mean per sample (3 between dof), its rotation 3 within dof: df_w + df_b = 3 N - 6
+// - 3 K, the dof of the iid estimate. Exact for the balanced case with the hand rotations at the
+// identity; Sigma_b is then clipped to positive semi-definite (a negative eigenvalue is sampling
+// noise of a small or absent shared error).
+struct SharedError {
+  bool identifiable = false;
+  std::string why;
+  double sigma_w2 = 0.0;
+  Eigen::Matrix3d sigma_b = Eigen::Matrix3d::Zero();
+  int df_w = 0, df_b = 0, samples = 0;
+};
+
+std::map<std::size_t, std::vector<std::size_t>> ObservationsBySample(const Problem& problem) {
+  std::map<std::size_t, std::vector<std::size_t>> by_sample;
+  for (std::size_t j = 0; j < problem.obs.size(); ++j) by_sample[problem.obs[j].sample].push_back(j);
+  return by_sample;
+}
+
+SharedError SharedSampleError(const Problem& problem, const FitResult& fit) {
+  SharedError s;
+  const auto by_sample = ObservationsBySample(problem);
+  const int n = static_cast<int>(problem.obs.size());
+  const int g = static_cast<int>(by_sample.size());
+  s.samples = g;
+  s.df_w = 3 * (n - g - problem.num_slots());
+  s.df_b = 3 * (g - 2);
+  if (s.df_w <= 0 || s.df_b <= 0) {
+    s.why = "too few points per sample to separate a shared error (" + std::to_string(s.df_w) +
+            " within-sample dof)";
+    return s;
+  }
+  double w = 0.0, sum_m2 = 0.0;
+  Eigen::Matrix3d b = Eigen::Matrix3d::Zero();
+  for (const auto& [sample, list] : by_sample) {
+    std::vector<Eigen::Vector3d> r;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t j : list) {
+      const Observation& o = problem.obs[j];
+      r.push_back(o.whiten * (Predict(o, fit.state) - o.p_in_cam));
+      mean += r.back();
+    }
+    const double m = static_cast<double>(list.size());
+    mean /= m;
+    for (const Eigen::Vector3d& v : r) w += (v - mean).squaredNorm();
+    b += m * mean * mean.transpose();
+    sum_m2 += m * m;
+  }
+  s.sigma_w2 = w / s.df_w;
+  const double n0 = (n - sum_m2 / n) * (g - 2.0) / (g - 1.0);
+  const Eigen::Matrix3d raw = (b - (s.df_b / 3.0) * s.sigma_w2 * Eigen::Matrix3d::Identity()) / n0;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (raw + raw.transpose()));
+  s.sigma_b = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
+              eig.eigenvectors().transpose();
+  s.identifiable = std::isfinite(s.sigma_w2) && s.sigma_b.allFinite();
+  if (!s.identifiable) s.why = "the residuals are not finite";
+  return s;
+}
+
+// The shared-error part of H^-1 J^T V J H^-1, V = sigma_w^2 I + per sample 1 1^T (x) Sigma_b.
+// With A = [I, -B] the X rows of H^-1 times S (B_k = Hxp_k Hpp_k^-1) and C_i = A J_i^T (1 (x) I)
+// = sum over the sample's points of (J_x^T - B_k J_p^T) L^-1 (6x3; L^-1 = I unweighted):
+//   X:    S^-1 (sigma_w^2 S + Q) S^-1,   Q = sum_i C_i Sigma_b C_i^T;
+//   P_k:  sigma_w^2 (Hpp_k^-1 + B_k^T S^-1 B_k) + sum_i D_ki Sigma_b D_ki^T,
+//         D_ki = [k in i] Hpp_k^-1 J_p,ik^T L^-1 - B_k^T S^-1 C_i,
+// expanded so that it costs O(observations): F_k Q F_k^T + sum_(i with k) (a Sigma_b a^T - a
+// Sigma_b C_i^T F_k^T - F_k C_i Sigma_b a^T), F_k = B_k^T S^-1, a = Hpp_k^-1 J_p,ik^T L^-1.
+struct SharedTerms {
+  Eigen::Matrix<double, 6, 6> q = Eigen::Matrix<double, 6, 6>::Zero();
+  std::vector<Eigen::Matrix3d> point;  // per slot; empty when not computed
+};
+
+SharedTerms ComputeSharedTerms(const Problem& problem, const FitResult& fit,
+                               const Eigen::Matrix3d& sigma_b) {
+  SharedTerms t;
+  const auto by_sample = ObservationsBySample(problem);
+  std::vector<Eigen::Matrix<double, 3, 6>> f(problem.num_slots());
+  for (int k = 0; k < problem.num_slots(); ++k)
+    f[k] = fit.hpp_inv[k] * fit.hxp[k].transpose() * fit.cov_xx;
+  std::vector<Eigen::Matrix<double, 6, 3>> c_per_sample;
+  Eigen::Matrix<double, 3, 6> j_x;
+  Eigen::Matrix3d j_p;
+  for (const auto& [sample, list] : by_sample) {
+    Eigen::Matrix<double, 6, 3> c = Eigen::Matrix<double, 6, 3>::Zero();
+    for (std::size_t j : list) {
+      const Observation& o = problem.obs[j];
+      ObservationJacobian(o, fit.state, Predict(o, fit.state), &j_x, &j_p);
+      const Eigen::Matrix<double, 6, 3> b = fit.hxp[o.slot] * fit.hpp_inv[o.slot];
+      c += (j_x.transpose() - b * j_p.transpose()) * o.whiten;
+    }
+    t.q += c * sigma_b * c.transpose();
+    c_per_sample.push_back(c);
+  }
+  t.point.assign(problem.num_slots(), Eigen::Matrix3d::Zero());
+  for (int k = 0; k < problem.num_slots(); ++k) t.point[k] = f[k] * t.q * f[k].transpose();
+  std::size_t i = 0;
+  for (const auto& [sample, list] : by_sample) {
+    for (std::size_t j : list) {
+      const Observation& o = problem.obs[j];
+      ObservationJacobian(o, fit.state, Predict(o, fit.state), &j_x, &j_p);
+      const Eigen::Matrix3d a = fit.hpp_inv[o.slot] * j_p.transpose() * o.whiten;
+      const Eigen::Matrix3d cross = a * sigma_b * c_per_sample[i].transpose() * f[o.slot].transpose();
+      t.point[o.slot] += a * sigma_b * a.transpose() - cross - cross.transpose();
+    }
+    ++i;
+  }
+  return t;
+}
+
 // 1-sigma of X and of every P_B (issue 7; docs/METHOD_YANG2025.md, "Uncertainty"): the covariance
 // sigma^2 H^-1 at the optimum, H = J^T J of the problem's (whitened) residuals, with the noise level
 // estimated from the residuals, sigma^2 = cost / (3 observations - 6 - 3 K). The point block of the
 // inverse of the block-arrow H is Hpp^-1 + Hpp^-1 Hpx S^-1 Hxp Hpp^-1. `unit_scale` turns sigma into
 // `unit` (1e3 and "mm" for the unweighted problem in metres; 1 for the ratio of the residuals to
 // the noise model).
+//
+// With `shared_sample_error` (yang2025, method-b; docs/METHOD_YANG2025.md section 9) the residual of
+// point k of sample i is modelled as b_i + e_ik: b_i ~ (0, Sigma_b) shared by the sample's points
+// (camera frame), e_ik ~ (0, sigma_w^2 I), both estimated by SharedSampleError, and the covariance
+// of the least-squares estimate is the exact one under that model, H^-1 J^T V J H^-1 (SharedTerms).
+// Closed-loop calls it without (its noise model is its own), unchanged.
 void FillUncertainty(const Problem& problem, const FitResult& fit, const std::string& unit,
-                     double unit_scale, HandEyeResult* result) {
+                     double unit_scale, HandEyeResult* result, bool shared_sample_error = false) {
   MountUncertainty& u = result->uncertainty;
   u = MountUncertainty{};
   result->point_uncertainty.clear();
@@ -390,10 +511,29 @@ void FillUncertainty(const Problem& problem, const FitResult& fit, const std::st
     return;
   }
   constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
-  const double sigma2 = fit.cost / u.dof;
+  double sigma2 = fit.cost / u.dof;
   u.available = true;
   u.message = "sigma^2 (J^T J)^-1 at the optimum, sigma from the residuals";
   u.covariance = sigma2 * fit.cov_xx;
+  SharedError shared;
+  SharedTerms terms;
+  if (shared_sample_error) {
+    shared = SharedSampleError(problem, fit);
+    if (shared.identifiable) {
+      sigma2 = shared.sigma_w2;
+      terms = ComputeSharedTerms(problem, fit, shared.sigma_b);
+      u.covariance = sigma2 * fit.cov_xx + fit.cov_xx * terms.q * fit.cov_xx;
+      std::ostringstream m;
+      m << "errors shared within a sample: per-point sigma_w " << std::sqrt(sigma2) * unit_scale
+        << " " << unit << " (" << shared.df_w << " dof) plus a per-sample offset of 1-sigma "
+        << std::sqrt(shared.sigma_b.trace()) * unit_scale << " " << unit
+        << " (3D, method of moments over " << shared.samples
+        << " samples); covariance H^-1 J^T V J H^-1 at the optimum";
+      u.message = m.str();
+    } else {
+      u.message += " (independent points: " + shared.why + ")";
+    }
+  }
   u.rotation_sigma_deg = std::sqrt(u.covariance.topLeftCorner<3, 3>().trace()) * kDegPerRad;
   u.translation_sigma_m = std::sqrt(u.covariance.bottomRightCorner<3, 3>().trace());
   u.rotation_axis_sigma_deg = u.covariance.diagonal().head<3>().cwiseSqrt() * kDegPerRad;
@@ -406,6 +546,7 @@ void FillUncertainty(const Problem& problem, const FitResult& fit, const std::st
     pu.point_id = id;
     pu.p_in_world_m = fit.state.points[k];
     pu.covariance = sigma2 * (fit.hpp_inv[k] + b.transpose() * fit.cov_xx * b);
+    if (!terms.point.empty()) pu.covariance += terms.point[k];
     pu.sigma_m = std::sqrt(pu.covariance.trace());
     pu.axis_sigma_m = pu.covariance.diagonal().cwiseSqrt();
     result->point_uncertainty.push_back(pu);
@@ -658,7 +799,8 @@ HandEyeResult SolvePaper(const std::vector<FixedPointSample>& samples, const Sol
   if (result.usable()) {
     // The unweighted eq. (25) problem at the answer, the points at their means (eq. 23).
     const Problem problem = BuildProblem(samples, accepted, options, true);
-    FillUncertainty(problem, AtEstimate(problem, lm.hand_from_cam), "mm", 1e3, &result);
+    FillUncertainty(problem, AtEstimate(problem, lm.hand_from_cam), "mm", 1e3, &result,
+                    options.fixed_point.shared_sample_error);
   }
   return result;
 }

@@ -177,6 +177,12 @@ struct FixedPointOptions {
   // Levenberg-Marquardt refinement: iteration limit and relative step tolerance.
   int max_lm_iterations = 100;
   double lm_step_tolerance = 1e-13;
+  // The 1-sigma of yang2025 and method-b (their unweighted problem): true models an error shared
+  // by all points of a sample (one PnP pose, one depth frame) on top of the per-point noise, both
+  // estimated from the residuals (docs/METHOD_YANG2025.md section 9); false treats every point as
+  // independent (sigma^2 (J^T J)^-1, which overstates the information up to the points per sample
+  // when their errors are shared; kept to compare). Closed-loop is not affected.
+  bool shared_sample_error = true;
   bool IsValid(std::string* why) const;
 };
 

@@ -1,0 +1,134 @@
+// The 1-sigma of yang2025 and method-b when the points of a sample share their error (issue 7;
+// docs/METHOD_YANG2025.md section 9): several corners per sample of the seed 000 scenario, each
+// sample's points shifted by one random offset (what one PnP pose or one depth frame does to all its
+// points), on top of the simulator's independent per-point noise. The shared-error covariance must
+// cover the empirical spread; the iid formula sigma^2 (J^T J)^-1 must not (so the test shows the
+// model matters); and without an offset the shared-error covariance must still match (it does not
+// invent a shared error). Ratios printed:
+//   build/tests/solvers/test_solvers_fixed_point_shared_error
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+
+#include "handeye/sim/random.h"
+#include "handeye/sim/yang2025.h"
+#include "handeye/solvers/registry.h"
+#include "handeye/test/budget.h"
+#include "handeye/test/seed.h"
+
+namespace handeye {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+// Tolerance. The empirical RMS of T errors estimates the true RMS with relative standard error at
+// most 1 / sqrt(2 T) (test::RmsRelativeSe(T, 1): a Gaussian error dominated by one axis); the
+// reported sigma varies from trial to trial (its Sigma_b rests on 3 (G - 2) = 54 between-sample
+// dof, relative SE ~ 1 / sqrt(2 * 54) = 10 % per trial), but is averaged over the same T trials,
+// so its part of the ratio's error is ~ 0.1 / sqrt(T), negligible. Three standard errors at
+// T = 400: 3 / sqrt(800) = 10.6 %; the sanitizer build runs fewer trials and adds ExtraSlack.
+constexpr int kFullTrials = 400;
+constexpr double kZ = 3.0;
+
+struct Spread {
+  double err_sq = 0.0, sigma_sq = 0.0;
+  void Add(double err, double sigma) {
+    err_sq += err * err;
+    sigma_sq += sigma * sigma;
+  }
+  double Ratio() const { return std::sqrt(sigma_sq / err_sq); }
+};
+
+struct Ratios {
+  std::map<std::string, Spread> point, rotation, translation;
+};
+
+// Runs `trials` trials of 20 samples with 8 corners each and a per-sample offset of
+// `offset_sigma_m` per axis (camera frame), for the shared-error model and the iid one.
+void RunTrials(int trials, double offset_sigma_m, std::mt19937_64& rng, Ratios* shared, Ratios* iid) {
+  sim::Yang2025Options o;
+  o.outlier_count = 0;
+  o.point_ids = {0, 3, 7, 10, 77, 80, 84, 87};  // corners and edge points of the 11x8 inner grid
+  for (int trial = 0; trial < trials; ++trial) {
+    sim::Yang2025Scene scene = sim::SynthesizeYang2025(o, rng);
+    for (FixedPointSample& s : scene.train) {
+      const Eigen::Vector3d offset = offset_sigma_m * sim::StandardNormal3(rng);
+      for (PointObservation& p : s.points) p.p_in_cam += offset;
+    }
+    const Eigen::Vector3d truth = scene.points_in_base.front().second;
+    for (const std::string name : {"yang2025", "method-b"}) {
+      for (bool model : {true, false}) {
+        SCOPED_TRACE("method=" + name + " trial=" + std::to_string(trial));
+        SolverOptions options;
+        options.fixed_point.shared_sample_error = model;
+        const HandEyeResult r = FindMethod(name)->solve_points(scene.train, options);
+        ASSERT_TRUE(r.usable()) << r.message;
+        ASSERT_TRUE(r.uncertainty.available) << r.uncertainty.message;
+        EXPECT_EQ(r.uncertainty.message.find("errors shared within a sample") == 0, model)
+            << r.uncertainty.message;
+        ASSERT_EQ(r.point_uncertainty.size(), o.point_ids.size());
+        const PointUncertainty& p = r.point_uncertainty.front();
+        ASSERT_EQ(p.point_id, 0);
+        Ratios* out = model ? shared : iid;
+        out->point[name].Add((p.p_in_world_m - truth).norm(), p.sigma_m);
+        out->rotation[name].Add(
+            RotationDistanceRad(r.flange_from_cam, scene.flange_from_cam) * kRadToDeg,
+            r.uncertainty.rotation_sigma_deg);
+        out->translation[name].Add(TranslationDistanceM(r.flange_from_cam, scene.flange_from_cam),
+                                   r.uncertainty.translation_sigma_m);
+      }
+    }
+  }
+}
+
+void Print(const char* what, const Ratios& r) {
+  for (const auto& [name, t] : r.translation)
+    std::printf("%-26s %-9s reported / empirical RMS: P_B %.3f, rotation %.3f, translation %.3f\n",
+                what, name.c_str(), r.point.at(name).Ratio(), r.rotation.at(name).Ratio(),
+                t.Ratio());
+}
+
+TEST(FixedPointSharedError, SharedOffsetIsCoveredAndTheIidFormulaIsNot) {
+  std::mt19937_64 rng(test::TestSeed());
+  const int trials = test::Trials(kFullTrials, 40);
+  const double tol = kZ * test::RmsRelativeSe(kFullTrials, 1) +
+                     test::ExtraSlack(trials, kFullTrials, 1, kZ);
+  Ratios shared, iid;
+  RunTrials(trials, 0.003, rng, &shared, &iid);
+  Print("offset 3 mm, shared model", shared);
+  Print("offset 3 mm, iid model", iid);
+  for (const std::string name : {"yang2025", "method-b"}) {
+    SCOPED_TRACE(name);
+    EXPECT_NEAR(shared.point[name].Ratio(), 1.0, tol);
+    EXPECT_NEAR(shared.rotation[name].Ratio(), 1.0, tol);
+    EXPECT_NEAR(shared.translation[name].Ratio(), 1.0, tol);
+    // The iid formula reports too small a sigma for X's translation and for P_B, by more than
+    // the tolerance: the shared offset is the dominant error and it counts it 8 times.
+    EXPECT_LT(iid.translation[name].Ratio(), 1.0 - tol);
+    EXPECT_LT(iid.point[name].Ratio(), 1.0 - tol);
+  }
+}
+
+TEST(FixedPointSharedError, NoSharedOffsetStillMatches) {
+  std::mt19937_64 rng(test::TestSeed());
+  const int trials = test::Trials(kFullTrials, 40);
+  const double tol = kZ * test::RmsRelativeSe(kFullTrials, 1) +
+                     test::ExtraSlack(trials, kFullTrials, 1, kZ);
+  Ratios shared, iid;
+  RunTrials(trials, 0.0, rng, &shared, &iid);
+  Print("no offset, shared model", shared);
+  Print("no offset, iid model", iid);
+  for (const std::string name : {"yang2025", "method-b"}) {
+    SCOPED_TRACE(name);
+    EXPECT_NEAR(shared.point[name].Ratio(), 1.0, tol);
+    EXPECT_NEAR(shared.rotation[name].Ratio(), 1.0, tol);
+    EXPECT_NEAR(shared.translation[name].Ratio(), 1.0, tol);
+  }
+}
+
+}  // namespace
+}  // namespace handeye
