@@ -9,3 +9,9 @@ handeye_set_warnings(handeye_bench)
 add_executable(handeye_reprojection_study reprojection_study.cpp)
 target_link_libraries(handeye_reprojection_study PRIVATE handeye::evaluation)
 handeye_set_warnings(handeye_reprojection_study)
+
+# The real-data check of the fixed-point methods' 1-sigma against a jackknife over samples
+# (docs/METHOD_YANG2025.md section 9).
+add_executable(handeye_fixed_point_sigma_study fixed_point_sigma_study.cpp)
+target_link_libraries(handeye_fixed_point_sigma_study PRIVATE handeye::evaluation)
+handeye_set_warnings(handeye_fixed_point_sigma_study)

@@ -46,6 +46,10 @@ MethodInfo WithUncertainty(MethodInfo method, const char* uncertainty) {
 constexpr const char* kPointUncertainty =
     "1-sigma of X and of every P_B: sigma^2 (J^T J)^-1 at the optimum, sigma from the residuals "
     "(docs/METHOD_YANG2025.md section 9)";
+constexpr const char* kSharedPointUncertainty =
+    "1-sigma of X and of every P_B: H^-1 J^T V J H^-1 at the optimum, V a per-point noise plus an "
+    "offset shared by the points of a sample, both from the residuals (docs/METHOD_YANG2025.md "
+    "section 9)";
 
 std::vector<MethodInfo> GuardAll(std::vector<MethodInfo> methods) {
   for (MethodInfo& m : methods) m = GuardedMethod(std::move(m));
@@ -74,9 +78,9 @@ const std::vector<MethodInfo>& Methods() {
                  kPointInput,
                  "order-dependent with noise; the Z-score rule cannot remove two equal outliers "
                  "among 20 (docs/METHOD_YANG2025.md)",
-                 &SolveYang2025), kPointUncertainty),
+                 &SolveYang2025), kSharedPointUncertainty),
       WithUncertainty(FixedPoint("method-b", "Yang et al. 2025 Method B: eq. (10) + SVD + LM, no screening",
-                 kPointInput, "no outlier screening; order-dependent with noise", &SolveMethodB), kPointUncertainty),
+                 kPointInput, "no outlier screening; order-dependent with noise", &SolveMethodB), kSharedPointUncertainty),
       FixedPoint("method-a",
                  "Yang et al. 2025 Method A (after Xu et al. 2019): Kronecker least squares of "
                  "AX = XB + LM",
