@@ -18,6 +18,7 @@
 #include "handeye/sim/yang2025.h"
 #include "handeye/solvers/registry.h"
 #include "handeye/test/budget.h"
+#include "handeye/test/rms_ratio.h"
 #include "handeye/test/seed.h"
 
 namespace handeye {
@@ -34,18 +35,22 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr int kFullTrials = 400;
 constexpr double kZ = 3.0;
 
-struct Spread {
-  double err_sq = 0.0, sigma_sq = 0.0;
-  void Add(double err, double sigma) {
-    err_sq += err * err;
-    sigma_sq += sigma * sigma;
-  }
-  double Ratio() const { return std::sqrt(sigma_sq / err_sq); }
+struct Ratios {
+  std::map<std::string, test::RmsRatio> point, rotation, translation;
 };
 
-struct Ratios {
-  std::map<std::string, Spread> point, rotation, translation;
-};
+double Tolerance(int trials) {
+  return kZ * test::RmsRelativeSe(kFullTrials, 1) + test::ExtraSlack(trials, kFullTrials, 1, kZ);
+}
+
+void ExpectCovered(const Ratios& r, double tol) {
+  for (const std::string name : {"yang2025", "method-b"}) {
+    SCOPED_TRACE(name);
+    EXPECT_NEAR(r.point.at(name).Ratio(), 1.0, tol);
+    EXPECT_NEAR(r.rotation.at(name).Ratio(), 1.0, tol);
+    EXPECT_NEAR(r.translation.at(name).Ratio(), 1.0, tol);
+  }
+}
 
 // Runs `trials` trials of 20 samples with 8 corners each and a per-sample offset of
 // `offset_sigma_m` per axis (camera frame), for the shared-error model and the iid one.
@@ -95,17 +100,14 @@ void Print(const char* what, const Ratios& r) {
 TEST(FixedPointSharedError, SharedOffsetIsCoveredAndTheIidFormulaIsNot) {
   std::mt19937_64 rng(test::TestSeed());
   const int trials = test::Trials(kFullTrials, 40);
-  const double tol = kZ * test::RmsRelativeSe(kFullTrials, 1) +
-                     test::ExtraSlack(trials, kFullTrials, 1, kZ);
+  const double tol = Tolerance(trials);
   Ratios shared, iid;
   RunTrials(trials, 0.003, rng, &shared, &iid);
   Print("offset 3 mm, shared model", shared);
   Print("offset 3 mm, iid model", iid);
+  ExpectCovered(shared, tol);
   for (const std::string name : {"yang2025", "method-b"}) {
     SCOPED_TRACE(name);
-    EXPECT_NEAR(shared.point[name].Ratio(), 1.0, tol);
-    EXPECT_NEAR(shared.rotation[name].Ratio(), 1.0, tol);
-    EXPECT_NEAR(shared.translation[name].Ratio(), 1.0, tol);
     // The iid formula reports too small a sigma for X's translation and for P_B, by more than
     // the tolerance: the shared offset is the dominant error and it counts it 8 times.
     EXPECT_LT(iid.translation[name].Ratio(), 1.0 - tol);
@@ -116,18 +118,12 @@ TEST(FixedPointSharedError, SharedOffsetIsCoveredAndTheIidFormulaIsNot) {
 TEST(FixedPointSharedError, NoSharedOffsetStillMatches) {
   std::mt19937_64 rng(test::TestSeed());
   const int trials = test::Trials(kFullTrials, 40);
-  const double tol = kZ * test::RmsRelativeSe(kFullTrials, 1) +
-                     test::ExtraSlack(trials, kFullTrials, 1, kZ);
+  const double tol = Tolerance(trials);
   Ratios shared, iid;
   RunTrials(trials, 0.0, rng, &shared, &iid);
   Print("no offset, shared model", shared);
   Print("no offset, iid model", iid);
-  for (const std::string name : {"yang2025", "method-b"}) {
-    SCOPED_TRACE(name);
-    EXPECT_NEAR(shared.point[name].Ratio(), 1.0, tol);
-    EXPECT_NEAR(shared.rotation[name].Ratio(), 1.0, tol);
-    EXPECT_NEAR(shared.translation[name].Ratio(), 1.0, tol);
-  }
+  ExpectCovered(shared, tol);
 }
 
 }  // namespace

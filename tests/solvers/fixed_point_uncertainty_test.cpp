@@ -14,6 +14,7 @@
 
 #include "handeye/sim/yang2025.h"
 #include "handeye/solvers/registry.h"
+#include "handeye/test/rms_ratio.h"
 #include "handeye/test/seed.h"
 
 namespace handeye {
@@ -29,17 +30,7 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr int kTrials = 200;
 constexpr double kTolerance = 0.25;
 
-struct Spread {
-  double err_sq = 0.0, sigma_sq = 0.0;
-  int n = 0;
-  void Add(double err, double sigma) {
-    err_sq += err * err;
-    sigma_sq += sigma * sigma;
-    ++n;
-  }
-  // Reported RMS sigma over the empirical RMS error.
-  double Ratio() const { return std::sqrt(sigma_sq / err_sq); }
-};
+using Spread = test::RmsRatio;
 
 TEST(FixedPointUncertainty, ReportedSigmaMatchesTheEmpiricalSpread) {
   std::mt19937_64 rng(test::TestSeed());

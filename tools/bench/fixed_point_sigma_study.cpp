@@ -19,29 +19,14 @@
 #include "handeye/evaluation/compare.h"
 #include "handeye/io/dataset.h"
 #include "handeye/solvers/registry.h"
+#include "recordings.h"
 
 namespace handeye {
 namespace {
 
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
-struct Recording {
-  std::string name;
-  io::LoadOptions load;
-  bool calibrate_intrinsics = false;
-};
-
-// The same options as the four-recordings report (tests/cli/compare_test.cpp).
-std::vector<Recording> Recordings() {
-  Recording kuka{"rwhe-kuka1", {}, true};
-  kuka.load.board_cols = 28;
-  kuka.load.board_rows = 17;
-  Recording panda{"visp-panda-d435-2022", {}, false};
-  panda.load.board_cols = 9;
-  panda.load.board_rows = 6;
-  panda.load.square_m = 0.0262;
-  return {kuka, panda, {"visp-franka-d435-2025", {}, false}, {"jin3d-eyeinhand-d415", {}, false}};
-}
+using bench::Recording;
 
 // Jackknife standard errors (rotation deg, translation m) of X over leave-one-sample-out refits.
 bool Jackknife(const MethodInfo& m, const std::vector<FixedPointSample>& samples,
@@ -119,7 +104,7 @@ int main(int argc, char** argv) {
   const std::string dir = argc > 1 ? argv[1] : "../shared/datasets";
   const std::string only = argc > 2 ? argv[2] : "";
   try {
-    for (const handeye::Recording& rec : handeye::Recordings())
+    for (const handeye::Recording& rec : handeye::bench::RealRecordings(true))
       if (only.empty() || only == rec.name) handeye::Study(dir, rec);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -26,29 +26,15 @@
 #include "handeye/solvers/linear.h"
 #include "handeye/solvers/registry.h"
 #include "handeye/solvers/reprojection.h"
+#include "recordings.h"
 
 namespace handeye {
 namespace {
 
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
-struct Recording {
-  std::string name;
-  io::LoadOptions load;
-  bool calibrate_intrinsics = false;
-};
-
-std::vector<Recording> Recordings() {
-  Recording panda{"visp-panda-d435-2022", {}, false};
-  panda.load.board_cols = 9;
-  panda.load.board_rows = 6;
-  panda.load.square_m = 0.0262;
-  Recording franka{"visp-franka-d435-2025", {}, false};
-  Recording rwhe{"rwhe-kuka1", {}, true};
-  rwhe.load.board_cols = 28;
-  rwhe.load.board_rows = 17;
-  return {panda, franka, rwhe};
-}
+using bench::Recording;
+std::vector<Recording> Recordings() { return bench::RealRecordings(false); }
 
 // Share of the PnP residual energy that one 3D offset per corner, shared by every image, explains
 // (least squares per corner), and what chance alone would explain (3 parameters per corner).
