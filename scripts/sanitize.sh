@@ -54,9 +54,12 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:dete
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$root/scripts/ubsan.supp"
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
 # ctest starts the longest tests first when it knows their costs; a clean checkout does not, so
-# it gets the costs measured in a full run (scripts/sanitize-costs.txt; ctest updates its own copy).
+# it gets the costs measured in a full run (scripts/sanitize-costs.txt: CPU seconds per test binary,
+# fifth session; ctest updates its own copy).
 cost=build-asan/Testing/Temporary/CTestCostData.txt
-if [ ! -s "$cost" ] || [ "$(wc -l < "$cost")" -lt "$(wc -l < scripts/sanitize-costs.txt)" ]; then
+# (A cost file without the shipped file's first test name is from another test layout: replaced.)
+first=$(head -1 scripts/sanitize-costs.txt | cut -d' ' -f1)
+if [ ! -s "$cost" ] || ! grep -q "^$first " "$cost"; then
   mkdir -p "$(dirname "$cost")" && cp scripts/sanitize-costs.txt "$cost"
 fi
 log=build-asan/sanitize-ctest.log
