@@ -9,6 +9,7 @@
 #include "handeye/io/dataset.h"
 #include "handeye/solvers/registry.h"
 #include "handeye/test/datasets.h"
+#include "handeye/test/recordings.h"
 
 namespace handeye {
 namespace {
@@ -82,11 +83,7 @@ TEST(ReprojectionCli, BadFlagValuesExitTwo) {
 // agreement. result.json records the options used.
 TEST(ReprojectionCli, RobotNoiseFlagsChangeTheResultAsTheLibraryOptionsDo) {
   HANDEYE_REQUIRE_SHARED_DATASET(data, "visp-panda-d435-2022");
-  io::LoadOptions load;
-  load.board_cols = 9;
-  load.board_rows = 6;
-  load.square_m = 0.0262;
-  const io::Dataset dataset = io::LoadDataset(data, load);
+  const io::Dataset dataset = io::LoadDataset(data, test::PandaD435_2022Load());
   const evaluation::DatasetInputs inputs =
       evaluation::PrepareInputs(dataset, evaluation::ObservationOptions{}, /*need_poses=*/true, /*need_points=*/false);
   const MethodInfo* method = FindMethod("reprojection");

@@ -19,6 +19,7 @@
 #include "handeye/solvers/registry.h"
 #include "handeye/test/budget.h"
 #include "handeye/test/datasets.h"
+#include "handeye/test/recordings.h"
 
 namespace handeye {
 namespace {
@@ -122,10 +123,7 @@ void CheckDataset(const std::string& dir, const Case& c, double margin) {
 
 TEST(ReprojectionRealData, VispPanda2022PredictsAsWellAsTheBestBaseline) {
   HANDEYE_REQUIRE_SHARED_DATASET(dir, "visp-panda-d435-2022");
-  io::LoadOptions load;
-  load.board_cols = 9;
-  load.board_rows = 6;
-  load.square_m = 0.0262;
+  const io::LoadOptions load = test::PandaD435_2022Load();
   // Met: 1.68 mm RMS against 2.57 mm for the best baseline (opencv-daniilidis) in the recorded
   // run (1.20 mm with the robot poses taken as exact).
   CheckDataset(dir, {"visp-panda-d435-2022", load, false}, 1.0);

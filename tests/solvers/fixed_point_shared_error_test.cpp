@@ -97,15 +97,23 @@ void Print(const char* what, const Ratios& r) {
                 t.Ratio());
 }
 
+// Runs the trials with a per-sample offset of `offset_m` (1-sigma per axis) and checks that the
+// shared-error model covers the error; returns the iid formula's ratios for the caller's checks.
+Ratios RunAndExpectCovered(double offset_m, const char* label, std::mt19937_64& rng, double* tol) {
+  const int trials = test::Trials(kFullTrials, 40);
+  *tol = Tolerance(trials);
+  Ratios shared, iid;
+  RunTrials(trials, offset_m, rng, &shared, &iid);
+  Print((std::string(label) + ", shared model").c_str(), shared);
+  Print((std::string(label) + ", iid model").c_str(), iid);
+  ExpectCovered(shared, *tol);
+  return iid;
+}
+
 TEST(FixedPointSharedError, SharedOffsetIsCoveredAndTheIidFormulaIsNot) {
   std::mt19937_64 rng(test::TestSeed());
-  const int trials = test::Trials(kFullTrials, 40);
-  const double tol = Tolerance(trials);
-  Ratios shared, iid;
-  RunTrials(trials, 0.003, rng, &shared, &iid);
-  Print("offset 3 mm, shared model", shared);
-  Print("offset 3 mm, iid model", iid);
-  ExpectCovered(shared, tol);
+  double tol = 0.0;
+  Ratios iid = RunAndExpectCovered(0.003, "offset 3 mm", rng, &tol);
   for (const std::string name : {"yang2025", "method-b"}) {
     SCOPED_TRACE(name);
     // The iid formula reports too small a sigma for X's translation and for P_B, by more than
@@ -117,13 +125,8 @@ TEST(FixedPointSharedError, SharedOffsetIsCoveredAndTheIidFormulaIsNot) {
 
 TEST(FixedPointSharedError, NoSharedOffsetStillMatches) {
   std::mt19937_64 rng(test::TestSeed());
-  const int trials = test::Trials(kFullTrials, 40);
-  const double tol = Tolerance(trials);
-  Ratios shared, iid;
-  RunTrials(trials, 0.0, rng, &shared, &iid);
-  Print("no offset, shared model", shared);
-  Print("no offset, iid model", iid);
-  ExpectCovered(shared, tol);
+  double tol = 0.0;
+  RunAndExpectCovered(0.0, "no offset", rng, &tol);
 }
 
 }  // namespace
