@@ -17,6 +17,9 @@
 #include <filesystem>
 
 #include "cli_helpers.h"
+#include "handeye/evaluation/compare.h"
+#include "handeye/evaluation/crossval.h"
+#include "handeye/io/dataset.h"
 #include "handeye/solvers/registry.h"
 #include "handeye/test/datasets.h"
 #include "handeye/test/matchers.h"
@@ -86,16 +89,52 @@ TEST(Jin3d, PointMethodsMatchTheReferenceRotationAndReportTheirSpread) {
     EXPECT_LT(cv, 5.0);
   }
   EXPECT_GE(ran, 1);
-  // closed-loop's screening on real data (docs/METHOD_YANG2025.md sections 3 and 10): every sample
-  // of this recording carries a per-frame error the per-point noise model does not have, so the
-  // chi-square test alone removed 17 of the 29 samples; with the robust comparison of the samples
-  // against each other it keeps all but the one whose statistic stands out (at least 28).
-  // Issue 3 asks for a 5-fold prediction error no worse than yang2025's; it is not reached
-  // (recorded run: closed-loop 2.249 mm, yang2025 2.021 mm), so it is recorded, not asserted.
+  // closed-loop's screening on real data (docs/METHOD_YANG2025.md sections 3, 10 and 11): every
+  // sample of this recording carries a per-frame error the per-point noise model does not have.
+  // The chi-square test alone removed 17 of the 29 samples; with the robust comparison of the
+  // samples against each other, and the noise levels fitted to the residuals, it keeps all but
+  // at most the one whose statistic stands out.
   const nlohmann::json cl = test::ReadJson(out + "/closed-loop/result.json");
   EXPECT_GE(cl.at("residuals").size(), 28u) << cl.at("message");  // one per accepted sample
+  // The configured (D405-like) proportions do not fit this D415 recording: the likelihood-ratio
+  // test rejects them (recorded run: 378 against 13.8) and closed-loop weights with fitted levels.
+  const nlohmann::json nm = cl.at("noise_model");
+  EXPECT_TRUE(nm.at("configured_rejected").get<bool>()) << nm;
+  EXPECT_GT(nm.at("likelihood_ratio").get<double>(), nm.at("threshold").get<double>()) << nm;
+  ::testing::Test::RecordProperty("closed_loop_noise_model", nm.at("message").get<std::string>());
   ::testing::Test::RecordProperty("closed_loop_minus_yang2025_cv5_mm",
                                   std::to_string(cv_mm["closed-loop"] - cv_mm["yang2025"]));
+  // Issue 3 asks for closed-loop's 5-fold prediction error no worse than yang2025's. Recorded run:
+  // 2.182 against 2.021 mm, so it is not met as a number (section 11: equal weights would give
+  // 2.017, but inside the method they predict better than the fitted levels by only 0.4 standard
+  // errors, and choosing them on such evidence costs 30-40 % of accuracy in the simulation).
+  // Asserted: the difference is not resolvable by this recording's samples, by the paired
+  // per-sample comparison of the two methods' squared prediction errors (held-out image by
+  // held-out image, so the error common to both cancels): less than 3 standard errors.
+  const io::Dataset dataset = io::LoadDataset(data);
+  const evaluation::DatasetInputs in = evaluation::PrepareInputs(dataset, {}, false, true);
+  ASSERT_TRUE(in.points.has_value()) << in.no_points;
+  SolverOptions options;
+  options.setup = dataset.setup;
+  options.fixed_point.focal_px = dataset.camera ? dataset.camera->fx_px : options.fixed_point.focal_px;
+  const evaluation::CrossValidationResult cv_cl =
+      evaluation::CrossValidate(in.points->samples, FindMethod("closed-loop")->solve_points, options);
+  const evaluation::CrossValidationResult cv_yang =
+      evaluation::CrossValidate(in.points->samples, FindMethod("yang2025")->solve_points, options);
+  ASSERT_TRUE(cv_cl.ok && cv_yang.ok) << cv_cl.message << " / " << cv_yang.message;
+  // The library run is the command's run.
+  EXPECT_NEAR(1e3 * cv_cl.mean_m, cv_mm["closed-loop"], 1e-9);
+  EXPECT_NEAR(1e3 * cv_yang.mean_m, cv_mm["yang2025"], 1e-9);
+  const evaluation::PairedComparison paired = evaluation::ComparePerSample(cv_cl, cv_yang);
+  ASSERT_TRUE(paired.ok) << paired.message;
+  std::printf("jin3d closed-loop - yang2025: paired MSE difference %.4f +- %.4f mm^2 over %d held-out "
+              "samples (closed-loop better on %d)\n",
+              1e6 * paired.mean_difference_m2, 1e6 * paired.standard_error_m2, paired.samples,
+              paired.a_better);
+  ::testing::Test::RecordProperty("closed_loop_minus_yang2025_paired_mm2",
+                                  std::to_string(1e6 * paired.mean_difference_m2) + " +- " +
+                                      std::to_string(1e6 * paired.standard_error_m2));
+  EXPECT_LT(paired.mean_difference_m2, 3.0 * paired.standard_error_m2);
 }
 
 }  // namespace

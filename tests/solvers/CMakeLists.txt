@@ -24,3 +24,5 @@ handeye_add_test(NAME solvers/fixed_point_uncertainty SOURCES fixed_point_uncert
                  DEPS handeye::solvers handeye::sim)
 handeye_add_test(NAME solvers/fixed_point_shared_error SOURCES fixed_point_shared_error_test.cpp
                  DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/fixed_point_noise_model SOURCES fixed_point_noise_model_test.cpp
+                 DEPS handeye::solvers handeye::sim handeye::evaluation)

@@ -156,6 +156,24 @@ nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
   j["screening"] = ScreeningToJson(r.screening);
   j["iterations"] = r.iterations;
   j["uncertainty"] = UncertaintyToJson(r.uncertainty);
+  if (r.noise_model.tested) {
+    const PointNoiseModelCheck& c = r.noise_model;
+    nlohmann::json candidates = nlohmann::json::array();
+    for (const auto& [kind, error_m] : c.candidates)
+      candidates.push_back({{"weighting", kind}, {"cv5_mean_m", error_m}});
+    j["noise_model"] = {{"message", c.message},
+                        {"likelihood_ratio", c.lr_statistic},
+                        {"threshold", c.threshold},
+                        {"configured_rejected", c.estimated},
+                        {"configured_scale", c.configured_scale},
+                        {"fitted_depth_sigma_at_1m_m", c.depth_sigma_at_1m_m},
+                        {"fitted_pixel_sigma_px", c.pixel_sigma_px},
+                        {"fitted_isotropic_sigma_m", c.isotropic_sigma_m},
+                        {"residuals", c.residuals},
+                        {"weighting", c.weighting},
+                        {"weighting_z", c.weighting_z},
+                        {"candidates", candidates}};
+  }
   if (!r.point_uncertainty.empty()) j["point_uncertainty"] = PointUncertaintyToJson(r.point_uncertainty);
   if (r.reprojection_rms_px > 0.0) j["reprojection_rms_px"] = r.reprojection_rms_px;
   j["elapsed_s"] = r.elapsed_s;

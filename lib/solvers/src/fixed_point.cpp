@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -407,25 +408,34 @@ SharedError SharedSampleError(const Problem& problem, const FitResult& fit) {
             " within-sample dof)";
     return s;
   }
+  // Within: whitened residuals about their sample's whitened mean. Between: the raw (camera-frame)
+  // mean residual of each sample, whose per-point part has covariance sigma_w^2 sum_k C_ik / m_i^2,
+  // C_ik = (L^T L)^-1 the noise model's covariance of the point (I unweighted: the formulas above).
   double w = 0.0, sum_m2 = 0.0;
-  Eigen::Matrix3d b = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d b = Eigen::Matrix3d::Zero(), noise = Eigen::Matrix3d::Zero();
   for (const auto& [sample, list] : by_sample) {
-    std::vector<Eigen::Vector3d> r;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Vector3d> e;
+    Eigen::Vector3d mean_e = Eigen::Vector3d::Zero(), mean_r = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d model = Eigen::Matrix3d::Zero();
     for (std::size_t j : list) {
       const Observation& o = problem.obs[j];
-      r.push_back(o.whiten * (Predict(o, fit.state) - o.p_in_cam));
-      mean += r.back();
+      const Eigen::Vector3d r = Predict(o, fit.state) - o.p_in_cam;
+      e.push_back(o.whiten * r);
+      mean_e += e.back();
+      mean_r += r;
+      model += (o.whiten.transpose() * o.whiten).inverse();
     }
     const double m = static_cast<double>(list.size());
-    mean /= m;
-    for (const Eigen::Vector3d& v : r) w += (v - mean).squaredNorm();
-    b += m * mean * mean.transpose();
+    mean_e /= m;
+    mean_r /= m;
+    for (const Eigen::Vector3d& v : e) w += (v - mean_e).squaredNorm();
+    b += m * mean_r * mean_r.transpose();
+    noise += model / m;
     sum_m2 += m * m;
   }
   s.sigma_w2 = w / s.df_w;
   const double n0 = (n - sum_m2 / n) * (g - 2.0) / (g - 1.0);
-  const Eigen::Matrix3d raw = (b - (s.df_b / 3.0) * s.sigma_w2 * Eigen::Matrix3d::Identity()) / n0;
+  const Eigen::Matrix3d raw = (b - ((g - 2.0) / g) * s.sigma_w2 * noise) / n0;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (raw + raw.transpose()));
   s.sigma_b = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
               eig.eigenvectors().transpose();
@@ -491,11 +501,12 @@ SharedTerms ComputeSharedTerms(const Problem& problem, const FitResult& fit,
 // `unit` (1e3 and "mm" for the unweighted problem in metres; 1 for the ratio of the residuals to
 // the noise model).
 //
-// With `shared_sample_error` (yang2025, method-b; docs/METHOD_YANG2025.md section 9) the residual of
-// point k of sample i is modelled as b_i + e_ik: b_i ~ (0, Sigma_b) shared by the sample's points
-// (camera frame), e_ik ~ (0, sigma_w^2 I), both estimated by SharedSampleError, and the covariance
-// of the least-squares estimate is the exact one under that model, H^-1 J^T V J H^-1 (SharedTerms).
-// Closed-loop calls it without (its noise model is its own), unchanged.
+// With `shared_sample_error` (docs/METHOD_YANG2025.md section 9) the raw residual of point k of
+// sample i is modelled as b_i + e_ik: b_i ~ (0, Sigma_b) shared by the sample's points (camera
+// frame), e_ik ~ (0, sigma_w^2 C_ik) with C_ik the problem's noise model (I for the unweighted
+// problem of yang2025 and method-b; closed-loop's weights otherwise), both estimated by
+// SharedSampleError, and the covariance of the (weighted) least-squares estimate is the exact one
+// under that model, H^-1 J^T L^-1 V L^-T J H^-1 (SharedTerms, J whitened).
 void FillUncertainty(const Problem& problem, const FitResult& fit, const std::string& unit,
                      double unit_scale, HandEyeResult* result, bool shared_sample_error = false) {
   MountUncertainty& u = result->uncertainty;
@@ -526,7 +537,7 @@ void FillUncertainty(const Problem& problem, const FitResult& fit, const std::st
       std::ostringstream m;
       m << "errors shared within a sample: per-point sigma_w " << std::sqrt(sigma2) * unit_scale
         << " " << unit << " (" << shared.df_w << " dof) plus a per-sample offset of 1-sigma "
-        << std::sqrt(shared.sigma_b.trace()) * unit_scale << " " << unit
+        << 1e3 * std::sqrt(shared.sigma_b.trace()) << " mm"
         << " (3D, method of moments over " << shared.samples
         << " samples); covariance H^-1 J^T V J H^-1 at the optimum";
       u.message = m.str();
@@ -567,6 +578,255 @@ FitResult AtEstimate(const Problem& problem, const Pose& hand_from_cam) {
   }
   fit.cov_xx = fit.schur.inverse();
   return fit;
+}
+
+// ---- Closed-loop's noise model against the residuals (docs/METHOD_YANG2025.md section 11). ----
+//
+// Sigma_j = sum_u theta_u S_uj with S_1 = z^4 d d^T (theta_1 = depth sigma at 1 m, squared),
+// S_2 = (z / f)^2 (e_x e_x^T + e_y e_y^T) (theta_2 = pixel sigma squared) and S_3 = I (theta_3 =
+// isotropic sigma squared): PointCovarianceInCam with the levels theta. The log-likelihood of the
+// raw residuals r_j (camera frame) at the fit, l = -1/2 sum_j (log det Sigma_j + r_j^T Sigma_j^-1
+// r_j), is maximised over theta >= bounds by Fisher scoring: theta <- F^-1 q, with
+// q_u = 1/2 sum r^T Sigma^-1 S_u Sigma^-1 r and F_uv = 1/2 sum tr(Sigma^-1 S_u Sigma^-1 S_v) (the
+// variance-component form of the scoring step), with a bounded active set and step halving.
+struct NoiseFit {
+  Eigen::Vector3d theta = Eigen::Vector3d::Zero();
+  double log_likelihood = 0.0;
+};
+
+struct NoiseData {
+  std::vector<Eigen::Vector3d> residual;
+  std::vector<std::array<Eigen::Matrix3d, 3>> basis;
+  // The part of each residual's covariance taken up by the fitted parameters, J_j H^-1 J_j^T (raw,
+  // camera frame): E[r r^T] = Sigma - J H^-1 J^T at the weights of the fit. Without it the levels
+  // come out low, most for the directions the fit leans on (REML's correction, to first order).
+  std::vector<Eigen::Matrix3d> leverage;
+};
+
+NoiseData NoiseDataOf(const Problem& problem, const FitResult& fit, double focal_px) {
+  NoiseData d;
+  for (const Observation& o : problem.obs) {
+    d.residual.push_back(Predict(o, fit.state) - o.p_in_cam);
+    const double z = o.p_in_cam.z();
+    const Eigen::Vector3d dir = o.p_in_cam / z;
+    std::array<Eigen::Matrix3d, 3> b;
+    b[0] = std::pow(z, 4) * dir * dir.transpose();
+    b[1] = Eigen::Vector3d((z / focal_px) * (z / focal_px), (z / focal_px) * (z / focal_px), 0.0)
+               .asDiagonal();
+    b[2] = Eigen::Matrix3d::Identity();
+    d.basis.push_back(b);
+    // Whitened J H^-1 J^T from the block-arrow inverse: X block S^-1, cross -S^-1 B_k, point
+    // block Hpp^-1 + B_k^T S^-1 B_k with B_k = Hxp_k Hpp_k^-1; back to raw by L = whiten^-1.
+    Eigen::Matrix<double, 3, 6> j_x;
+    Eigen::Matrix3d j_p;
+    ObservationJacobian(o, fit.state, Predict(o, fit.state), &j_x, &j_p);
+    const Eigen::Matrix<double, 6, 3> bk = fit.hxp[o.slot] * fit.hpp_inv[o.slot];
+    const Eigen::Matrix<double, 3, 6> a = j_x - j_p * bk.transpose();
+    const Eigen::Matrix3d h = a * fit.cov_xx * a.transpose() + j_p * fit.hpp_inv[o.slot] * j_p.transpose();
+    const Eigen::Matrix3d l = o.whiten.inverse();
+    d.leverage.push_back(l * h * l.transpose());
+  }
+  return d;
+}
+
+Eigen::Matrix3d NoiseCovariance(const std::array<Eigen::Matrix3d, 3>& b, const Eigen::Vector3d& t) {
+  return t(0) * b[0] + t(1) * b[1] + t(2) * b[2];
+}
+
+double NoiseLogLikelihood(const NoiseData& d, const Eigen::Vector3d& theta) {
+  double l = 0.0;
+  for (std::size_t j = 0; j < d.residual.size(); ++j) {
+    const Eigen::LLT<Eigen::Matrix3d> llt(NoiseCovariance(d.basis[j], theta));
+    if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
+    const Eigen::Matrix3d& lm = llt.matrixLLT();
+    l -= 0.5 * (2.0 * std::log(lm(0, 0) * lm(1, 1) * lm(2, 2)) +
+                d.residual[j].dot(llt.solve(d.residual[j])));
+  }
+  return l;
+}
+
+// corrected = false: the maximum-likelihood levels (for the likelihood-ratio test); true: with the
+// leverage correction in q (the levels reported and used; not a likelihood maximum, so no step
+// halving on the likelihood).
+NoiseFit FitNoiseLevels(const NoiseData& d, Eigen::Vector3d theta, const Eigen::Vector3d& lower,
+                        bool corrected) {
+  theta = theta.cwiseMax(lower);
+  double l = NoiseLogLikelihood(d, theta);
+  for (int it = 0; it < 200; ++it) {
+    Eigen::Matrix3d f = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    for (std::size_t j = 0; j < d.residual.size(); ++j) {
+      const Eigen::Matrix3d inv = NoiseCovariance(d.basis[j], theta).inverse();
+      const Eigen::Vector3d w = inv * d.residual[j];
+      std::array<Eigen::Matrix3d, 3> a;
+      for (int u = 0; u < 3; ++u) {
+        a[u] = inv * d.basis[j][u];
+        q(u) += 0.5 * w.dot(d.basis[j][u] * w);
+        if (corrected) q(u) += 0.5 * (a[u] * inv * d.leverage[j]).trace();
+      }
+      for (int u = 0; u < 3; ++u)
+        for (int v = u; v < 3; ++v) f(u, v) += 0.5 * (a[u] * a[v]).trace();
+    }
+    f = f.selfadjointView<Eigen::Upper>();
+    // theta = F^-1 q with the components below their bound held at it (active set).
+    std::array<bool, 3> held = {false, false, false};
+    Eigen::Vector3d next = theta;
+    for (int pass = 0; pass < 3; ++pass) {
+      std::vector<int> free;
+      for (int u = 0; u < 3; ++u)
+        if (!held[u]) free.push_back(u);
+      if (free.empty()) break;
+      Eigen::MatrixXd ff(free.size(), free.size());
+      Eigen::VectorXd rhs(free.size());
+      for (std::size_t a = 0; a < free.size(); ++a) {
+        rhs(a) = q(free[a]);
+        for (int u = 0; u < 3; ++u)
+          if (held[u]) rhs(a) -= f(free[a], u) * lower(u);
+        for (std::size_t b = 0; b < free.size(); ++b) ff(a, b) = f(free[a], free[b]);
+      }
+      const Eigen::VectorXd dscale = ff.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+      const Eigen::VectorXd y =
+          (dscale.asDiagonal() * ff * dscale.asDiagonal()).ldlt().solve(dscale.asDiagonal() * rhs);
+      const Eigen::VectorXd sol = dscale.asDiagonal() * y;
+      bool changed = false;
+      for (int u = 0; u < 3; ++u) next(u) = held[u] ? lower(u) : 0.0;
+      for (std::size_t a = 0; a < free.size(); ++a) {
+        next(free[a]) = sol(a);
+        if (!(sol(a) >= lower(free[a]))) {
+          held[free[a]] = true;
+          changed = true;
+        }
+      }
+      if (!changed) break;
+      next = next.cwiseMax(lower);
+    }
+    next = next.cwiseMax(lower);
+    // Step halving: the scoring step may overshoot far from the optimum.
+    if (!next.allFinite()) break;
+    double l_next = NoiseLogLikelihood(d, next);
+    for (int h = 0; h < 30 && !corrected && !(l_next >= l); ++h) {
+      next = 0.5 * (next + theta);
+      l_next = NoiseLogLikelihood(d, next);
+    }
+    if (!corrected && !(l_next >= l)) break;
+    const double change = (next - theta).cwiseAbs().maxCoeff() / std::max(next.maxCoeff(), 1e-300);
+    theta = next;
+    l = l_next;
+    if (change < 1e-9) break;
+  }
+  return {theta, l};
+}
+
+// The configured levels squared, and the lower bounds of the fit (the floor keeps Sigma invertible).
+Eigen::Vector3d ConfiguredTheta(const FixedPointOptions& fp) {
+  return {fp.depth_sigma_at_1m_m * fp.depth_sigma_at_1m_m, fp.pixel_sigma_px * fp.pixel_sigma_px,
+          fp.sigma_floor_m * fp.sigma_floor_m};
+}
+
+// Fits the levels at the fit's residuals and tests the configured proportions against them.
+PointNoiseModelCheck CheckNoiseModel(const Problem& problem, const FitResult& fit,
+                                     const FixedPointOptions& fp, Eigen::Vector3d* theta_fitted) {
+  PointNoiseModelCheck c;
+  const int n = static_cast<int>(problem.obs.size());
+  const int params = 6 + 3 * problem.num_slots();
+  c.residuals = 3 * n;
+  if (3 * n - params < 10) {
+    c.message = "not tested: too few residuals (" + std::to_string(3 * n) + " for " +
+                std::to_string(params) + " parameters)";
+    return c;
+  }
+  const NoiseData d = NoiseDataOf(problem, fit, fp.focal_px);
+  const Eigen::Vector3d theta0 = ConfiguredTheta(fp);
+  // The configured proportions with their best common scale: s^2 = mean of r^T Sigma0^-1 r / 3.
+  double m = 0.0, logdet0 = 0.0;
+  for (std::size_t j = 0; j < d.residual.size(); ++j) {
+    const Eigen::LLT<Eigen::Matrix3d> llt(NoiseCovariance(d.basis[j], theta0));
+    const Eigen::Matrix3d& lm = llt.matrixLLT();
+    logdet0 += 2.0 * std::log(lm(0, 0) * lm(1, 1) * lm(2, 2));
+    m += d.residual[j].dot(llt.solve(d.residual[j]));
+  }
+  const double s2 = std::max(m / (3.0 * n), 1e-300);
+  const double l0 = -0.5 * (logdet0 + 3.0 * n * std::log(s2) + 3.0 * n);
+  const Eigen::Vector3d lower(0.0, 0.0, theta0(2));
+  const NoiseFit full = FitNoiseLevels(d, s2 * theta0, lower, false);
+  c.tested = true;
+  c.configured_scale = std::sqrt(s2);
+  c.lr_statistic = std::max(0.0, 2.0 * (full.log_likelihood - l0));
+  c.threshold = ChiSquareQuantile(2, fp.noise_model_false_alarm);
+  *theta_fitted = FitNoiseLevels(d, full.theta, lower, true).theta.cwiseMax(lower);
+  c.depth_sigma_at_1m_m = std::sqrt((*theta_fitted)(0));
+  c.pixel_sigma_px = std::sqrt((*theta_fitted)(1));
+  c.isotropic_sigma_m = std::sqrt((*theta_fitted)(2));
+  return c;
+}
+
+// 5-fold prediction error of the weighted fit (no screening) on the samples `indices` (index j of
+// it in fold j mod 5), from `start`: the distance of every held-out point, mapped to the world by
+// the fold's X, to the mean of the training predictions of that point id (the metric of
+// lib/evaluation/crossval.h, computed here for the choice of a weighting). Returns the mean
+// distance (infinity when a fold does not determine X) and, per held-out sample (by index), the
+// mean squared distance of its points, for a paired comparison.
+double InnerPredictionError(const std::vector<FixedPointSample>& samples,
+                            const std::vector<std::size_t>& indices, const Pose& start,
+                            const SolverOptions& model, std::map<std::size_t, double>* per_sample) {
+  constexpr std::size_t kFolds = 5;
+  double sum = 0.0;
+  std::size_t count = 0;
+  per_sample->clear();
+  for (std::size_t fold = 0; fold < kFolds; ++fold) {
+    std::vector<std::size_t> train, held_out;
+    for (std::size_t j = 0; j < indices.size(); ++j)
+      (j % kFolds == fold ? held_out : train).push_back(indices[j]);
+    if (held_out.empty()) continue;
+    const Problem problem = BuildProblem(samples, train, model);
+    const FitResult fit = Fit(problem, InitialState(problem, start), model.fixed_point);
+    if (fit.status == SolveStatus::kDegenerate) return std::numeric_limits<double>::infinity();
+    const Pose x = HandFromCam(fit.state);
+    const State mean = InitialState(problem, x);  // mean training prediction per point id
+    for (std::size_t i : held_out) {
+      double sq = 0.0;
+      int points = 0;
+      for (const PointObservation& p : samples[i].points) {
+        const auto slot = problem.slots.find(p.point_id);
+        if (slot == problem.slots.end()) continue;
+        const Pose w = WorldFromHand(samples[i], model.setup);
+        const double e = (w * (x * p.p_in_cam) - mean.points[slot->second]).norm();
+        sum += e;
+        sq += e * e;
+        ++points;
+        ++count;
+      }
+      if (points > 0) (*per_sample)[i] = sq / points;
+    }
+  }
+  return count > 0 ? sum / static_cast<double>(count) : std::numeric_limits<double>::infinity();
+}
+
+// Paired comparison of two InnerPredictionError runs: (mean over samples of MSE_b - MSE_a) / its
+// standard error; positive when b predicts worse than a. 0 when fewer than 3 samples are shared.
+double PairedZ(const std::map<std::size_t, double>& a, const std::map<std::size_t, double>& b) {
+  std::vector<double> d;
+  for (const auto& [i, v] : a) {
+    const auto it = b.find(i);
+    if (it != b.end()) d.push_back(it->second - v);
+  }
+  if (d.size() < 3) return 0.0;
+  double m = 0.0;
+  for (double v : d) m += v;
+  m /= static_cast<double>(d.size());
+  double var = 0.0;
+  for (double v : d) var += (v - m) * (v - m);
+  var /= static_cast<double>(d.size() - 1);
+  const double se = std::sqrt(var / static_cast<double>(d.size()));
+  return se > 0.0 ? m / se : 0.0;
+}
+
+std::string DescribeLevels(const Eigen::Vector3d& theta) {
+  std::ostringstream os;
+  os.precision(3);
+  os << "depth " << 1e3 * std::sqrt(theta(0)) << " mm at 1 m, pixel " << std::sqrt(theta(1))
+     << " px, isotropic " << 1e3 * std::sqrt(theta(2)) << " mm";
+  return os.str();
 }
 
 double Median(std::vector<double> v) {
@@ -1042,9 +1302,12 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
       if (in[i]) a.push_back(i);
     return a;
   };
+  // The noise model in use: the configured one, replaced by the levels fitted to the residuals
+  // when the configured proportions are rejected (section 11 of docs/METHOD_YANG2025.md).
+  SolverOptions model = options;
   auto fit_on = [&](const std::vector<std::size_t>& indices, const Pose& start_x,
                     Problem* problem) {
-    *problem = BuildProblem(samples, indices, options);
+    *problem = BuildProblem(samples, indices, model);
     return Fit(*problem, InitialState(*problem, start_x), fp);
   };
   constexpr std::size_t kMinAccepted = 5;
@@ -1058,96 +1321,222 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
     return result;
   }
   x = HandFromCam(fit.state);
-  std::map<int, double> threshold_of;  // chi-square quantile by dof
-  const std::size_t n = samples.size();
-  for (int it = 0; it < fp.max_screening_iterations; ++it) {
-    ScreeningIteration record;
-    record.rule = "chi-square";
-    const std::vector<std::size_t> accepted = accepted_indices();
-    std::vector<double> stat(n, 0.0), threshold(n, 0.0);
-    std::vector<int> dof(n, 0);
-    std::vector<double> per_dof;  // stat / dof of the tested samples in the fit
-    for (std::size_t i = 0; i < n; ++i) {
-      // Leave-one-out by deletion diagnostics on the current fit (no refit per sample); a sample
-      // without which X is not determined cannot be tested (dof stays 0).
-      if (!DeletionChiSquare(samples, i, in[i], problem, fit, options, &stat[i], &dof[i])) {
-        stat[i] = 0.0;
-        dof[i] = 0;
+  // The leave-one-out chi-square screening under the noise model in use: removes the worst
+  // outlying sample, re-admits removed samples that are no longer outlying, refits, until
+  // nothing changes. False when a refit is degenerate (fit.status says so). With allow_removal
+  // false it only re-admits.
+  auto screen = [&](bool allow_removal) -> bool {
+    std::map<int, double> threshold_of;  // chi-square quantile by dof
+    const std::size_t n = samples.size();
+    for (int it = 0; it < fp.max_screening_iterations; ++it) {
+      ScreeningIteration record;
+      record.rule = "chi-square";
+      const std::vector<std::size_t> accepted = accepted_indices();
+      std::vector<double> stat(n, 0.0), threshold(n, 0.0);
+      std::vector<int> dof(n, 0);
+      std::vector<double> per_dof;  // stat / dof of the tested samples in the fit
+      for (std::size_t i = 0; i < n; ++i) {
+        // Leave-one-out by deletion diagnostics on the current fit (no refit per sample); a sample
+        // without which X is not determined cannot be tested (dof stays 0).
+        if (!DeletionChiSquare(samples, i, in[i], problem, fit, model, &stat[i], &dof[i])) {
+          stat[i] = 0.0;
+          dof[i] = 0;
+        }
+        auto cached = threshold_of.find(dof[i]);
+        if (cached == threshold_of.end())
+          cached = threshold_of
+                       .emplace(dof[i], dof[i] > 0 ? ChiSquareQuantile(dof[i], fp.outlier_false_alarm)
+                                                   : 0.0)
+                       .first;
+        threshold[i] = cached->second;
+        if (in[i] && dof[i] > 0) per_dof.push_back(stat[i] / dof[i]);
       }
-      auto cached = threshold_of.find(dof[i]);
-      if (cached == threshold_of.end())
-        cached = threshold_of
-                     .emplace(dof[i], dof[i] > 0 ? ChiSquareQuantile(dof[i], fp.outlier_false_alarm)
-                                                 : 0.0)
-                     .first;
-      threshold[i] = cached->second;
-      if (in[i] && dof[i] > 0) per_dof.push_back(stat[i] / dof[i]);
-    }
-    // Robust location and scale of the statistics among the samples (median, 1.4826 MAD).
-    double med = 0.0, mad = 0.0;
-    if (!per_dof.empty()) {
-      med = Median(per_dof);
-      std::vector<double> dev;
-      for (double v : per_dof) dev.push_back(std::abs(v - med));
-      mad = 1.4826 * Median(dev);
-    }
-    auto robust_z = [&](std::size_t i) {
-      const double v = stat[i] / dof[i];
-      return mad > 0.0 ? (v - med) / mad : (v > med ? std::numeric_limits<double>::infinity() : 0.0);
-    };
-    // An outlier: above its chi-square threshold and, when sample_robust_z > 0, also far from the
-    // other samples' statistics.
-    auto outlying = [&](std::size_t i) {
-      return stat[i] > threshold[i] && (fp.sample_robust_z <= 0.0 || robust_z(i) > fp.sample_robust_z);
-    };
-    double worst_excess = 0.0;
-    std::size_t worst = n;
-    std::vector<std::size_t> readmit;
-    for (std::size_t i = 0; i < n; ++i) {
-      ScreeningSample ss;
-      ss.id = samples[i].id;
-      ss.p_in_base = FirstPointInWorld(samples[i], x, options.setup);
-      ss.statistic = stat[i];
-      ss.dof = dof[i];
-      ss.threshold = threshold[i];
-      ss.accepted = in[i];
-      record.samples.push_back(ss);
-      if (dof[i] == 0) continue;
-      if (in[i] && outlying(i) && stat[i] / threshold[i] > worst_excess) {
-        worst_excess = stat[i] / threshold[i];
-        worst = i;
+      // Robust location and scale of the statistics among the samples (median, 1.4826 MAD).
+      double med = 0.0, mad = 0.0;
+      if (!per_dof.empty()) {
+        med = Median(per_dof);
+        std::vector<double> dev;
+        for (double v : per_dof) dev.push_back(std::abs(v - med));
+        mad = 1.4826 * Median(dev);
       }
-      if (!in[i] && !outlying(i)) readmit.push_back(i);
+      auto robust_z = [&](std::size_t i) {
+        const double v = stat[i] / dof[i];
+        return mad > 0.0 ? (v - med) / mad : (v > med ? std::numeric_limits<double>::infinity() : 0.0);
+      };
+      // An outlier: above its chi-square threshold and, when sample_robust_z > 0, also far from the
+      // other samples' statistics.
+      auto outlying = [&](std::size_t i) {
+        return stat[i] > threshold[i] && (fp.sample_robust_z <= 0.0 || robust_z(i) > fp.sample_robust_z);
+      };
+      double worst_excess = 0.0;
+      std::size_t worst = n;
+      std::vector<std::size_t> readmit;
+      for (std::size_t i = 0; i < n; ++i) {
+        ScreeningSample ss;
+        ss.id = samples[i].id;
+        ss.p_in_base = FirstPointInWorld(samples[i], x, options.setup);
+        ss.statistic = stat[i];
+        ss.dof = dof[i];
+        ss.threshold = threshold[i];
+        ss.accepted = in[i];
+        record.samples.push_back(ss);
+        if (dof[i] == 0) continue;
+        if (allow_removal && in[i] && outlying(i) && stat[i] / threshold[i] > worst_excess) {
+          worst_excess = stat[i] / threshold[i];
+          worst = i;
+        }
+        if (!in[i] && !outlying(i)) readmit.push_back(i);
+      }
+      if (worst < n && accepted.size() <= kMinAccepted) {
+        result.warnings.push_back("chi-square screening stopped: removing sample " +
+                                  samples[worst].id + " would leave fewer than 5 samples");
+        worst = n;
+      }
+      if (worst < n) {
+        std::ostringstream why;
+        why << "chi-square screening iteration " << result.screening.size() + 1 << ": leave-one-out chi2 = " << stat[worst]
+            << " > " << threshold[worst] << " (" << dof[worst] << " dof, false-alarm rate "
+            << fp.outlier_false_alarm << ")";
+        if (fp.sample_robust_z > 0.0)
+          why << ", robust z among the samples " << robust_z(worst) << " > " << fp.sample_robust_z;
+        record.removed.push_back({samples[worst].id, why.str()});
+        in[worst] = false;
+      }
+      for (std::size_t i : readmit) {
+        record.readmitted.push_back(samples[i].id);
+        in[i] = true;
+      }
+      result.screening.push_back(record);
+      if (record.removed.empty() && record.readmitted.empty()) break;
+      fit = fit_on(accepted_indices(), x, &problem);
+      total_iterations += fit.iterations;
+      if (fit.status == SolveStatus::kDegenerate) return false;
+      x = HandFromCam(fit.state);
     }
-    if (worst < n && accepted.size() <= kMinAccepted) {
-      result.warnings.push_back("chi-square screening stopped: removing sample " +
-                                samples[worst].id + " would leave fewer than 5 samples");
-      worst = n;
+    return true;
+  };
+  if (!screen(true)) {
+    result.status = fit.status;
+    result.message = fit.message;
+    return result;
+  }
+  std::string model_note;
+  if (fp.estimate_noise_model) {
+    Eigen::Vector3d theta;
+    result.noise_model = CheckNoiseModel(problem, fit, fp, &theta);
+    PointNoiseModelCheck& nm = result.noise_model;
+    if (nm.tested && nm.lr_statistic > nm.threshold) {
+      nm.estimated = true;
+      auto use = [&](const Eigen::Vector3d& t) {
+        model.fixed_point.depth_sigma_at_1m_m = std::sqrt(t(0));
+        model.fixed_point.pixel_sigma_px = std::sqrt(t(1));
+        model.fixed_point.sigma_floor_m = std::sqrt(t(2));
+      };
+      auto refit = [&]() {
+        fit = fit_on(accepted_indices(), x, &problem);
+        total_iterations += fit.iterations;
+        if (fit.status != SolveStatus::kDegenerate) x = HandFromCam(fit.state);
+        return fit.status != SolveStatus::kDegenerate;
+      };
+      // The levels of one weighting at its own fit: "fitted" all three by maximum likelihood
+      // (alternating with the fit until they settle), "isotropic" one level (equal weights). The
+      // configured proportions are not a candidate: the test has just rejected them.
+      const Eigen::Vector3d theta0 = ConfiguredTheta(fp);
+      auto levels = [&](const std::string& kind, Eigen::Vector3d* t) -> bool {
+        if (kind == "fitted") {
+          PointNoiseModelCheck c = CheckNoiseModel(problem, fit, fp, t);
+          for (int r = 0; r < 10; ++r) {
+            use(*t);
+            if (!refit()) return false;
+            Eigen::Vector3d fitted;
+            c = CheckNoiseModel(problem, fit, fp, &fitted);
+            const double change = (fitted - *t).cwiseAbs().maxCoeff() / fitted.maxCoeff();
+            *t = fitted;
+            if (change < 1e-3) break;
+          }
+          nm.depth_sigma_at_1m_m = c.depth_sigma_at_1m_m;
+          nm.pixel_sigma_px = c.pixel_sigma_px;
+          nm.isotropic_sigma_m = c.isotropic_sigma_m;
+          nm.residuals = c.residuals;
+          return true;
+        }
+        use(Eigen::Vector3d(0.0, 0.0, theta0(2)));
+        if (!refit()) return false;
+        double sq = 0.0;
+        for (const Observation& o : problem.obs) sq += (Predict(o, fit.state) - o.p_in_cam).squaredNorm();
+        const double dof = 3.0 * problem.obs.size() - 6.0 - 3.0 * problem.num_slots();
+        *t = Eigen::Vector3d(0.0, 0.0, std::max(sq / dof, theta0(2)));
+        return true;
+      };
+      // The fitted levels unless equal weights predict held-out samples better by more than
+      // the samples resolve: a paired 5-fold comparison, equal weights chosen when the fitted
+      // weighting's per-sample squared prediction error is higher by more than
+      // noise_weighting_z standard errors (each fit from the same start).
+      const double weighting_z = fp.noise_weighting_z;
+      const Pose x_start = x;
+      std::map<std::string, std::map<std::size_t, double>> per_sample;
+      for (const std::string kind : {"fitted", "isotropic"}) {
+        Eigen::Vector3d t;
+        use(ConfiguredTheta(fp));
+        x = x_start;
+        if (!refit() || !levels(kind, &t)) continue;
+        use(t);
+        const double e =
+            InnerPredictionError(samples, accepted_indices(), x_start, model, &per_sample[kind]);
+        nm.candidates.emplace_back(kind, e);
+      }
+      if (nm.candidates.empty()) {
+        result.status = SolveStatus::kDegenerate;
+        result.message = fit.message;
+        return result;
+      }
+      std::string best = nm.candidates.front().first;
+      if (nm.candidates.size() == 2) {
+        nm.weighting_z = PairedZ(per_sample["isotropic"], per_sample["fitted"]);
+        if (!std::isfinite(nm.candidates[0].second) || nm.weighting_z > weighting_z)
+          best = nm.candidates[1].first;
+      }
+      nm.weighting = best;
+      // Re-admit, under the chosen weighting, samples the rejected proportions removed; remove none:
+      // the per-point levels fitted here leave out any error shared by a sample's points (one
+      // depth frame, one PnP pose), and a screening under them removed good samples of the
+      // bundled simulation (3 of 20), whose points come from noisy board poses. Then the chosen
+      // weighting's levels at the final residuals.
+      Eigen::Vector3d theta;
+      use(ConfiguredTheta(fp));
+      x = x_start;
+      bool ok = refit() && levels(best, &theta);
+      if (ok) {
+        use(theta);
+        ok = refit() && screen(false) && levels(best, &theta);
+      }
+      if (ok) {
+        use(theta);
+        ok = refit();
+      }
+      if (!ok) {
+        result.status = fit.status;
+        result.message = fit.message;
+        return result;
+      }
+      std::ostringstream os;
+      os.precision(3);
+      os << "the configured noise proportions do not fit the residuals (likelihood ratio "
+         << nm.lr_statistic << " > " << nm.threshold << ", 2 dof); 5-fold prediction error:";
+      for (const auto& [kind, e] : nm.candidates) os << " " << kind << " " << 1e3 * e << " mm";
+      os << " (fitted worse by " << nm.weighting_z << " standard errors, paired; equal weights above "
+         << weighting_z << ")";
+      os << "; " << best << ", levels " << DescribeLevels(theta);
+      nm.message = os.str();
+      model_note = ", " + best + " noise weighting (" + DescribeLevels(theta) + ")";
+    } else if (nm.tested) {
+      std::ostringstream os;
+      os.precision(3);
+      os << "the configured noise proportions fit the residuals (likelihood ratio "
+         << nm.lr_statistic << " <= " << nm.threshold << ", 2 dof; common scale "
+         << nm.configured_scale << ")";
+      nm.message = os.str();
     }
-    if (worst < n) {
-      std::ostringstream why;
-      why << "chi-square screening iteration " << it + 1 << ": leave-one-out chi2 = " << stat[worst]
-          << " > " << threshold[worst] << " (" << dof[worst] << " dof, false-alarm rate "
-          << fp.outlier_false_alarm << ")";
-      if (fp.sample_robust_z > 0.0)
-        why << ", robust z among the samples " << robust_z(worst) << " > " << fp.sample_robust_z;
-      record.removed.push_back({samples[worst].id, why.str()});
-      in[worst] = false;
-    }
-    for (std::size_t i : readmit) {
-      record.readmitted.push_back(samples[i].id);
-      in[i] = true;
-    }
-    result.screening.push_back(record);
-    if (record.removed.empty() && record.readmitted.empty()) break;
-    fit = fit_on(accepted_indices(), x, &problem);
-    total_iterations += fit.iterations;
-    if (fit.status == SolveStatus::kDegenerate) {
-      result.status = fit.status;
-      result.message = fit.message;
-      return result;
-    }
-    x = HandFromCam(fit.state);
   }
   const std::vector<std::size_t> accepted = accepted_indices();
   for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -1162,9 +1551,11 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
   result.elapsed_s = SecondsSince(start);
   FinishFixedPointResult(samples, accepted, x, fit.status,
                          "closed-loop: " + std::to_string(accepted.size()) + " of " +
-                             std::to_string(samples.size()) + " samples, weighted LM on SO(3)",
+                             std::to_string(samples.size()) + " samples, weighted LM on SO(3)" +
+                             model_note,
                          options, &result);
-  if (result.usable()) FillUncertainty(problem, fit, "x the noise model", 1.0, &result);
+  if (result.usable())
+    FillUncertainty(problem, fit, "x the noise model", 1.0, &result, fp.shared_sample_error);
   return result;
 }
 

@@ -66,6 +66,10 @@ bool FixedPointOptions::IsValid(std::string* why) const {
   } else if (!(sample_robust_z >= 0.0) || !std::isfinite(sample_robust_z)) {
     os << "sample_robust_z must be finite and >= 0 (0: the chi-square test alone), got "
        << sample_robust_z;
+  } else if (!(noise_model_false_alarm > 0.0 && noise_model_false_alarm < 0.5)) {
+    os << "noise_model_false_alarm must be in (0, 0.5), got " << noise_model_false_alarm;
+  } else if (!(noise_weighting_z >= 0.0) || !std::isfinite(noise_weighting_z)) {
+    os << "noise_weighting_z must be finite and >= 0, got " << noise_weighting_z;
   } else if (max_screening_iterations < 1) {
     os << "max_screening_iterations must be at least 1, got " << max_screening_iterations;
   } else if (max_lm_iterations < 1) {

@@ -109,6 +109,9 @@ void PointNoiseFlags::Register(CLI::App* sub) {
   sub->add_option("--pixel-sigma", pixel_sigma_px, "Fixed-point methods: corner pixel noise sigma [px] (default 0.3)");
   sub->add_option("--focal-px", focal_px,
                   "Fixed-point methods: focal length [px] of the depth deprojection (default: the dataset's fx, else 650)");
+  sub->add_flag("--fixed-noise-levels", fixed_noise_levels,
+                "closed-loop: weight with the noise levels as given; by default they are fitted to the residuals "
+                "when a likelihood-ratio test rejects their proportions (docs/METHOD_YANG2025.md section 11)");
 }
 
 void PointNoiseFlags::Apply(const std::optional<CameraIntrinsics>& camera, SolverOptions* options) const {
@@ -124,6 +127,7 @@ void PointNoiseFlags::Apply(const std::optional<CameraIntrinsics>& camera, Solve
   if (pixel_sigma_px >= 0.0) options->fixed_point.pixel_sigma_px = pixel_sigma_px;
   if (focal_px > 0.0) options->fixed_point.focal_px = focal_px;
   else if (camera && camera->fx_px > 0.0) options->fixed_point.focal_px = camera->fx_px;
+  if (fixed_noise_levels) options->fixed_point.estimate_noise_model = false;
 }
 
 bool NeedsTargetPose(const MethodInfo& method) {

@@ -69,6 +69,7 @@ struct PointNoiseFlags {
   double depth_sigma_at_1m_m = -1.0;
   double pixel_sigma_px = -1.0;
   double focal_px = -1.0;
+  bool fixed_noise_levels = false;  // closed-loop: no fit of the levels to the residuals
   void Register(CLI::App* sub);
   // Throws InputError for a negative or non-finite value given on the command line.
   void Apply(const std::optional<CameraIntrinsics>& camera, SolverOptions* options) const;

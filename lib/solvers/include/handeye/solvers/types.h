@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "handeye/geometry/pose.h"
@@ -94,6 +95,38 @@ struct MountUncertainty {
   int dof = 0;
 };
 
+// Closed-loop's check of its point noise model against the residuals (docs/METHOD_YANG2025.md
+// section 11). The three levels of FixedPointOptions (depth, pixel, isotropic) are fitted by
+// maximum likelihood to the residuals of the accepted samples and compared, by a likelihood-ratio
+// test, with the configured levels times one common scale. When the configured proportions are
+// rejected, closed-loop weights, screens and reports with the fitted levels.
+struct PointNoiseModelCheck {
+  bool tested = false;     // false: not run (FixedPointOptions::estimate_noise_model off, too few dof)
+  bool estimated = false;  // true: the fitted levels replaced the configured ones
+  std::string message = "not tested";
+  // 2 (log L of the fitted levels - log L of the configured ones, best common scale): chi-square
+  // with 2 dof when the configured proportions hold; `threshold` its quantile at
+  // FixedPointOptions::noise_model_false_alarm.
+  double lr_statistic = 0.0;
+  double threshold = 0.0;
+  // The configured levels' best common scale (1: the configuration fits), and the fitted levels,
+  // corrected for the parameters fitted (3 n / (3 n - 6 - 3 K)).
+  double configured_scale = 0.0;
+  double depth_sigma_at_1m_m = 0.0;
+  double pixel_sigma_px = 0.0;
+  double isotropic_sigma_m = 0.0;
+  int residuals = 0;  // 3 per point observation of the accepted samples
+  // When the configured proportions are rejected, the weighting closed-loop used: "fitted" (the
+  // levels above) or "isotropic" (equal weights, one level), the second only when its 5-fold
+  // prediction error on the accepted samples is lower than the fitted levels' by more than two
+  // standard errors of the paired per-sample difference (`weighting_z`: that difference over its
+  // standard error, positive when the fitted levels predict worse). `candidates`: weighting and
+  // 5-fold mean error in metres, in the order tried. "configured" when the test does not reject.
+  std::string weighting = "configured";
+  double weighting_z = 0.0;
+  std::vector<std::pair<std::string, double>> candidates;
+};
+
 // 1-sigma uncertainty of one fixed point in the world frame (eye-in-hand: base; seed 000's P_B),
 // from the same covariance as MountUncertainty (the point block of sigma^2 (J^T J)^-1, the noise
 // level estimated from the residuals). Fixed-point methods only.
@@ -127,6 +160,8 @@ struct HandEyeResult {
   // Covariance of the camera mount (methods that compute one: reprojection, yang2025, method-b,
   // closed-loop).
   MountUncertainty uncertainty;
+  // Closed-loop: the test of its point noise model against the residuals (not tested otherwise).
+  PointNoiseModelCheck noise_model;
   // Fixed-point methods (yang2025, method-b, closed-loop): the 1-sigma of every fixed point, by
   // point id (empty when uncertainty.available is false).
   std::vector<PointUncertainty> point_uncertainty;
@@ -177,12 +212,22 @@ struct FixedPointOptions {
   // Levenberg-Marquardt refinement: iteration limit and relative step tolerance.
   int max_lm_iterations = 100;
   double lm_step_tolerance = 1e-13;
-  // The 1-sigma of yang2025 and method-b (their unweighted problem): true models an error shared
-  // by all points of a sample (one PnP pose, one depth frame) on top of the per-point noise, both
-  // estimated from the residuals (docs/METHOD_YANG2025.md section 9); false treats every point as
-  // independent (sigma^2 (J^T J)^-1, which overstates the information up to the points per sample
-  // when their errors are shared; kept to compare). Closed-loop is not affected.
+  // The 1-sigma of the fixed-point methods: true models an error shared by all points of a sample
+  // (one PnP pose, one depth frame) on top of the per-point noise, both estimated from the
+  // residuals (docs/METHOD_YANG2025.md section 9; closed-loop: the per-point part in units of its
+  // noise model); false treats every point as independent (sigma^2 (J^T J)^-1, which overstates
+  // the information up to the points per sample when their errors are shared; kept to compare).
   bool shared_sample_error = true;
+  // Closed-loop: fit the three noise levels above to the residuals of the accepted samples (maximum
+  // likelihood) and use them instead when a likelihood-ratio test rejects the configured
+  // proportions at this false-alarm rate (docs/METHOD_YANG2025.md section 11). Off: the configured
+  // levels are used as given (only their common scale is estimated, as before).
+  bool estimate_noise_model = true;
+  double noise_model_false_alarm = 1e-3;
+  // When the configured proportions are rejected, equal weights replace the fitted levels only
+  // when they predict held-out samples better by more than this many standard errors (paired
+  // 5-fold comparison; 0: whichever is lower).
+  double noise_weighting_z = 2.0;
   bool IsValid(std::string* why) const;
 };
 
