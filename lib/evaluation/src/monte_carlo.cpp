@@ -97,6 +97,7 @@ MonteCarloResult RunMonteCarlo(const std::vector<const MethodInfo*>& methods,
     scene_options.depth_noise_fraction *= level;
     scene_options.pixel_sigma_px *= level;
     SolverOptions solver_options;
+    solver_options.reprojection = options.reprojection;
     // FixedPointOptions: depth_sigma_at_1m = fraction / 0.5 m * 1 m^2 (sim/yang2025.h).
     solver_options.fixed_point.depth_sigma_at_1m_m = 2.0 * scene_options.depth_noise_fraction;
     solver_options.fixed_point.pixel_sigma_px = scene_options.pixel_sigma_px;

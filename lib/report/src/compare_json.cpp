@@ -1,6 +1,7 @@
 // summary.json and the comparison's additions to result.json.
 #include "handeye/report/compare_report.h"
 #include "handeye/report/result_json.h"
+#include "handeye/solvers/registry.h"
 #include "rows.h"
 
 namespace handeye::report {
@@ -43,6 +44,7 @@ nlohmann::json RunToJson(const evaluation::MethodRun& run, const evaluation::Dat
   nlohmann::json j = ResultToJson(run.result, context);
   j["input"] = run.input;
   j["wall_s"] = run.wall_s;
+  if (run.reprojection_options) j["reprojection_options"] = ReprojectionOptionsToJson(*run.reprojection_options);
   if (run.point_spread) {
     const evaluation::SpreadSummary& s = *run.point_spread;
     nlohmann::json points = nlohmann::json::array();
@@ -86,10 +88,16 @@ nlohmann::json MonteCarloToJson(const evaluation::MonteCarloResult& mc) {
   nlohmann::json not_run = nlohmann::json::array();
   for (const auto& [m, why] : mc.not_run) not_run.push_back({{"method", m}, {"reason", why}});
   const sim::Yang2025Options& s = mc.options.scene;
-  return {{"scenario", mc.options.scenario}, {"trials", mc.options.trials}, {"seed", mc.options.seed},
-          {"train_samples", s.train_samples}, {"point_ids", s.point_ids}, {"outlier_count", s.outlier_count},
-          {"methods", mc.methods}, {"not_run", not_run}, {"levels", levels}, {"cells", cells},
-          {"elapsed_s", mc.elapsed_s}};
+  nlohmann::json j = {{"scenario", mc.options.scenario}, {"trials", mc.options.trials}, {"seed", mc.options.seed},
+                      {"train_samples", s.train_samples}, {"point_ids", s.point_ids}, {"outlier_count", s.outlier_count},
+                      {"methods", mc.methods}, {"not_run", not_run}, {"levels", levels}, {"cells", cells},
+                      {"elapsed_s", mc.elapsed_s}};
+  // The options the corner-pixel method ran with, when one ran (as in its result.json).
+  for (const std::string& name : mc.methods) {
+    const MethodInfo* m = FindMethod(name);
+    if (m && m->input == MethodInput::kCorners) j["reprojection_options"] = ReprojectionOptionsToJson(mc.options.reprojection);
+  }
+  return j;
 }
 
 nlohmann::json SummaryJson(const CompareReport& report) {

@@ -22,119 +22,6 @@
 namespace handeye::cli {
 namespace {
 
-// The flags of the reprojection method (ReprojectionOptions; docs/CLI.md, docs/METHOD_REPROJECTION.md).
-// They apply to that method only: giving one when --method selects no reprojection method, or a
-// robot noise flag together with --exact-robot-poses, is an input error, as is a bad value. Every
-// message names the flag.
-struct ReprojectionFlags {
-  std::string loss = "none";
-  double loss_scale_px = ReprojectionOptions{}.loss_scale_px;
-  bool refine_intrinsics = false;
-  bool exact_robot_poses = false;  // ReprojectionOptions::robot_noise off
-  std::string robot_noise_model = ToString(ReprojectionOptions{}.robot_noise_model);
-  std::string robot_noise_frame = ToString(ReprojectionOptions{}.robot_noise_frame);
-  double robot_rotation_sigma_deg = 0.0;    // known 1-sigma per axis; 0: estimated
-  double robot_translation_sigma_mm = 0.0;  // known 1-sigma per axis; 0: estimated
-  double settle_fraction = ReprojectionOptions{}.settle_fraction;
-  std::vector<CLI::Option*> options;        // every flag above, to see which were given
-  std::vector<CLI::Option*> robot_options;  // the robot noise flags among them
-
-  void Register(CLI::App* sub) {
-    options = {
-        sub->add_option("--loss", loss, "reprojection: robust loss none | huber | cauchy (default none: maximum likelihood)"),
-        sub->add_option("--loss-scale", loss_scale_px, "reprojection: scale of the robust loss, pixels (default 1)"),
-        sub->add_flag("--refine-intrinsics", refine_intrinsics, "reprojection: also refine fx, fy, cx, cy, k1, k2"),
-        sub->add_flag("--exact-robot-poses", exact_robot_poses,
-                      "reprojection: take the robot poses as exact (pixel noise only; default: robot pose noise estimated)")};
-    robot_options = {
-        sub->add_option("--robot-noise-model", robot_noise_model,
-                        "reprojection: covariance of the robot's pose error: isotropic (one rotation and one translation "
-                        "level) | per-axis (one level per axis) | full-covariance (6x6, correlations included); default isotropic"),
-        sub->add_option("--robot-noise-frame", robot_noise_frame,
-                        "reprojection: frame of the robot pose correction: hand (about the flange) | world (about the base "
-                        "origin); default hand"),
-        sub->add_option("--robot-rotation-sigma-deg", robot_rotation_sigma_deg,
-                        "reprojection: known robot rotation accuracy, 1-sigma per axis, degrees (default 0: estimated from "
-                        "the data; isotropic and per-axis models)"),
-        sub->add_option("--robot-translation-sigma-mm", robot_translation_sigma_mm,
-                        "reprojection: known robot translation accuracy, 1-sigma per axis, millimetres (default 0: "
-                        "estimated from the data; isotropic and per-axis models)"),
-        sub->add_option("--settle-fraction", settle_fraction,
-                        "reprojection: stop the noise refits once X moves by less than this fraction of its 1-sigma "
-                        "(default 0.01; 0: refit until the noise levels converge)")};
-    options.insert(options.end(), robot_options.begin(), robot_options.end());
-  }
-
-  static std::string Given(const std::vector<CLI::Option*>& list) {
-    std::string names;
-    for (const CLI::Option* o : list)
-      if (o->count() > 0) names += (names.empty() ? "" : ", ") + o->get_name();
-    return names;
-  }
-
-  // Throws InputError (the flag named) for a flag without a reprojection method, a robot noise
-  // flag with --exact-robot-poses, or a bad value.
-  void Apply(const std::string& method_flag, const std::vector<const MethodInfo*>& methods,
-             ReprojectionOptions* o) const {
-    const std::string given = Given(options);
-    const bool any_reprojection = std::any_of(methods.begin(), methods.end(), [](const MethodInfo* m) {
-      return m->input == MethodInput::kCorners;
-    });
-    if (!given.empty() && !any_reprojection)
-      throw InputError(given + ": appl" + (given.find(',') == std::string::npos ? "ies" : "y") +
-                       " only to the reprojection method, and --method " + method_flag +
-                       " selects none (add reprojection to --method)");
-    const std::string robot_given = Given(robot_options);
-    if (exact_robot_poses && !robot_given.empty())
-      throw InputError(robot_given + ": the robot pose noise model is off with --exact-robot-poses (give one or the other)");
-    if (!ParseRobustLoss(loss, &o->loss)) throw InputError("--loss " + loss + ": expected none, huber or cauchy");
-    const auto check_value = [](const std::string& flag, double v, const std::string& what) {
-      if (!(v >= 0.0) || !std::isfinite(v)) {
-        std::ostringstream os;
-        os << flag << " " << v << ": must be a finite number >= 0 (" << what << ")";
-        throw InputError(os.str());
-      }
-    };
-    if (!(loss_scale_px > 0.0) || !std::isfinite(loss_scale_px)) {
-      std::ostringstream os;
-      os << "--loss-scale " << loss_scale_px << ": must be a finite number of pixels > 0";
-      throw InputError(os.str());
-    }
-    o->loss_scale_px = loss_scale_px;
-    o->refine_intrinsics = refine_intrinsics;
-    o->robot_noise = !exact_robot_poses;
-    // The names are the library's ToString, so the flag and result.json spell them alike.
-    bool model_ok = false, frame_ok = false;
-    for (RobotNoiseModel m : {RobotNoiseModel::kIsotropic, RobotNoiseModel::kPerAxis, RobotNoiseModel::kFullCovariance}) {
-      if (robot_noise_model != ToString(m)) continue;
-      o->robot_noise_model = m;
-      model_ok = true;
-    }
-    if (!model_ok)
-      throw InputError("--robot-noise-model " + robot_noise_model + ": expected isotropic, per-axis or full-covariance");
-    for (RobotNoiseFrame f : {RobotNoiseFrame::kHand, RobotNoiseFrame::kWorld}) {
-      if (robot_noise_frame != ToString(f)) continue;
-      o->robot_noise_frame = f;
-      frame_ok = true;
-    }
-    if (!frame_ok) throw InputError("--robot-noise-frame " + robot_noise_frame + ": expected hand or world");
-    check_value("--robot-rotation-sigma-deg", robot_rotation_sigma_deg, "degrees per axis; 0: estimated from the data");
-    check_value("--robot-translation-sigma-mm", robot_translation_sigma_mm, "millimetres per axis; 0: estimated from the data");
-    check_value("--settle-fraction", settle_fraction, "a fraction of the 1-sigma of X; 0: refit until the noise levels converge");
-    if (o->robot_noise_model == RobotNoiseModel::kFullCovariance &&
-        (robot_rotation_sigma_deg > 0.0 || robot_translation_sigma_mm > 0.0))
-      throw InputError(std::string(robot_rotation_sigma_deg > 0.0 ? "--robot-rotation-sigma-deg" : "--robot-translation-sigma-mm") +
-                       ": a known robot noise level needs --robot-noise-model isotropic or per-axis, not full-covariance "
-                       "(which estimates its 6x6 covariance from the data)");
-    constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
-    o->robot_rotation_sigma_rad = robot_rotation_sigma_deg * kRadPerDeg;
-    o->robot_translation_sigma_m = robot_translation_sigma_mm / 1000.0;
-    o->settle_fraction = settle_fraction;
-    std::string why;
-    if (!o->IsValid(&why)) throw InputError("reprojection options: " + why);
-  }
-};
-
 struct CalibrateArgs {
   DatasetFlags data;
   std::string method = "all";
@@ -186,8 +73,7 @@ nlohmann::json PointSpreadJson(const evaluation::SpreadSummary& s) {
 int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   const std::vector<const MethodInfo*> methods = SelectMethods(args.method);
   // Flags first: a bad value is reported before any file is read.
-  ReprojectionOptions reprojection_options;
-  args.reprojection.Apply(args.method, methods, &reprojection_options);
+  const ReprojectionOptions reprojection_options = args.reprojection.Apply("--method " + args.method, methods);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
   bool need_poses = false, need_points = false;
   for (const MethodInfo* m : methods) (m->input == MethodInput::kFixedPoints ? need_points : need_poses) = true;

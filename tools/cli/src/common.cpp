@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <regex>
@@ -124,6 +125,116 @@ void PointNoiseFlags::Apply(const std::optional<CameraIntrinsics>& camera, Solve
   if (pixel_sigma_px >= 0.0) options->fixed_point.pixel_sigma_px = pixel_sigma_px;
   if (focal_px > 0.0) options->fixed_point.focal_px = focal_px;
   else if (camera && camera->fx_px > 0.0) options->fixed_point.focal_px = camera->fx_px;
+}
+
+void ReprojectionFlags::Register(CLI::App* sub) {
+  options = {
+      sub->add_option("--loss", loss, "reprojection: robust loss none | huber | cauchy (default none: maximum likelihood)"),
+      sub->add_option("--loss-scale", loss_scale_px, "reprojection: scale of the robust loss, pixels (default 1)"),
+      sub->add_flag("--refine-intrinsics", refine_intrinsics, "reprojection: also refine fx, fy, cx, cy, k1, k2"),
+      sub->add_flag("--exact-robot-poses", exact_robot_poses,
+                    "reprojection: take the robot poses as exact (pixel noise only; default: robot pose noise estimated)")};
+  robot_options = {
+      sub->add_option("--robot-noise-model", robot_noise_model,
+                      "reprojection: covariance of the robot's pose error: isotropic (one rotation and one translation "
+                      "level) | per-axis (one level per axis) | full-covariance (6x6, correlations included); default isotropic"),
+      sub->add_option("--robot-noise-frame", robot_noise_frame,
+                      "reprojection: frame of the robot pose correction: hand (about the flange) | world (about the base "
+                      "origin); default hand"),
+      sub->add_option("--robot-rotation-sigma-deg", robot_rotation_sigma_deg,
+                      "reprojection: known robot rotation accuracy, 1-sigma per axis, degrees (default 0: estimated from "
+                      "the data; isotropic and per-axis models)"),
+      sub->add_option("--robot-translation-sigma-mm", robot_translation_sigma_mm,
+                      "reprojection: known robot translation accuracy, 1-sigma per axis, millimetres (default 0: "
+                      "estimated from the data; isotropic and per-axis models)"),
+      sub->add_option("--settle-fraction", settle_fraction,
+                      "reprojection: stop the noise refits once X moves by less than this fraction of its 1-sigma "
+                      "(default 0.01; 0: refit until the noise levels converge)")};
+  options.insert(options.end(), robot_options.begin(), robot_options.end());
+}
+
+namespace {
+
+// The names of the given flags among `list`, comma-separated.
+std::string GivenNames(const std::vector<CLI::Option*>& list) {
+  std::string names;
+  for (const CLI::Option* o : list)
+    if (o->count() > 0) names += (names.empty() ? "" : ", ") + o->get_name();
+  return names;
+}
+
+}  // namespace
+
+std::string ReprojectionFlags::GivenText() const {
+  std::string text;
+  for (const CLI::Option* o : options) {
+    if (o->count() == 0) continue;
+    text += " " + o->get_name();
+    if (o->get_type_size_max() > 0 && !o->results().empty()) text += " " + o->results().back();
+  }
+  return text;
+}
+
+ReprojectionOptions ReprojectionFlags::Apply(const std::string& method_flag,
+                                             const std::vector<const MethodInfo*>& methods) const {
+  const std::string given = GivenNames(options);
+  const bool any_reprojection = std::any_of(methods.begin(), methods.end(), [](const MethodInfo* m) {
+    return m->input == MethodInput::kCorners;
+  });
+  if (!given.empty() && !any_reprojection)
+    throw InputError(given + ": appl" + (given.find(',') == std::string::npos ? "ies" : "y") +
+                     " only to the reprojection method, and " + method_flag + " selects none (add reprojection to " +
+                     method_flag.substr(0, method_flag.find(' ')) + ")");
+  const std::string robot_given = GivenNames(robot_options);
+  if (exact_robot_poses && !robot_given.empty())
+    throw InputError(robot_given + ": the robot pose noise model is off with --exact-robot-poses (give one or the other)");
+  ReprojectionOptions o;
+  if (!ParseRobustLoss(loss, &o.loss)) throw InputError("--loss " + loss + ": expected none, huber or cauchy");
+  const auto check_value = [](const std::string& flag, double v, const std::string& what) {
+    if (!(v >= 0.0) || !std::isfinite(v)) {
+      std::ostringstream os;
+      os << flag << " " << v << ": must be a finite number >= 0 (" << what << ")";
+      throw InputError(os.str());
+    }
+  };
+  if (!(loss_scale_px > 0.0) || !std::isfinite(loss_scale_px)) {
+    std::ostringstream os;
+    os << "--loss-scale " << loss_scale_px << ": must be a finite number of pixels > 0";
+    throw InputError(os.str());
+  }
+  o.loss_scale_px = loss_scale_px;
+  o.refine_intrinsics = refine_intrinsics;
+  o.robot_noise = !exact_robot_poses;
+  // The names are the library's ToString, so the flag and result.json spell them alike.
+  bool model_ok = false, frame_ok = false;
+  for (RobotNoiseModel m : {RobotNoiseModel::kIsotropic, RobotNoiseModel::kPerAxis, RobotNoiseModel::kFullCovariance}) {
+    if (robot_noise_model != ToString(m)) continue;
+    o.robot_noise_model = m;
+    model_ok = true;
+  }
+  if (!model_ok)
+    throw InputError("--robot-noise-model " + robot_noise_model + ": expected isotropic, per-axis or full-covariance");
+  for (RobotNoiseFrame f : {RobotNoiseFrame::kHand, RobotNoiseFrame::kWorld}) {
+    if (robot_noise_frame != ToString(f)) continue;
+    o.robot_noise_frame = f;
+    frame_ok = true;
+  }
+  if (!frame_ok) throw InputError("--robot-noise-frame " + robot_noise_frame + ": expected hand or world");
+  check_value("--robot-rotation-sigma-deg", robot_rotation_sigma_deg, "degrees per axis; 0: estimated from the data");
+  check_value("--robot-translation-sigma-mm", robot_translation_sigma_mm, "millimetres per axis; 0: estimated from the data");
+  check_value("--settle-fraction", settle_fraction, "a fraction of the 1-sigma of X; 0: refit until the noise levels converge");
+  if (o.robot_noise_model == RobotNoiseModel::kFullCovariance &&
+      (robot_rotation_sigma_deg > 0.0 || robot_translation_sigma_mm > 0.0))
+    throw InputError(std::string(robot_rotation_sigma_deg > 0.0 ? "--robot-rotation-sigma-deg" : "--robot-translation-sigma-mm") +
+                     ": a known robot noise level needs --robot-noise-model isotropic or per-axis, not full-covariance "
+                     "(which estimates its 6x6 covariance from the data)");
+  constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+  o.robot_rotation_sigma_rad = robot_rotation_sigma_deg * kRadPerDeg;
+  o.robot_translation_sigma_m = robot_translation_sigma_mm / 1000.0;
+  o.settle_fraction = settle_fraction;
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError("reprojection options: " + why);
+  return o;
 }
 
 bool NeedsTargetPose(const MethodInfo& method) {

@@ -14,6 +14,7 @@
 
 namespace CLI {
 class App;
+class Option;
 }
 
 namespace handeye::cli {
@@ -72,6 +73,34 @@ struct PointNoiseFlags {
   void Register(CLI::App* sub);
   // Throws InputError for a negative or non-finite value given on the command line.
   void Apply(const std::optional<CameraIntrinsics>& camera, SolverOptions* options) const;
+};
+
+// The flags of the reprojection method (ReprojectionOptions; docs/CLI.md, docs/METHOD_REPROJECTION.md),
+// one definition for `handeye calibrate` and `handeye compare`. They apply to that method only:
+// giving one when the method list selects no reprojection method, or a robot noise flag together
+// with --exact-robot-poses, is an input error, as is a bad value. Every message names the flag.
+struct ReprojectionFlags {
+  std::string loss = "none";
+  double loss_scale_px = ReprojectionOptions{}.loss_scale_px;
+  bool refine_intrinsics = false;
+  bool exact_robot_poses = false;  // ReprojectionOptions::robot_noise off
+  std::string robot_noise_model = ToString(ReprojectionOptions{}.robot_noise_model);
+  std::string robot_noise_frame = ToString(ReprojectionOptions{}.robot_noise_frame);
+  double robot_rotation_sigma_deg = 0.0;    // known 1-sigma per axis; 0: estimated
+  double robot_translation_sigma_mm = 0.0;  // known 1-sigma per axis; 0: estimated
+  double settle_fraction = ReprojectionOptions{}.settle_fraction;
+  std::vector<CLI::Option*> options;        // every flag above, to see which were given
+  std::vector<CLI::Option*> robot_options;  // the robot noise flags among them
+
+  void Register(CLI::App* sub);
+  // The options of the flags. `method_flag` is the command's method list flag with its value as
+  // typed (e.g. "--method park,tsai"), for the message. Throws InputError (the flag named) for a
+  // flag without a reprojection method among `methods`, a robot noise flag with
+  // --exact-robot-poses, or a bad value.
+  ReprojectionOptions Apply(const std::string& method_flag, const std::vector<const MethodInfo*>& methods) const;
+  // The reprojection flags given, as typed (" --loss huber --exact-robot-poses"; empty when none):
+  // for the command line a report records.
+  std::string GivenText() const;
 };
 
 // True for a fixed-point method that also needs cam_from_target in every sample (Method A): its

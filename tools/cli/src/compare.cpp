@@ -30,6 +30,7 @@ struct CompareArgs {
   bool from_images = false, calibrate_intrinsics = false;
   int folds = 5;
   PointNoiseFlags noise;
+  ReprojectionFlags reprojection;  // the reprojection method's options, as for calibrate
   // Monte Carlo.
   std::string scenario;
   int trials = 200;
@@ -125,7 +126,7 @@ std::string CommandLine(const CompareArgs& a) {
   for (const std::string& d : a.datasets) c << " --dataset " << d;
   if (!a.scenario.empty())
     c << " --scenario " << a.scenario << " --trials " << a.trials << " --noise " << a.noise_levels << " --seed " << a.seed;
-  c << " --methods " << a.methods << " --out " << a.out;
+  c << " --methods " << a.methods << a.reprojection.GivenText() << " --out " << a.out;
   return c.str();
 }
 
@@ -133,6 +134,8 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
   if (args.datasets.empty() && args.scenario.empty())
     throw InputError("give at least one --dataset DIR, or --scenario yang2025 for a Monte Carlo run");
   const std::vector<const MethodInfo*> methods = SelectMethods(args.methods);
+  // Flags first: a bad value is reported before any file is read.
+  const ReprojectionOptions reprojection_options = args.reprojection.Apply("--methods " + args.methods, methods);
   std::string why;
   if (!report::GnuplotAvailable(&why)) {
     err << "handeye compare: " << why << "\n";
@@ -155,6 +158,7 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
     const io::Dataset dataset = io::LoadDataset(spec.dir, flags.ToLoadOptions());
     SolverOptions solver_options;
     args.noise.Apply(dataset.camera, &solver_options);
+    solver_options.reprojection = reprojection_options;
     evaluation::CompareOptions one = options;
     one.observations.from_images = spec.from_images;
     one.observations.calibrate_intrinsics = spec.calibrate_intrinsics;
@@ -171,6 +175,7 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
     mc.scenario = args.scenario;
     mc.trials = args.trials;
     mc.seed = args.seed;
+    mc.reprojection = reprojection_options;
     mc.noise_levels = ParseList(args.noise_levels, "--noise");
     mc.scene.train_samples = args.samples;
     mc.scene.outlier_count = args.outliers;
@@ -240,6 +245,7 @@ Runner AddCompare(CLI::App& app) {
                 "Calibrate the intrinsics from each dataset's images first (datasets without a camera file)");
   sub->add_option("--folds", args->folds, "Folds of the k-fold prediction error (default 5)");
   args->noise.Register(sub);
+  args->reprojection.Register(sub);
   sub->add_option("--scenario", args->scenario, "Monte Carlo on a simulated scenario: yang2025 (seed 000)");
   sub->add_option("--trials", args->trials, "Monte Carlo trials per noise level (default 200)");
   sub->add_option("--noise", args->noise_levels,

@@ -83,6 +83,8 @@ struct MethodRun {
   // against the mean of their predictions (seed 000 Fig. 8 without ground truth).
   std::optional<PointAccuracy> point_fluctuation;
   std::vector<RejectedSample> dropped_before_solving;  // samples the input stage dropped
+  // The options a corner-pixel method (reprojection) ran with: SolverOptions::reprojection.
+  std::optional<ReprojectionOptions> reprojection_options;
 };
 
 struct CompareOptions {

@@ -23,6 +23,9 @@ struct MonteCarloOptions {
   std::vector<double> noise_levels = {0.5, 1.0, 2.0};
   int trials = 200;
   std::uint64_t seed = 1;              // trial t of level l draws from seed + 1000003 l + t
+  // The options of the corner-pixel method (reprojection) at every level (the noise model of the
+  // fixed-point methods follows the level instead).
+  ReprojectionOptions reprojection;
   bool IsValid(std::string* why) const;
 };
 

@@ -81,9 +81,11 @@ std::vector<TouchPointErrors> TouchPointErrorsOf(const evaluation::Repeatability
 void CheckExtras(const CompareReport& report);
 
 // What a comparison adds to a method's result.json beyond ResultToJson: input, wall time, point
-// spread, cross-validation, Table 2 accuracy; or, for a method that did not run, why.
+// spread, cross-validation, Table 2 accuracy, the reprojection options of a corner-pixel method;
+// or, for a method that did not run, why.
 nlohmann::json RunToJson(const evaluation::MethodRun& run, const evaluation::DatasetComparison& dataset,
                          const std::string& tool_version);
+// With "reprojection_options" when a corner-pixel method ran.
 nlohmann::json MonteCarloToJson(const evaluation::MonteCarloResult& mc);
 nlohmann::json SummaryJson(const CompareReport& report);
 

@@ -31,7 +31,8 @@ nlohmann::json ResultToJson(const HandEyeResult& result, const RunContext& conte
 // The options a reprojection run used (docs/METHOD_REPROJECTION.md), in the units of the command
 // line: robust loss and scale [px], intrinsics refinement, the robot pose noise model (on/off,
 // model, frame, known 1-sigma per axis in degrees and millimetres, 0 = estimated), settle
-// fraction and the iteration limits. `handeye calibrate` writes it as "reprojection_options".
+// fraction and the iteration limits. `handeye calibrate` and `handeye compare` (RunToJson,
+// MonteCarloToJson) write it as "reprojection_options".
 nlohmann::json ReprojectionOptionsToJson(const ReprojectionOptions& options);
 
 }  // namespace handeye::report
