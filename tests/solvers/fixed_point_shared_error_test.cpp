@@ -1,10 +1,12 @@
-// The 1-sigma of yang2025 and method-b when the points of a sample share their error (issue 7;
+// The 1-sigma of yang2025, method-b and closed-loop when the points of a sample share their error (issue 7;
 // docs/METHOD_YANG2025.md section 9): several corners per sample of the seed 000 scenario, each
 // sample's points shifted by one random offset (what one PnP pose or one depth frame does to all its
 // points), on top of the simulator's independent per-point noise. The shared-error covariance must
 // cover the empirical spread; the iid formula sigma^2 (J^T J)^-1 must not (so the test shows the
 // model matters); and without an offset the shared-error covariance must still match (it does not
-// invent a shared error). Ratios printed:
+// invent a shared error). closed-loop runs with its default noise handling (its levels are fitted
+// when the offsets make the configured proportions fail; its per-point part is then in units of
+// the fitted model). Ratios printed:
 //   build/tests/solvers/test_solvers_fixed_point_shared_error
 #include <gtest/gtest.h>
 
@@ -65,7 +67,7 @@ void RunTrials(int trials, double offset_sigma_m, std::mt19937_64& rng, Ratios* 
       for (PointObservation& p : s.points) p.p_in_cam += offset;
     }
     const Eigen::Vector3d truth = scene.points_in_base.front().second;
-    for (const std::string name : {"yang2025", "method-b"}) {
+    for (const std::string name : {"yang2025", "method-b", "closed-loop"}) {
       for (bool model : {true, false}) {
         SCOPED_TRACE("method=" + name + " trial=" + std::to_string(trial));
         SolverOptions options;
@@ -99,22 +101,39 @@ void Print(const char* what, const Ratios& r) {
 
 // Runs the trials with a per-sample offset of `offset_m` (1-sigma per axis) and checks that the
 // shared-error model covers the error; returns the iid formula's ratios for the caller's checks.
-Ratios RunAndExpectCovered(double offset_m, const char* label, std::mt19937_64& rng, double* tol) {
+Ratios RunAndExpectCovered(double offset_m, const char* label, std::mt19937_64& rng, double* tol,
+                           Ratios* shared) {
   const int trials = test::Trials(kFullTrials, 40);
   *tol = Tolerance(trials);
-  Ratios shared, iid;
-  RunTrials(trials, offset_m, rng, &shared, &iid);
-  Print((std::string(label) + ", shared model").c_str(), shared);
+  Ratios iid;
+  RunTrials(trials, offset_m, rng, shared, &iid);
+  Print((std::string(label) + ", shared model").c_str(), *shared);
   Print((std::string(label) + ", iid model").c_str(), iid);
-  ExpectCovered(shared, *tol);
+  ExpectCovered(*shared, *tol);
   return iid;
+}
+
+// closed-loop's weighted problem (docs/METHOD_YANG2025.md section 9.1): measured, not exact. With
+// the 3 mm offset its ratios are 0.84-0.87 (recorded run), inside issue 7's "within 25 %" but not
+// the 10.6 % of the unweighted model; without an offset they are 1.25-1.51, conservative: the
+// weighted estimator is so precise that the positive bias of the clipped Sigma_b estimate (a
+// noise-level offset of 0.02-0.27 mm) dominates its sigma. Asserted: within 25 % of the empirical
+// spread with a shared offset (plus the sanitizer build's extra slack), and never below the
+// empirical spread by more than the tolerance (it covers) without one.
+void ExpectClosedLoopWithin25Percent(const Ratios& r, double slack) {
+  SCOPED_TRACE("closed-loop");
+  EXPECT_NEAR(r.point.at("closed-loop").Ratio(), 1.0, 0.25 + slack);
+  EXPECT_NEAR(r.rotation.at("closed-loop").Ratio(), 1.0, 0.25 + slack);
+  EXPECT_NEAR(r.translation.at("closed-loop").Ratio(), 1.0, 0.25 + slack);
 }
 
 TEST(FixedPointSharedError, SharedOffsetIsCoveredAndTheIidFormulaIsNot) {
   std::mt19937_64 rng(test::TestSeed());
   double tol = 0.0;
-  Ratios iid = RunAndExpectCovered(0.003, "offset 3 mm", rng, &tol);
-  for (const std::string name : {"yang2025", "method-b"}) {
+  Ratios shared;
+  Ratios iid = RunAndExpectCovered(0.003, "offset 3 mm", rng, &tol, &shared);
+  ExpectClosedLoopWithin25Percent(shared, tol - kZ * test::RmsRelativeSe(kFullTrials, 1));
+  for (const std::string name : {"yang2025", "method-b", "closed-loop"}) {
     SCOPED_TRACE(name);
     // The iid formula reports too small a sigma for X's translation and for P_B, by more than
     // the tolerance: the shared offset is the dominant error and it counts it 8 times.
@@ -126,7 +145,12 @@ TEST(FixedPointSharedError, SharedOffsetIsCoveredAndTheIidFormulaIsNot) {
 TEST(FixedPointSharedError, NoSharedOffsetStillMatches) {
   std::mt19937_64 rng(test::TestSeed());
   double tol = 0.0;
-  RunAndExpectCovered(0.0, "no offset", rng, &tol);
+  Ratios shared;
+  RunAndExpectCovered(0.0, "no offset", rng, &tol, &shared);
+  SCOPED_TRACE("closed-loop");
+  EXPECT_GT(shared.point.at("closed-loop").Ratio(), 1.0 - tol);
+  EXPECT_GT(shared.rotation.at("closed-loop").Ratio(), 1.0 - tol);
+  EXPECT_GT(shared.translation.at("closed-loop").Ratio(), 1.0 - tol);
 }
 
 }  // namespace

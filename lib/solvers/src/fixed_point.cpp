@@ -411,31 +411,54 @@ SharedError SharedSampleError(const Problem& problem, const FitResult& fit) {
   // Within: whitened residuals about their sample's whitened mean. Between: the raw (camera-frame)
   // mean residual of each sample, whose per-point part has covariance sigma_w^2 sum_k C_ik / m_i^2,
   // C_ik = (L^T L)^-1 the noise model's covariance of the point (I unweighted: the formulas above).
+  // Weighted (closed-loop): the fit balances whitened residuals, so the raw means keep more of the
+  // per-point noise than the unweighted (G - 2) / G says; their exact expectation is
+  // sigma_w^2 (sum_k C_ik - A_i H^-1 A_i^T) / m_i^2 with A_i = sum_k L_ik J_ik (raw Jacobian sum of
+  // the sample; H^-1 by the block-arrow inverse).
+  bool weighted = false;
+  for (const Observation& o : problem.obs) weighted = weighted || !o.whiten.isIdentity(0.0);
+  std::vector<Eigen::Matrix<double, 6, 3>> bk(problem.num_slots());
+  for (int k = 0; k < problem.num_slots(); ++k) bk[k] = fit.hxp[k] * fit.hpp_inv[k];
   double w = 0.0, sum_m2 = 0.0;
   Eigen::Matrix3d b = Eigen::Matrix3d::Zero(), noise = Eigen::Matrix3d::Zero();
   for (const auto& [sample, list] : by_sample) {
     std::vector<Eigen::Vector3d> e;
     Eigen::Vector3d mean_e = Eigen::Vector3d::Zero(), mean_r = Eigen::Vector3d::Zero();
     Eigen::Matrix3d model = Eigen::Matrix3d::Zero();
+    Eigen::Matrix<double, 3, 6> t = Eigen::Matrix<double, 3, 6>::Zero();
+    Eigen::Matrix3d point_part = Eigen::Matrix3d::Zero();
     for (std::size_t j : list) {
       const Observation& o = problem.obs[j];
-      const Eigen::Vector3d r = Predict(o, fit.state) - o.p_in_cam;
+      const Eigen::Vector3d pred = Predict(o, fit.state);
+      const Eigen::Vector3d r = pred - o.p_in_cam;
       e.push_back(o.whiten * r);
       mean_e += e.back();
       mean_r += r;
       model += (o.whiten.transpose() * o.whiten).inverse();
+      if (weighted) {
+        Eigen::Matrix<double, 3, 6> j_x;
+        Eigen::Matrix3d j_p;
+        ObservationJacobian(o, fit.state, pred, &j_x, &j_p);
+        const Eigen::Matrix3d l = o.whiten.inverse();
+        const Eigen::Matrix3d a_p = l * j_p;
+        t += l * j_x - a_p * bk[o.slot].transpose();
+        point_part += a_p * fit.hpp_inv[o.slot] * a_p.transpose();
+      }
     }
     const double m = static_cast<double>(list.size());
     mean_e /= m;
     mean_r /= m;
     for (const Eigen::Vector3d& v : e) w += (v - mean_e).squaredNorm();
     b += m * mean_r * mean_r.transpose();
-    noise += model / m;
+    if (weighted)
+      noise += (model - t * fit.cov_xx * t.transpose() - point_part) / m;
+    else
+      noise += ((g - 2.0) / g) * model / m;
     sum_m2 += m * m;
   }
   s.sigma_w2 = w / s.df_w;
   const double n0 = (n - sum_m2 / n) * (g - 2.0) / (g - 1.0);
-  const Eigen::Matrix3d raw = (b - ((g - 2.0) / g) * s.sigma_w2 * noise) / n0;
+  const Eigen::Matrix3d raw = (b - s.sigma_w2 * noise) / n0;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (raw + raw.transpose()));
   s.sigma_b = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).asDiagonal() *
               eig.eigenvectors().transpose();
