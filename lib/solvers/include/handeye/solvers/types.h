@@ -110,7 +110,7 @@ struct PointNoiseModelCheck {
   double lr_statistic = 0.0;
   double threshold = 0.0;
   // The configured levels' best common scale (1: the configuration fits), and the fitted levels,
-  // corrected for the parameters fitted (3 n / (3 n - 6 - 3 K)).
+  // corrected for the leverage of the fitted parameters (REML's correction to first order).
   double configured_scale = 0.0;
   double depth_sigma_at_1m_m = 0.0;
   double pixel_sigma_px = 0.0;
