@@ -105,9 +105,9 @@ TEST(Jin3d, PointMethodsMatchTheReferenceRotationAndReportTheirSpread) {
   ::testing::Test::RecordProperty("closed_loop_minus_yang2025_cv5_mm",
                                   std::to_string(cv_mm["closed-loop"] - cv_mm["yang2025"]));
   // Issue 3 asks for closed-loop's 5-fold prediction error no worse than yang2025's. Recorded run:
-  // 2.182 against 2.021 mm, so it is not met as a number (section 11: equal weights would give
+  // 2.098 against 2.021 mm, so it is not met as a number (section 11: equal weights would give
   // 2.017, but inside the method they predict better than the fitted levels by only 0.4 standard
-  // errors, and choosing them on such evidence costs 30-40 % of accuracy in the simulation).
+  // errors, and choosing them on such evidence doubles closed-loop's error in the simulation).
   // Asserted: the difference is not resolvable by this recording's samples, by the paired
   // per-sample comparison of the two methods' squared prediction errors (held-out image by
   // held-out image, so the error common to both cancels): less than 3 standard errors.

@@ -1496,13 +1496,19 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
       // weighting's per-sample squared prediction error is higher by more than
       // noise_weighting_z standard errors (each fit from the same start).
       const double weighting_z = fp.noise_weighting_z;
+      // Each candidate starts from the fit under the configured levels (kept, not refitted).
       const Pose x_start = x;
+      const Problem problem_start = problem;
+      const FitResult fit_start = fit;
       std::map<std::string, std::map<std::size_t, double>> per_sample;
+      std::map<std::string, Eigen::Vector3d> theta_of;
       for (const std::string kind : {"fitted", "isotropic"}) {
-        Eigen::Vector3d t;
-        use(ConfiguredTheta(fp));
         x = x_start;
-        if (!refit() || !levels(kind, &t)) continue;
+        problem = problem_start;
+        fit = fit_start;
+        Eigen::Vector3d t;
+        if (!levels(kind, &t)) continue;
+        theta_of[kind] = t;
         use(t);
         const double e =
             InnerPredictionError(samples, accepted_indices(), x_start, model, &per_sample[kind]);
@@ -1523,19 +1529,22 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
       // Re-admit, under the chosen weighting, samples the rejected proportions removed; remove none:
       // the per-point levels fitted here leave out any error shared by a sample's points (one
       // depth frame, one PnP pose), and a screening under them removed good samples of the
-      // bundled simulation (3 of 20), whose points come from noisy board poses. Then the chosen
-      // weighting's levels at the final residuals.
-      Eigen::Vector3d theta;
-      use(ConfiguredTheta(fp));
+      // bundled simulation (3 of 20), whose points come from noisy board poses. When a sample
+      // comes back, the chosen weighting's levels are fitted again at the new residuals.
+      Eigen::Vector3d theta = theta_of[best];
+      use(theta);
       x = x_start;
-      bool ok = refit() && levels(best, &theta);
-      if (ok) {
-        use(theta);
-        ok = refit() && screen(false) && levels(best, &theta);
-      }
-      if (ok) {
-        use(theta);
-        ok = refit();
+      const std::size_t rounds_before = result.screening.size();
+      bool ok = refit() && screen(false);
+      bool readmitted = false;
+      for (std::size_t r = rounds_before; r < result.screening.size(); ++r)
+        readmitted = readmitted || !result.screening[r].readmitted.empty();
+      if (ok && readmitted) {
+        ok = levels(best, &theta);
+        if (ok) {
+          use(theta);
+          ok = refit();
+        }
       }
       if (!ok) {
         result.status = fit.status;
