@@ -195,19 +195,19 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
       ev.local_gradient.assign(data.samples.size(), Vector6d::Zero());
     }
   }
-  // At most 18 global parameters: the Jacobian row pair and the per-image accumulators have a
-  // fixed maximum size, so the per-corner products below allocate nothing and are evaluated
-  // coefficient by coefficient (lazyProduct) rather than by the blocked matrix-product kernel,
-  // whose set-up dominates at 2 x 18.
-  constexpr int kMax = kReprojectionPoseParams + kReprojectionIntrinsicParams;
-  using RowPair = Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor, 2, kMax>;
-  using Square = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
-  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
-  using Cross = Eigen::Matrix<double, Eigen::Dynamic, 6, 0, kMax, 6>;
-  RowPair j(2, n);
-  Square normal = Square::Zero(n, n);
-  Column gradient = Column::Zero(n);
-  Cross cross(n, 6);
+  // The global parameters are 12 pose parameters and, when refined, 6 intrinsics: the per-corner
+  // products accumulate into fixed-size blocks (pose x pose, pose x intrinsics, intrinsics x
+  // intrinsics, and their gradient and cross parts), which the compiler unrolls and which allocate
+  // nothing, and are assembled into ev.normal once (a dynamic 2 x 18 product per corner spent most
+  // of its time in loop set-up, and 50x more under the sanitizers). Only the upper triangle of the
+  // symmetric blocks is accumulated.
+  using Matrix12d = Eigen::Matrix<double, 12, 12>;
+  using Matrix12x6 = Eigen::Matrix<double, 12, 6>;
+  Matrix12d n_pp = Matrix12d::Zero();
+  Matrix12x6 n_pi = Matrix12x6::Zero(), cross_p = Matrix12x6::Zero();
+  Matrix6d n_ii = Matrix6d::Zero(), cross_i = Matrix6d::Zero();
+  Eigen::Matrix<double, 12, 1> g_p = Eigen::Matrix<double, 12, 1>::Zero();
+  Vector6d g_i = Vector6d::Zero();
   Eigen::Matrix<double, 2, 6> js;
   const Eigen::Matrix3d r_x_t = s.x.linear().transpose();
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
@@ -225,7 +225,10 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
         ev.local_gradient[i] = prior.information * st;
       }
     }
-    if (stations && jacobians) cross.setZero();
+    if (stations && jacobians) {
+      cross_p.setZero();
+      cross_i.setZero();
+    }
     for (std::size_t k = 0; k < data.points_in_target.size(); ++k) {
       const CornerJacobian c = CornerModel(s.camera, hand, s.x, s.w, data.points_in_target[k]);
       if (!c.in_front) {
@@ -241,11 +244,16 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
       ev.weighted_sq += weight * sq;
       ++ev.corners;
       if (!jacobians) continue;
-      j.leftCols<12>() = c.d_pose;
-      if (o.refine_intrinsics) j.rightCols<6>() = c.d_intrinsics;
-      const RowPair wj = weight * j;
-      normal.noalias() += wj.transpose().lazyProduct(j);
-      gradient.noalias() += wj.transpose() * e;
+      const Eigen::Matrix<double, 2, 12> wp = weight * c.d_pose;
+      n_pp.triangularView<Eigen::Upper>() += wp.transpose().lazyProduct(c.d_pose);
+      g_p.noalias() += wp.transpose() * e;
+      Eigen::Matrix<double, 2, 6> wi = Eigen::Matrix<double, 2, 6>::Zero();
+      if (o.refine_intrinsics) {
+        wi = weight * c.d_intrinsics;
+        n_pi.noalias() += wp.transpose().lazyProduct(c.d_intrinsics);
+        n_ii.triangularView<Eigen::Upper>() += wi.transpose().lazyProduct(c.d_intrinsics);
+        g_i.noalias() += wi.transpose() * e;
+      }
       if (!stations) continue;
       // Station correction in the hand frame: p_hand' = Exp(-a') R_D^T (p_hand - b), p_cam =
       // R_x^T (p_hand' - t_x), with R_D <- R_D Exp(a') and Exp(a + da) = Exp(a) Exp(Jr(a) da).
@@ -260,15 +268,25 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
         js.leftCols<3>() = d_y * Skew(world_from_hand[i] * (s.x * c.p_cam)) * jr;
         js.rightCols<3>() = -d_y * r_d_t;
       }
-      cross.noalias() += wj.transpose().lazyProduct(js);
+      cross_p.noalias() += wp.transpose().lazyProduct(js);
+      if (o.refine_intrinsics) cross_i.noalias() += wi.transpose().lazyProduct(js);
       ev.local[i].noalias() += weight * js.transpose() * js;
       ev.local_gradient[i].noalias() += weight * js.transpose() * e;
     }
-    if (stations && jacobians) ev.cross[i] = cross;
+    if (stations && jacobians) {
+      ev.cross[i].topRows<12>() = cross_p;
+      if (o.refine_intrinsics) ev.cross[i].bottomRows<6>() = cross_i;
+    }
   }
   if (jacobians) {
-    ev.normal = normal;
-    ev.gradient = gradient;
+    ev.normal.topLeftCorner<12, 12>() = n_pp.selfadjointView<Eigen::Upper>();
+    ev.gradient.head<12>() = g_p;
+    if (o.refine_intrinsics) {
+      ev.normal.topRightCorner<12, 6>() = n_pi;
+      ev.normal.bottomLeftCorner<6, 12>() = n_pi.transpose();
+      ev.normal.bottomRightCorner<6, 6>() = n_ii.selfadjointView<Eigen::Upper>();
+      ev.gradient.tail<6>() = g_i;
+    }
   }
   return ev;
 }
