@@ -9,6 +9,7 @@
 
 #include "cli_helpers.h"
 #include "handeye/solvers/registry.h"
+#include "handeye/test/budget.h"
 #include "handeye/test/csv.h"
 #include "handeye/test/datasets.h"
 
@@ -111,28 +112,36 @@ TEST_F(CompareRejects, MissingGnuplotIsAnInternalErrorThatSaysWhatToInstall) {
 // every recording, closed-loop on rwhe-kuka1 too (27 samples x 476 corners: it took six minutes
 // while its screening refitted once per sample, well under a second since it screens by deletion
 // diagnostics; docs/METHOD_YANG2025.md section 3).
+// The sanitizer build (scripts/sanitize.sh) runs the first three only: rwhe-kuka1 took 456 of its
+// CPU seconds there (reprojection's 5-fold on 27 images x 476 corners is 73 s a solve
+// instrumented against 1.4 s in Release), more than CI has left. The same compare code runs on
+// the other three, and reprojection on rwhe-kuka1 runs instrumented in evaluation/reprojection_real.
 TEST(CompareRealDatasets, AllFourRecordingsInOneReport) {
   HANDEYE_REQUIRE_SHARED_DATASET(franka, "visp-franka-d435-2025");
   HANDEYE_REQUIRE_SHARED_DATASET(jin3d, "jin3d-eyeinhand-d415");
   HANDEYE_REQUIRE_SHARED_DATASET(panda, "visp-panda-d435-2022");
   HANDEYE_REQUIRE_SHARED_DATASET(kuka, "rwhe-kuka1");
   const std::string out = test::ScratchDir("cli_compare_real") + "/report";
-  const test::CliRun r = RunCli({"compare", "--dataset", franka, "--dataset", jin3d, "--dataset",
-                                 panda + ",board=9x6,square=0.0262", "--dataset",
-                                 kuka + ",board=28x17,calibrate-intrinsics", "--out", out});
+  std::vector<std::string> args = {"compare", "--dataset", franka, "--dataset", jin3d, "--dataset",
+                                   panda + ",board=9x6,square=0.0262", "--out", out};
+  if (!test::kSanitized) {
+    args.push_back("--dataset");
+    args.push_back(kuka + ",board=28x17,calibrate-intrinsics");
+  }
+  const std::size_t recordings = test::kSanitized ? 3 : 4;
+  const test::CliRun r = RunCli(args);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json s = ReadJson(out + "/summary.json");
-  ASSERT_EQ(s.at("datasets").size(), 4u);
+  ASSERT_EQ(s.at("datasets").size(), recordings);
   const nlohmann::json& f = s.at("datasets").at(0);
   const nlohmann::json& j = s.at("datasets").at(1);
   const nlohmann::json& p = s.at("datasets").at(2);
-  const nlohmann::json& k = s.at("datasets").at(3);
   // "all": every registered method except those that need planned motions (the grid family).
   std::size_t registry = 0;
   for (const MethodInfo& m : handeye::Methods()) registry += !m.needs_plan;
   const auto csv = test::ReadCsvRows(out + "/methods.csv");
   const auto table2 = test::ReadCsvRows(out + "/table2.csv");
-  ASSERT_EQ(csv.size(), 4 * registry);
+  ASSERT_EQ(csv.size(), recordings * registry);
   std::size_t row = 0, t2 = 0;
   for (const nlohmann::json& d : s.at("datasets")) {
     const std::string name = d.at("name");
@@ -212,6 +221,8 @@ TEST(CompareRealDatasets, AllFourRecordingsInOneReport) {
   // included; Park lands within 5 mm of PROVENANCE.md's t = (259.3, 32.6, -103.6) mm with a target
   // spread under 3 mm, and the three stations without an image are rejected by id at the input
   // stage.
+  if (test::kSanitized) return;
+  const nlohmann::json& k = s.at("datasets").at(3);
   for (const nlohmann::json& m : k.at("methods"))
     EXPECT_TRUE(m.at("usable").get<bool>()) << m.at("method") << ": " << m.at("message");
   const nlohmann::json& kuka_park = MethodIn(k, "opencv-park");
