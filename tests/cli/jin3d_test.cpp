@@ -97,20 +97,23 @@ TEST(Jin3d, PointMethodsMatchTheReferenceRotationAndReportTheirSpread) {
   const nlohmann::json cl = test::ReadJson(out + "/closed-loop/result.json");
   EXPECT_GE(cl.at("residuals").size(), 28u) << cl.at("message");  // one per accepted sample
   // The configured (D405-like) proportions do not fit this D415 recording: the likelihood-ratio
-  // test rejects them (recorded run: 378 against 13.8) and closed-loop weights with fitted levels.
+  // test rejects them (recorded run: 378 against 13.8) and closed-loop fits the levels to the data.
   const nlohmann::json nm = cl.at("noise_model");
   EXPECT_TRUE(nm.at("configured_rejected").get<bool>()) << nm;
   EXPECT_GT(nm.at("likelihood_ratio").get<double>(), nm.at("threshold").get<double>()) << nm;
   ::testing::Test::RecordProperty("closed_loop_noise_model", nm.at("message").get<std::string>());
   ::testing::Test::RecordProperty("closed_loop_minus_yang2025_cv5_mm",
                                   std::to_string(cv_mm["closed-loop"] - cv_mm["yang2025"]));
-  // Issue 3 asks for closed-loop's 5-fold prediction error no worse than yang2025's. Recorded run:
-  // 2.098 against 2.021 mm, so it is not met as a number (section 11: equal weights would give
-  // 2.017, but inside the method they predict better than the fitted levels by only 0.4 standard
-  // errors, and choosing them on such evidence doubles closed-loop's error in the simulation).
-  // Asserted: the difference is not resolvable by this recording's samples, by the paired
-  // per-sample comparison of the two methods' squared prediction errors (held-out image by
-  // held-out image, so the error common to both cancels): less than 3 standard errors.
+  // Issue 3 asks for closed-loop's 5-fold prediction error no worse than yang2025's. The sample
+  // means of the residuals hold an error shared by each frame's 24 corners (recorded statistic
+  // 4680 against 130, 84 dof), so closed-loop weights by the lower internal 5-fold error, equal
+  // weights (docs/METHOD_YANG2025.md section 11). Recorded run: 2.017 against 2.021 mm, paired
+  // per held-out sample -0.013 +- 0.005 mm^2, closed-loop better on 17 of 29. Asserted: the
+  // criterion as a number, and the paired difference (held-out image by held-out image, so the
+  // error common to both cancels) not positive beyond 1 standard error.
+  EXPECT_TRUE(nm.at("shared_error").at("detected").get<bool>()) << nm;
+  EXPECT_EQ(nm.at("weighting"), "isotropic") << nm;
+  EXPECT_LE(cv_mm["closed-loop"], cv_mm["yang2025"]);
   const io::Dataset dataset = io::LoadDataset(data);
   const evaluation::DatasetInputs in = evaluation::PrepareInputs(dataset, {}, false, true);
   ASSERT_TRUE(in.points.has_value()) << in.no_points;
@@ -134,7 +137,7 @@ TEST(Jin3d, PointMethodsMatchTheReferenceRotationAndReportTheirSpread) {
   ::testing::Test::RecordProperty("closed_loop_minus_yang2025_paired_mm2",
                                   std::to_string(1e6 * paired.mean_difference_m2) + " +- " +
                                       std::to_string(1e6 * paired.standard_error_m2));
-  EXPECT_LT(paired.mean_difference_m2, 3.0 * paired.standard_error_m2);
+  EXPECT_LT(paired.mean_difference_m2, paired.standard_error_m2);
 }
 
 }  // namespace

@@ -76,6 +76,10 @@ TEST(ClosedLoopNoiseModel, FitsTheLevelsWhenTheConfiguredProportionsAreWrong) {
   int equal_any = 0;
   const int trials = test::Trials(50, 8);
   int rejected_true = 0, rejected_wrong = 0;
+  // Wrong proportions: scenes where the shared-error test ran, and where it fired (the simulated
+  // points' errors are independent: it should fire at its false-alarm rate).
+  int shared_wrong = 0, detected_wrong = 0;
+  Accumulator shared_ratio;  // its statistic over its dof (1 expected)
   Accumulator depth, pixel;
   double rot_true = 0.0, rot_wrong = 0.0, trans_true = 0.0, trans_wrong = 0.0, crb_rot = 0.0,
          crb_trans = 0.0;
@@ -111,6 +115,10 @@ TEST(ClosedLoopNoiseModel, FitsTheLevelsWhenTheConfiguredProportionsAreWrong) {
         rejected_wrong += r.noise_model.estimated;
         rot_wrong += rot * rot;
         trans_wrong += trans * trans;
+        shared_wrong += r.noise_model.shared_error_tested;
+        detected_wrong += r.noise_model.shared_error_detected;
+        if (r.noise_model.shared_error_tested)
+          shared_ratio.Add(r.noise_model.shared_error_statistic / r.noise_model.shared_error_dof);
         if (r.noise_model.estimated && !r.noise_model.candidates.empty()) {
           depth.Add(r.noise_model.depth_sigma_at_1m_m / truth.fixed_point.depth_sigma_at_1m_m);
           pixel.Add(r.noise_model.pixel_sigma_px / truth.fixed_point.pixel_sigma_px);
@@ -126,6 +134,9 @@ TEST(ClosedLoopNoiseModel, FitsTheLevelsWhenTheConfiguredProportionsAreWrong) {
               std::sqrt(trans_true / trials) / b_trans, rejected_wrong, trials, depth.Mean(),
               depth.StandardError(), pixel.Mean(), pixel.StandardError(),
               std::sqrt(rot_wrong / trials) / b_rot, std::sqrt(trans_wrong / trials) / b_trans);
+  std::printf("wrong proportions: a shared error detected in %d of %d tested scenes, statistic / dof "
+              "%.3f +- %.3f\n", detected_wrong, shared_wrong, shared_ratio.Mean(),
+              shared_ratio.StandardError());
   if (!test::kSanitized) {
     char line[200];
     std::snprintf(line, sizeof(line),
@@ -145,6 +156,16 @@ TEST(ClosedLoopNoiseModel, FitsTheLevelsWhenTheConfiguredProportionsAreWrong) {
   EXPECT_LE(rejected_true, 2);
   // Depth 5x and pixel 1/10 are rejected in every trial (recorded statistic about 1400 against 13.8).
   EXPECT_EQ(rejected_wrong, trials);
+  // The shared-error test ran at the fitted levels in every such scene and, the points' errors
+  // being independent, fired at most at its false-alarm rate (1e-3 nominal, 60 dof, the samples'
+  // correlation through X neglected): at most 2 of 50, as for the likelihood-ratio test above. A
+  // detection would drop the preference for the fitted levels in that scene.
+  // Its statistic has the expectation the test assumes (its dof): the mean ratio within 4
+  // standard errors of 1, plus the 5 % by which the fitted levels are low (above), which raises
+  // the statistic by as much.
+  EXPECT_EQ(shared_wrong, trials);
+  EXPECT_LE(detected_wrong, 2);
+  EXPECT_NEAR(shared_ratio.Mean(), 1.0, 0.05 + 4.0 * shared_ratio.StandardError());
   // The fitted levels recover the simulated ones: the mean ratio within 4 standard errors of the
   // trials' scatter (about 1 % each at 50 trials). The pixel level is the smaller of the two
   // lateral contributions (0.18 mm against the depth term's lateral part of up to 1 mm) and comes

@@ -39,6 +39,9 @@ constexpr double kZ = 3.0;
 
 struct Ratios {
   std::map<std::string, test::RmsRatio> point, rotation, translation;
+  // closed-loop's noise-model check (shared-error runs): trials, configured proportions rejected,
+  // and an error shared by a sample's points detected (PointNoiseModelCheck).
+  int trials = 0, rejected = 0, shared_detected = 0;
 };
 
 double Tolerance(int trials) {
@@ -81,6 +84,11 @@ void RunTrials(int trials, double offset_sigma_m, std::mt19937_64& rng, Ratios* 
         const PointUncertainty& p = r.point_uncertainty.front();
         ASSERT_EQ(p.point_id, 0);
         Ratios* out = model ? shared : iid;
+        if (model && name == "closed-loop") {
+          ++out->trials;
+          out->rejected += r.noise_model.estimated;
+          out->shared_detected += r.noise_model.shared_error_detected;
+        }
         out->point[name].Add((p.p_in_world_m - truth).norm(), p.sigma_m);
         out->rotation[name].Add(
             RotationDistanceRad(r.flange_from_cam, scene.flange_from_cam) * kRadToDeg,
@@ -108,13 +116,16 @@ Ratios RunAndExpectCovered(double offset_m, const char* label, std::mt19937_64& 
   Ratios iid;
   RunTrials(trials, offset_m, rng, shared, &iid);
   Print((std::string(label) + ", shared model").c_str(), *shared);
+  std::printf("%-26s closed-loop: configured proportions rejected in %d of %d trials, a shared error "
+              "detected in %d\n", label, shared->rejected, shared->trials, shared->shared_detected);
   Print((std::string(label) + ", iid model").c_str(), iid);
   ExpectCovered(*shared, *tol);
   return iid;
 }
 
 // closed-loop's weighted problem (docs/METHOD_YANG2025.md section 9.1): measured, not exact. With
-// the 3 mm offset its ratios are 0.84-0.87 (recorded run), inside issue 7's "within 25 %" but not
+// the 3 mm offset its ratios are 0.86-0.89 (recorded run; 0.84-0.87 before the
+// shared-error test of section 11), inside issue 7's "within 25 %" but not
 // the 10.6 % of the unweighted model; without an offset they are 1.25-1.51, conservative: the
 // weighted estimator is so precise that the positive bias of the clipped Sigma_b estimate (a
 // noise-level offset of 0.02-0.27 mm) dominates its sigma. Asserted: within 25 % of the empirical
@@ -133,6 +144,11 @@ TEST(FixedPointSharedError, SharedOffsetIsCoveredAndTheIidFormulaIsNot) {
   Ratios shared;
   Ratios iid = RunAndExpectCovered(0.003, "offset 3 mm", rng, &tol, &shared);
   ExpectClosedLoopWithin25Percent(shared, tol - kZ * test::RmsRelativeSe(kFullTrials, 1));
+  // The 3 mm offsets make the configured (per-point) proportions fail in every trial, and
+  // closed-loop's test on the sample means finds the shared error each time (recorded run: 400 of
+  // 400 both), so it weights by the lower 5-fold error (docs/METHOD_YANG2025.md section 11).
+  EXPECT_EQ(shared.rejected, shared.trials);
+  EXPECT_EQ(shared.shared_detected, shared.trials);
   for (const std::string name : {"yang2025", "method-b", "closed-loop"}) {
     SCOPED_TRACE(name);
     // The iid formula reports too small a sigma for X's translation and for P_B, by more than
@@ -148,6 +164,9 @@ TEST(FixedPointSharedError, NoSharedOffsetStillMatches) {
   Ratios shared;
   RunAndExpectCovered(0.0, "no offset", rng, &tol, &shared);
   SCOPED_TRACE("closed-loop");
+  // Without offsets a shared error is found at most at the tests' false-alarm rates (1e-3 each:
+  // 0.4 expected in 400 trials; recorded run: the configured proportions rejected in none).
+  EXPECT_LE(shared.shared_detected, 2);
   EXPECT_GT(shared.point.at("closed-loop").Ratio(), 1.0 - tol);
   EXPECT_GT(shared.rotation.at("closed-loop").Ratio(), 1.0 - tol);
   EXPECT_GT(shared.translation.at("closed-loop").Ratio(), 1.0 - tol);

@@ -172,7 +172,13 @@ nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
                         {"residuals", c.residuals},
                         {"weighting", c.weighting},
                         {"weighting_z", c.weighting_z},
+                        {"weighting_threshold", c.weighting_threshold},
                         {"candidates", candidates}};
+    if (c.shared_error_tested)
+      j["noise_model"]["shared_error"] = {{"detected", c.shared_error_detected},
+                                          {"statistic", c.shared_error_statistic},
+                                          {"dof", c.shared_error_dof},
+                                          {"threshold", c.shared_error_threshold}};
   }
   if (!r.point_uncertainty.empty()) j["point_uncertainty"] = PointUncertaintyToJson(r.point_uncertainty);
   if (r.reprojection_rms_px > 0.0) j["reprojection_rms_px"] = r.reprojection_rms_px;

@@ -783,6 +783,63 @@ PointNoiseModelCheck CheckNoiseModel(const Problem& problem, const FitResult& fi
   return c;
 }
 
+// The leverage-corrected levels alone at the fit's residuals, from `start` (the levels of the last
+// fit, near the answer): what CheckNoiseModel fits, without the uncorrected maximum-likelihood fit
+// and the likelihood ratio, which only the test needs.
+Eigen::Vector3d RefitNoiseLevels(const Problem& problem, const FitResult& fit,
+                                 const FixedPointOptions& fp, const Eigen::Vector3d& start) {
+  const Eigen::Vector3d lower(0.0, 0.0, ConfiguredTheta(fp)(2));
+  return FitNoiseLevels(NoiseDataOf(problem, fit, fp.focal_px), start, lower, true).theta.cwiseMax(lower);
+}
+
+// Whether the residuals' sample means hold an error shared by a sample's points beyond the
+// per-point noise model of the fit (its whitening): Q = sum_i rbar_i^T V_i^-1 rbar_i with rbar_i
+// the raw (camera-frame) mean residual of sample i and V_i = sigma_w^2 (sum_k C_ik - A_i H^-1
+// A_i^T) / m_i^2 its covariance when the points' errors are independent (the exact expectation of
+// SharedSampleError, sample by sample; sigma_w^2 from the within-sample whitened residuals, which a
+// shared error leaves alone). E[Q] = 3 G without a shared error; the test takes chi-square with
+// 3 G dof (the samples' means are correlated through X by O(1 / G), which the test neglects).
+void TestSharedError(const Problem& problem, const FitResult& fit, double false_alarm,
+                     PointNoiseModelCheck* c) {
+  const SharedError shared = SharedSampleError(problem, fit);
+  if (!shared.identifiable || !(shared.sigma_w2 > 0.0)) return;
+  std::vector<Eigen::Matrix<double, 6, 3>> bk(problem.num_slots());
+  for (int k = 0; k < problem.num_slots(); ++k) bk[k] = fit.hxp[k] * fit.hpp_inv[k];
+  double q = 0.0;
+  int dof = 0;
+  for (const auto& [sample, list] : ObservationsBySample(problem)) {
+    Eigen::Vector3d mean_r = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d model = Eigen::Matrix3d::Zero(), point_part = Eigen::Matrix3d::Zero();
+    Eigen::Matrix<double, 3, 6> t = Eigen::Matrix<double, 3, 6>::Zero();
+    for (std::size_t j : list) {
+      const Observation& o = problem.obs[j];
+      const Eigen::Vector3d pred = Predict(o, fit.state);
+      mean_r += pred - o.p_in_cam;
+      model += (o.whiten.transpose() * o.whiten).inverse();
+      Eigen::Matrix<double, 3, 6> j_x;
+      Eigen::Matrix3d j_p;
+      ObservationJacobian(o, fit.state, pred, &j_x, &j_p);
+      const Eigen::Matrix3d l = o.whiten.inverse();
+      const Eigen::Matrix3d a_p = l * j_p;
+      t += l * j_x - a_p * bk[o.slot].transpose();
+      point_part += a_p * fit.hpp_inv[o.slot] * a_p.transpose();
+    }
+    const double m = static_cast<double>(list.size());
+    mean_r /= m;
+    const Eigen::Matrix3d v = shared.sigma_w2 * (model - t * fit.cov_xx * t.transpose() - point_part) / (m * m);
+    const Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (v + v.transpose()));
+    if (llt.info() != Eigen::Success) continue;  // a sample the fit explains entirely
+    q += mean_r.dot(llt.solve(mean_r));
+    dof += 3;
+  }
+  if (dof == 0) return;
+  c->shared_error_tested = true;
+  c->shared_error_statistic = q;
+  c->shared_error_dof = dof;
+  c->shared_error_threshold = ChiSquareQuantile(dof, false_alarm);
+  c->shared_error_detected = q > c->shared_error_threshold;
+}
+
 // 5-fold prediction error of the weighted fit (no screening) on the samples `indices` (index j of
 // it in fold j mod 5), from `start`: the distance of every held-out point, mapped to the world by
 // the fold's X, to the mean of the training predictions of that point id (the metric of
@@ -1467,20 +1524,21 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
       const Eigen::Vector3d theta0 = ConfiguredTheta(fp);
       auto levels = [&](const std::string& kind, Eigen::Vector3d* t) -> bool {
         if (kind == "fitted") {
-          PointNoiseModelCheck c = CheckNoiseModel(problem, fit, fp, t);
+          *t = RefitNoiseLevels(problem, fit, fp, *t);
           for (int r = 0; r < 10; ++r) {
             use(*t);
             if (!refit()) return false;
-            Eigen::Vector3d fitted;
-            c = CheckNoiseModel(problem, fit, fp, &fitted);
+            const Eigen::Vector3d fitted = RefitNoiseLevels(problem, fit, fp, *t);
             const double change = (fitted - *t).cwiseAbs().maxCoeff() / fitted.maxCoeff();
             *t = fitted;
             if (change < 1e-3) break;
           }
-          nm.depth_sigma_at_1m_m = c.depth_sigma_at_1m_m;
-          nm.pixel_sigma_px = c.pixel_sigma_px;
-          nm.isotropic_sigma_m = c.isotropic_sigma_m;
-          nm.residuals = c.residuals;
+          nm.depth_sigma_at_1m_m = std::sqrt((*t)(0));
+          nm.pixel_sigma_px = std::sqrt((*t)(1));
+          nm.isotropic_sigma_m = std::sqrt((*t)(2));
+          nm.residuals = 3 * static_cast<int>(problem.obs.size());
+          // At the candidates' fit only: it decides the weighting (below).
+          if (!nm.shared_error_tested) TestSharedError(problem, fit, fp.noise_model_false_alarm, &nm);
           return true;
         }
         use(Eigen::Vector3d(0.0, 0.0, theta0(2)));
@@ -1506,7 +1564,7 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
         x = x_start;
         problem = problem_start;
         fit = fit_start;
-        Eigen::Vector3d t;
+        Eigen::Vector3d t = theta;
         if (!levels(kind, &t)) continue;
         theta_of[kind] = t;
         use(t);
@@ -1520,9 +1578,10 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
         return result;
       }
       std::string best = nm.candidates.front().first;
+      nm.weighting_threshold = nm.shared_error_detected ? 0.0 : weighting_z;
       if (nm.candidates.size() == 2) {
         nm.weighting_z = PairedZ(per_sample["isotropic"], per_sample["fitted"]);
-        if (!std::isfinite(nm.candidates[0].second) || nm.weighting_z > weighting_z)
+        if (!std::isfinite(nm.candidates[0].second) || nm.weighting_z > nm.weighting_threshold)
           best = nm.candidates[1].first;
       }
       nm.weighting = best;
@@ -1557,7 +1616,13 @@ HandEyeResult SolveClosedLoop(const std::vector<FixedPointSample>& samples,
          << nm.lr_statistic << " > " << nm.threshold << ", 2 dof); 5-fold prediction error:";
       for (const auto& [kind, e] : nm.candidates) os << " " << kind << " " << 1e3 * e << " mm";
       os << " (fitted worse by " << nm.weighting_z << " standard errors, paired; equal weights above "
-         << weighting_z << ")";
+         << nm.weighting_threshold;
+      if (nm.shared_error_tested)
+        os << (nm.shared_error_detected ? ": " : ", ") << "an error shared by a sample's points "
+           << (nm.shared_error_detected ? "detected" : "not detected") << ", " << nm.shared_error_statistic
+           << (nm.shared_error_detected ? " > " : " <= ") << nm.shared_error_threshold << ", "
+           << nm.shared_error_dof << " dof";
+      os << ")";
       os << "; " << best << ", levels " << DescribeLevels(theta);
       nm.message = os.str();
       model_note = ", " + best + " noise weighting (" + DescribeLevels(theta) + ")";

@@ -125,6 +125,20 @@ struct PointNoiseModelCheck {
   std::string weighting = "configured";
   double weighting_z = 0.0;
   std::vector<std::pair<std::string, double>> candidates;
+  // Whether the sample means of the residuals, at the fitted levels, hold an error shared by a
+  // sample's points (one depth frame, one robot pose) that no per-point weighting models: the sum
+  // over samples of rbar_i^T V_i^-1 rbar_i, V_i the covariance of the mean residual under the
+  // fitted per-point levels (leverage of the fit included), against its chi-square quantile with 3
+  // dof per sample at FixedPointOptions::noise_model_false_alarm. When it is detected neither
+  // candidate models the data and the lower 5-fold error decides (`weighting_threshold` 0);
+  // otherwise the fitted levels are a model of the data and are kept unless equal weights beat
+  // them by FixedPointOptions::noise_weighting_z standard errors.
+  bool shared_error_tested = false;
+  bool shared_error_detected = false;
+  double shared_error_statistic = 0.0;
+  int shared_error_dof = 0;
+  double shared_error_threshold = 0.0;
+  double weighting_threshold = 0.0;  // the z above which equal weights were chosen
 };
 
 // 1-sigma uncertainty of one fixed point in the world frame (eye-in-hand: base; seed 000's P_B),
@@ -224,9 +238,10 @@ struct FixedPointOptions {
   // levels are used as given (only their common scale is estimated, as before).
   bool estimate_noise_model = true;
   double noise_model_false_alarm = 1e-3;
-  // When the configured proportions are rejected, equal weights replace the fitted levels only
-  // when they predict held-out samples better by more than this many standard errors (paired
-  // 5-fold comparison; 0: whichever is lower).
+  // When the configured proportions are rejected and the residuals hold no detectable error shared
+  // by a sample's points, equal weights replace the fitted levels only when they predict held-out
+  // samples better by more than this many standard errors (paired 5-fold comparison; 0: whichever
+  // is lower). With a shared error detected the lower one is taken (PointNoiseModelCheck).
   double noise_weighting_z = 2.0;
   bool IsValid(std::string* why) const;
 };
