@@ -395,6 +395,48 @@ std::map<std::size_t, std::vector<std::size_t>> ObservationsBySample(const Probl
   return by_sample;
 }
 
+// B_k = Hxp_k Hpp_k^-1 per point slot, for the block-arrow inverse of the fit's normal matrix.
+std::vector<Eigen::Matrix<double, 6, 3>> LeverageBlocks(const FitResult& fit) {
+  std::vector<Eigen::Matrix<double, 6, 3>> bk(fit.hxp.size());
+  for (std::size_t k = 0; k < fit.hxp.size(); ++k) bk[k] = fit.hxp[k] * fit.hpp_inv[k];
+  return bk;
+}
+
+// One sample's raw (camera-frame) mean residual and the covariance of m times it in units of the
+// per-point noise: sum_k C_ik (C_ik = (L^T L)^-1, the point's covariance under the noise model in
+// use; I unweighted), less, for a weighted fit (`exact_leverage`), A_i H^-1 A_i^T with A_i =
+// sum_k L_ik J_ik the sample's summed raw Jacobian (H^-1 by the block-arrow inverse).
+struct SampleMean {
+  double points = 0.0;
+  Eigen::Vector3d mean_residual = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d per_point_part = Eigen::Matrix3d::Zero();
+};
+
+SampleMean SampleMeanOf(const Problem& problem, const FitResult& fit, const std::vector<std::size_t>& list,
+                        const std::vector<Eigen::Matrix<double, 6, 3>>& bk, bool exact_leverage) {
+  SampleMean sm;
+  Eigen::Matrix<double, 3, 6> t = Eigen::Matrix<double, 3, 6>::Zero();
+  Eigen::Matrix3d point_part = Eigen::Matrix3d::Zero();
+  for (std::size_t j : list) {
+    const Observation& o = problem.obs[j];
+    const Eigen::Vector3d pred = Predict(o, fit.state);
+    sm.mean_residual += pred - o.p_in_cam;
+    sm.per_point_part += (o.whiten.transpose() * o.whiten).inverse();
+    if (!exact_leverage) continue;
+    Eigen::Matrix<double, 3, 6> j_x;
+    Eigen::Matrix3d j_p;
+    ObservationJacobian(o, fit.state, pred, &j_x, &j_p);
+    const Eigen::Matrix3d l = o.whiten.inverse();
+    const Eigen::Matrix3d a_p = l * j_p;
+    t += l * j_x - a_p * bk[o.slot].transpose();
+    point_part += a_p * fit.hpp_inv[o.slot] * a_p.transpose();
+  }
+  sm.points = static_cast<double>(list.size());
+  sm.mean_residual /= sm.points;
+  if (exact_leverage) sm.per_point_part -= t * fit.cov_xx * t.transpose() + point_part;
+  return sm;
+}
+
 SharedError SharedSampleError(const Problem& problem, const FitResult& fit) {
   SharedError s;
   const auto by_sample = ObservationsBySample(problem);
@@ -417,43 +459,23 @@ SharedError SharedSampleError(const Problem& problem, const FitResult& fit) {
   // the sample; H^-1 by the block-arrow inverse).
   bool weighted = false;
   for (const Observation& o : problem.obs) weighted = weighted || !o.whiten.isIdentity(0.0);
-  std::vector<Eigen::Matrix<double, 6, 3>> bk(problem.num_slots());
-  for (int k = 0; k < problem.num_slots(); ++k) bk[k] = fit.hxp[k] * fit.hpp_inv[k];
+  const std::vector<Eigen::Matrix<double, 6, 3>> bk = LeverageBlocks(fit);
   double w = 0.0, sum_m2 = 0.0;
   Eigen::Matrix3d b = Eigen::Matrix3d::Zero(), noise = Eigen::Matrix3d::Zero();
   for (const auto& [sample, list] : by_sample) {
     std::vector<Eigen::Vector3d> e;
-    Eigen::Vector3d mean_e = Eigen::Vector3d::Zero(), mean_r = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d model = Eigen::Matrix3d::Zero();
-    Eigen::Matrix<double, 3, 6> t = Eigen::Matrix<double, 3, 6>::Zero();
-    Eigen::Matrix3d point_part = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d mean_e = Eigen::Vector3d::Zero();
     for (std::size_t j : list) {
       const Observation& o = problem.obs[j];
-      const Eigen::Vector3d pred = Predict(o, fit.state);
-      const Eigen::Vector3d r = pred - o.p_in_cam;
-      e.push_back(o.whiten * r);
+      e.push_back(o.whiten * (Predict(o, fit.state) - o.p_in_cam));
       mean_e += e.back();
-      mean_r += r;
-      model += (o.whiten.transpose() * o.whiten).inverse();
-      if (weighted) {
-        Eigen::Matrix<double, 3, 6> j_x;
-        Eigen::Matrix3d j_p;
-        ObservationJacobian(o, fit.state, pred, &j_x, &j_p);
-        const Eigen::Matrix3d l = o.whiten.inverse();
-        const Eigen::Matrix3d a_p = l * j_p;
-        t += l * j_x - a_p * bk[o.slot].transpose();
-        point_part += a_p * fit.hpp_inv[o.slot] * a_p.transpose();
-      }
     }
-    const double m = static_cast<double>(list.size());
+    const SampleMean sm = SampleMeanOf(problem, fit, list, bk, weighted);
+    const double m = sm.points;
     mean_e /= m;
-    mean_r /= m;
     for (const Eigen::Vector3d& v : e) w += (v - mean_e).squaredNorm();
-    b += m * mean_r * mean_r.transpose();
-    if (weighted)
-      noise += (model - t * fit.cov_xx * t.transpose() - point_part) / m;
-    else
-      noise += ((g - 2.0) / g) * model / m;
+    b += m * sm.mean_residual * sm.mean_residual.transpose();
+    noise += (weighted ? 1.0 : (g - 2.0) / g) * sm.per_point_part / m;
     sum_m2 += m * m;
   }
   s.sigma_w2 = w / s.df_w;
@@ -803,33 +825,15 @@ void TestSharedError(const Problem& problem, const FitResult& fit, double false_
                      PointNoiseModelCheck* c) {
   const SharedError shared = SharedSampleError(problem, fit);
   if (!shared.identifiable || !(shared.sigma_w2 > 0.0)) return;
-  std::vector<Eigen::Matrix<double, 6, 3>> bk(problem.num_slots());
-  for (int k = 0; k < problem.num_slots(); ++k) bk[k] = fit.hxp[k] * fit.hpp_inv[k];
+  const std::vector<Eigen::Matrix<double, 6, 3>> bk = LeverageBlocks(fit);
   double q = 0.0;
   int dof = 0;
   for (const auto& [sample, list] : ObservationsBySample(problem)) {
-    Eigen::Vector3d mean_r = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d model = Eigen::Matrix3d::Zero(), point_part = Eigen::Matrix3d::Zero();
-    Eigen::Matrix<double, 3, 6> t = Eigen::Matrix<double, 3, 6>::Zero();
-    for (std::size_t j : list) {
-      const Observation& o = problem.obs[j];
-      const Eigen::Vector3d pred = Predict(o, fit.state);
-      mean_r += pred - o.p_in_cam;
-      model += (o.whiten.transpose() * o.whiten).inverse();
-      Eigen::Matrix<double, 3, 6> j_x;
-      Eigen::Matrix3d j_p;
-      ObservationJacobian(o, fit.state, pred, &j_x, &j_p);
-      const Eigen::Matrix3d l = o.whiten.inverse();
-      const Eigen::Matrix3d a_p = l * j_p;
-      t += l * j_x - a_p * bk[o.slot].transpose();
-      point_part += a_p * fit.hpp_inv[o.slot] * a_p.transpose();
-    }
-    const double m = static_cast<double>(list.size());
-    mean_r /= m;
-    const Eigen::Matrix3d v = shared.sigma_w2 * (model - t * fit.cov_xx * t.transpose() - point_part) / (m * m);
+    const SampleMean sm = SampleMeanOf(problem, fit, list, bk, true);
+    const Eigen::Matrix3d v = shared.sigma_w2 * sm.per_point_part / (sm.points * sm.points);
     const Eigen::LLT<Eigen::Matrix3d> llt(0.5 * (v + v.transpose()));
     if (llt.info() != Eigen::Success) continue;  // a sample the fit explains entirely
-    q += mean_r.dot(llt.solve(mean_r));
+    q += sm.mean_residual.dot(llt.solve(sm.mean_residual));
     dof += 3;
   }
   if (dof == 0) return;
