@@ -180,6 +180,18 @@ struct Evaluation {
   std::vector<Vector6d> local_gradient;
 };
 
+// out += x^T y for a 2 x A matrix x and a 2 x B matrix y (column-major data; out A x B,
+// column-major), only out(a, b) with a <= b when `upper`: the per-corner accumulation of Evaluate,
+// as plain loops (see there).
+template <int A, int B>
+inline void AddRowPairProduct(const double* x, const double* y, double* out, bool upper) {
+  for (int b = 0; b < B; ++b) {
+    const double y0 = y[2 * b], y1 = y[2 * b + 1];
+    const int rows = upper ? b + 1 : A;
+    for (int a = 0; a < rows; ++a) out[b * A + a] += x[2 * a] * y0 + x[2 * a + 1] * y1;
+  }
+}
+
 Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_from_hand,
                     const State& s, const ReprojectionOptions& o, const StationPrior& prior,
                     bool jacobians) {
@@ -197,10 +209,11 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
   }
   // The global parameters are 12 pose parameters and, when refined, 6 intrinsics: the per-corner
   // products accumulate into fixed-size blocks (pose x pose, pose x intrinsics, intrinsics x
-  // intrinsics, and their gradient and cross parts), which the compiler unrolls and which allocate
-  // nothing, and are assembled into ev.normal once (a dynamic 2 x 18 product per corner spent most
-  // of its time in loop set-up, and 50x more under the sanitizers). Only the upper triangle of the
-  // symmetric blocks is accumulated.
+  // intrinsics, and their gradient and cross parts), only the upper triangle of the symmetric
+  // ones, by the plain loops of AddRowPairProduct, and are assembled into ev.normal once. A
+  // dynamic 2 x 18 product per corner spent most of its time in loop set-up; Eigen's fixed-size
+  // expressions, inlined in Release, are a chain of small calls at the sanitizer build's -O1,
+  // each with an instrumented stack frame.
   using Matrix12d = Eigen::Matrix<double, 12, 12>;
   using Matrix12x6 = Eigen::Matrix<double, 12, 6>;
   Matrix12d n_pp = Matrix12d::Zero();
@@ -245,14 +258,14 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
       ++ev.corners;
       if (!jacobians) continue;
       const Eigen::Matrix<double, 2, 12> wp = weight * c.d_pose;
-      n_pp.triangularView<Eigen::Upper>() += wp.transpose().lazyProduct(c.d_pose);
-      g_p.noalias() += wp.transpose() * e;
+      AddRowPairProduct<12, 12>(wp.data(), c.d_pose.data(), n_pp.data(), true);
+      AddRowPairProduct<12, 1>(wp.data(), e.data(), g_p.data(), false);
       Eigen::Matrix<double, 2, 6> wi = Eigen::Matrix<double, 2, 6>::Zero();
       if (o.refine_intrinsics) {
         wi = weight * c.d_intrinsics;
-        n_pi.noalias() += wp.transpose().lazyProduct(c.d_intrinsics);
-        n_ii.triangularView<Eigen::Upper>() += wi.transpose().lazyProduct(c.d_intrinsics);
-        g_i.noalias() += wi.transpose() * e;
+        AddRowPairProduct<12, 6>(wp.data(), c.d_intrinsics.data(), n_pi.data(), false);
+        AddRowPairProduct<6, 6>(wi.data(), c.d_intrinsics.data(), n_ii.data(), true);
+        AddRowPairProduct<6, 1>(wi.data(), e.data(), g_i.data(), false);
       }
       if (!stations) continue;
       // Station correction in the hand frame: p_hand' = Exp(-a') R_D^T (p_hand - b), p_cam =
@@ -268,10 +281,11 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
         js.leftCols<3>() = d_y * Skew(world_from_hand[i] * (s.x * c.p_cam)) * jr;
         js.rightCols<3>() = -d_y * r_d_t;
       }
-      cross_p.noalias() += wp.transpose().lazyProduct(js);
-      if (o.refine_intrinsics) cross_i.noalias() += wi.transpose().lazyProduct(js);
-      ev.local[i].noalias() += weight * js.transpose() * js;
-      ev.local_gradient[i].noalias() += weight * js.transpose() * e;
+      AddRowPairProduct<12, 6>(wp.data(), js.data(), cross_p.data(), false);
+      if (o.refine_intrinsics) AddRowPairProduct<6, 6>(wi.data(), js.data(), cross_i.data(), false);
+      const Eigen::Matrix<double, 2, 6> wjs = weight * js;
+      AddRowPairProduct<6, 6>(wjs.data(), js.data(), ev.local[i].data(), false);
+      AddRowPairProduct<6, 1>(wjs.data(), e.data(), ev.local_gradient[i].data(), false);
     }
     if (stations && jacobians) {
       ev.cross[i].topRows<12>() = cross_p;
