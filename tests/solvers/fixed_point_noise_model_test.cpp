@@ -161,11 +161,11 @@ TEST(ClosedLoopNoiseModel, FitsTheLevelsWhenTheConfiguredProportionsAreWrong) {
   // correlation through X neglected): at most 2 of 50, as for the likelihood-ratio test above. A
   // detection would drop the preference for the fitted levels in that scene.
   // Its statistic has the expectation the test assumes (its dof): the mean ratio within 4
-  // standard errors of 1, plus the 5 % by which the fitted levels are low (above), which raises
-  // the statistic by as much.
+  // standard errors of 1 (recorded: 1.014 +- 0.026; the pixel level's 5 % bias below does not
+  // show in it).
   EXPECT_EQ(shared_wrong, trials);
   EXPECT_LE(detected_wrong, 2);
-  EXPECT_NEAR(shared_ratio.Mean(), 1.0, 0.05 + 4.0 * shared_ratio.StandardError());
+  EXPECT_NEAR(shared_ratio.Mean(), 1.0, 4.0 * shared_ratio.StandardError());
   // The fitted levels recover the simulated ones: the mean ratio within 4 standard errors of the
   // trials' scatter (about 1 % each at 50 trials). The pixel level is the smaller of the two
   // lateral contributions (0.18 mm against the depth term's lateral part of up to 1 mm) and comes

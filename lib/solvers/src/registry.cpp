@@ -93,9 +93,10 @@ const std::vector<MethodInfo>& Methods() {
                  "on SO(3), leave-one-out chi-square screening; every point id at once",
                  kPointInput,
                  "weights from SolverOptions::fixed_point (depth_sigma_at_1m_m, pixel_sigma_px, "
-                 "focal_px), fitted to the residuals when a likelihood-ratio test rejects their "
-                 "proportions (estimate_noise_model; --fixed-noise-levels: as given); needs 5 "
-                 "samples for one point",
+                 "focal_px); when a likelihood-ratio test rejects their proportions, levels "
+                 "fitted to the residuals or equal weights, chosen by an inner 5-fold "
+                 "(estimate_noise_model; --fixed-noise-levels: as given); needs 5 samples for "
+                 "one point",
                  &SolveClosedLoop), kPointUncertainty),
       GridMethodInfo("grid", GridRotationFrom::kRegistration, GridPositionFrom::kTwoPoint, GridCompensation::kNone),
       GridMethodInfo("grid-directions-circle", GridRotationFrom::kDirections, GridPositionFrom::kCircle, GridCompensation::kNone),
