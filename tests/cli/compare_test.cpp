@@ -112,10 +112,12 @@ TEST_F(CompareRejects, MissingGnuplotIsAnInternalErrorThatSaysWhatToInstall) {
 // every recording, closed-loop on rwhe-kuka1 too (27 samples x 476 corners: it took six minutes
 // while its screening refitted once per sample, well under a second since it screens by deletion
 // diagnostics; docs/METHOD_YANG2025.md section 3).
-// The sanitizer build (scripts/sanitize.sh) runs the first three only: rwhe-kuka1 took 456 of its
-// CPU seconds there (reprojection's 5-fold on 27 images x 476 corners is 73 s a solve
-// instrumented against 1.4 s in Release), more than CI has left. The same compare code runs on
-// the other three, and reprojection on rwhe-kuka1 runs instrumented in evaluation/reprojection_real.
+// The sanitizer build (scripts/sanitize.sh) runs the first three only: `handeye compare` on
+// rwhe-kuka1 alone takes 624 CPU seconds there (seventh session; 27 images x 476 corners, each
+// solve run again in the 5-fold: closed-loop 42 s and reprojection 31 s a solve instrumented,
+// against 0.97 s and 0.64 s in Release), more than CI has left. The same compare code runs on the
+// other three, and both methods run instrumented on rwhe-kuka1 data in evaluation/reprojection_real
+// and cli/real_datasets.
 TEST(CompareRealDatasets, AllFourRecordingsInOneReport) {
   HANDEYE_REQUIRE_SHARED_DATASET(franka, "visp-franka-d435-2025");
   HANDEYE_REQUIRE_SHARED_DATASET(jin3d, "jin3d-eyeinhand-d415");
