@@ -115,9 +115,8 @@ TEST_F(CompareRejects, MissingGnuplotIsAnInternalErrorThatSaysWhatToInstall) {
 // The sanitizer build (scripts/sanitize.sh) runs the first three only: `handeye compare` on
 // rwhe-kuka1 alone takes 624 CPU seconds there (seventh session; 27 images x 476 corners, each
 // solve run again in the 5-fold: closed-loop 42 s and reprojection 31 s a solve instrumented,
-// against 0.97 s and 0.64 s in Release), more than CI has left. The same compare code runs on the
-// other three, and both methods run instrumented on rwhe-kuka1 data in evaluation/reprojection_real
-// and cli/real_datasets.
+// against 0.97 s and 0.64 s in Release), more than CI has left. The same compare code, closed-loop
+// included, runs on the other three, and reprojection on rwhe-kuka1 in evaluation/reprojection_real.
 TEST(CompareRealDatasets, AllFourRecordingsInOneReport) {
   HANDEYE_REQUIRE_SHARED_DATASET(franka, "visp-franka-d435-2025");
   HANDEYE_REQUIRE_SHARED_DATASET(jin3d, "jin3d-eyeinhand-d415");
