@@ -32,7 +32,6 @@ endif()
 if(HANDEYE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
-  include(GoogleTest)
   add_subdirectory(tests)
 endif()
 

@@ -1,8 +1,13 @@
-handeye_add_test(NAME detection/target_pose SOURCES target_pose_test.cpp DEPS handeye::detection)
-handeye_add_test(NAME detection/synthetic SOURCES synthetic_test.cpp DEPS handeye::detection)
-handeye_add_test(NAME detection/bad_input SOURCES bad_input_test.cpp DEPS handeye::detection)
-handeye_add_test(NAME detection/real_data SOURCES real_data_test.cpp DEPS handeye::detection)
+handeye_add_test(NAME detection/target_pose TIER fast SOURCES target_pose_test.cpp DEPS handeye::detection
+                 STATISTICAL EstimateTargetPose.NoisyCornersGiveRmsOfTheNoise)
+handeye_add_test(NAME detection/synthetic TIER fast SOURCES synthetic_test.cpp DEPS handeye::detection)
+handeye_add_test(NAME detection/bad_input TIER fast SOURCES bad_input_test.cpp DEPS handeye::detection
+                 REAL_DATA BadInput.WrongBoardSizeIsNotFoundOrRejected BadInput.TruncatedAndEmptyPngThrow
+                           BadInput.BatchKeepsIdsAndDropsOnlyTheBadImages
+                           BadInput.IntrinsicsOfAnotherImageSizeAreRejected BadInput.IntrinsicsNeedThreeViews)
+handeye_add_test(NAME detection/real_data TIER real-data SOURCES real_data_test.cpp DEPS handeye::detection)
 # Separate executable: calibrates intrinsics from 27 images of 1928x1208 px (the slow one).
-handeye_add_test(NAME detection/rwhe_intrinsics SOURCES rwhe_intrinsics_test.cpp
+handeye_add_test(NAME detection/rwhe_intrinsics TIER real-data SOURCES rwhe_intrinsics_test.cpp
                  DEPS handeye::detection)
-handeye_add_test(NAME detection/harris_depth SOURCES harris_depth_test.cpp DEPS handeye::detection handeye::sim)
+handeye_add_test(NAME detection/harris_depth TIER fast SOURCES harris_depth_test.cpp DEPS handeye::detection handeye::sim
+                 STATISTICAL DepthRead.AveragingNFramesShrinksTheErrorAsOneOverSqrtN)

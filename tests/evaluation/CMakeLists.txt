@@ -1,12 +1,13 @@
-handeye_add_test(NAME evaluation/crb SOURCES crb_test.cpp
+handeye_add_test(NAME evaluation/crb TIER fast SOURCES crb_test.cpp
+                 DEPS handeye::evaluation handeye::solvers handeye::sim
+                 STATISTICAL FixedPointCrb.WeightedFitReachesTheBoundWithoutOutliers)
+handeye_add_test(NAME evaluation/crossval TIER fast SOURCES crossval_test.cpp
                  DEPS handeye::evaluation handeye::solvers handeye::sim)
-handeye_add_test(NAME evaluation/crossval SOURCES crossval_test.cpp
+handeye_add_test(NAME evaluation/compare TIER fast SOURCES compare_test.cpp
                  DEPS handeye::evaluation handeye::solvers handeye::sim)
-handeye_add_test(NAME evaluation/compare SOURCES compare_test.cpp
+handeye_add_test(NAME evaluation/image_vs_pose TIER statistical SOURCES image_vs_pose_test.cpp image_vs_pose_jia2024_test.cpp
                  DEPS handeye::evaluation handeye::solvers handeye::sim)
-handeye_add_test(NAME evaluation/image_vs_pose SOURCES image_vs_pose_test.cpp image_vs_pose_jia2024_test.cpp
-                 DEPS handeye::evaluation handeye::solvers handeye::sim)
-handeye_add_test(NAME evaluation/image_observations SOURCES image_observations_test.cpp
+handeye_add_test(NAME evaluation/image_observations TIER fast SOURCES image_observations_test.cpp
                  DEPS handeye::evaluation handeye::sim)
-handeye_add_test(NAME evaluation/reprojection_real SOURCES reprojection_real_test.cpp
+handeye_add_test(NAME evaluation/reprojection_real TIER real-data SOURCES reprojection_real_test.cpp
                  DEPS handeye::evaluation handeye::solvers)

@@ -1,2 +1,2 @@
-handeye_add_test(NAME geometry/pose SOURCES pose_test.cpp DEPS handeye::geometry)
-handeye_add_test(NAME geometry/convert SOURCES convert_test.cpp DEPS handeye::geometry)
+handeye_add_test(NAME geometry/pose TIER fast SOURCES pose_test.cpp DEPS handeye::geometry)
+handeye_add_test(NAME geometry/convert TIER fast SOURCES convert_test.cpp DEPS handeye::geometry)

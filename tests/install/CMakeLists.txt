@@ -11,4 +11,4 @@ add_test(NAME install/find_package_consumer
     "-DCONSUMER_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
     "-DCONSUMER_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(install/find_package_consumer PROPERTIES LABELS install TIMEOUT 600)
+set_tests_properties(install/find_package_consumer PROPERTIES LABELS fast TIMEOUT 600)

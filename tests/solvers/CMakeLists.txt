@@ -1,28 +1,35 @@
-handeye_add_test(NAME solvers/baselines SOURCES baselines_test.cpp
+handeye_add_test(NAME solvers/baselines TIER fast SOURCES baselines_test.cpp
+                 DEPS handeye::solvers handeye::sim
+                 STATISTICAL Baselines/EveryBaseline.ErrorUnderNoiseIsBoundedByTheInjectedSigma/*
+                             Baselines/EveryBaseline.ErrorScalesWithNoise/*)
+handeye_add_test(NAME solvers/validate TIER fast SOURCES validate_test.cpp
                  DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/validate SOURCES validate_test.cpp
+handeye_add_test(NAME solvers/fixed_point_noise_free TIER fast SOURCES fixed_point_noise_free_test.cpp
                  DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/fixed_point_noise_free SOURCES fixed_point_noise_free_test.cpp
-                 DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/fixed_point_errata SOURCES fixed_point_errata_test.cpp
-                 DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/fixed_point_monte_carlo SOURCES fixed_point_monte_carlo_test.cpp
+handeye_add_test(NAME solvers/fixed_point_errata TIER fast SOURCES fixed_point_errata_test.cpp
+                 DEPS handeye::solvers handeye::sim
+                 STATISTICAL ClosedLoop.ErrorScalesWithNoise)
+handeye_add_test(NAME solvers/fixed_point_monte_carlo TIER statistical SOURCES fixed_point_monte_carlo_test.cpp
                  DEPS handeye::solvers handeye::sim handeye::evaluation)
-handeye_add_test(NAME solvers/tcp SOURCES tcp_test.cpp DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/grid SOURCES grid_test.cpp DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/reprojection SOURCES reprojection_test.cpp
+handeye_add_test(NAME solvers/tcp TIER fast SOURCES tcp_test.cpp DEPS handeye::solvers handeye::sim
+                 STATISTICAL Tcp.ResidualIsOfTheOrderOfTheTouchError)
+handeye_add_test(NAME solvers/grid TIER fast SOURCES grid_test.cpp DEPS handeye::solvers handeye::sim
+                 STATISTICAL GridNoisy.*)
+handeye_add_test(NAME solvers/reprojection TIER fast SOURCES reprojection_test.cpp
+                 DEPS handeye::solvers handeye::sim
+                 STATISTICAL Reprojection.RobotPoseNoiseIsEstimatedAndCoveredByTheReportedSigma
+                             */RobotNoiseModels.EstimateTheRobotNoiseAndCoverTheError/*)
+handeye_add_test(NAME solvers/linear_tsai_park TIER fast SOURCES linear_tsai_park_test.cpp
                  DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/linear_tsai_park SOURCES linear_tsai_park_test.cpp
-                 DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/reprojection_monte_carlo SOURCES reprojection_monte_carlo_test.cpp
+handeye_add_test(NAME solvers/reprojection_monte_carlo TIER statistical SOURCES reprojection_monte_carlo_test.cpp
                  DEPS handeye::solvers handeye::sim handeye::evaluation)
-handeye_add_test(NAME solvers/guard SOURCES guard_test.cpp DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/properties SOURCES properties_test.cpp DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/opencv_park_pnp SOURCES opencv_park_pnp_test.cpp
+handeye_add_test(NAME solvers/guard TIER fast SOURCES guard_test.cpp DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/properties TIER fast SOURCES properties_test.cpp DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/opencv_park_pnp TIER statistical SOURCES opencv_park_pnp_test.cpp
                  DEPS handeye::solvers handeye::sim handeye::detection)
-handeye_add_test(NAME solvers/fixed_point_uncertainty SOURCES fixed_point_uncertainty_test.cpp
+handeye_add_test(NAME solvers/fixed_point_uncertainty TIER statistical SOURCES fixed_point_uncertainty_test.cpp
                  DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/fixed_point_shared_error SOURCES fixed_point_shared_error_test.cpp
+handeye_add_test(NAME solvers/fixed_point_shared_error TIER statistical SOURCES fixed_point_shared_error_test.cpp
                  DEPS handeye::solvers handeye::sim)
-handeye_add_test(NAME solvers/fixed_point_noise_model SOURCES fixed_point_noise_model_test.cpp
+handeye_add_test(NAME solvers/fixed_point_noise_model TIER statistical SOURCES fixed_point_noise_model_test.cpp
                  DEPS handeye::solvers handeye::sim handeye::evaluation)

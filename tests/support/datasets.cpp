@@ -4,10 +4,17 @@
 #include <filesystem>
 
 namespace handeye::test {
+namespace {
+bool shared_dataset_requested = false;
+}  // namespace
 
 std::string SharedDatasetDir(const std::string& name) {
+  shared_dataset_requested = true;
   return std::string(HANDEYE_SHARED_DATASETS) + "/" + name;
 }
+
+bool SharedDatasetRequested() { return shared_dataset_requested; }
+void ClearSharedDatasetRequested() { shared_dataset_requested = false; }
 
 std::string BundledDatasetDir(const std::string& name) {
   return std::string(HANDEYE_BUNDLED_DATASETS) + "/" + name;

@@ -10,6 +10,10 @@
 namespace handeye::test {
 
 std::string SharedDatasetDir(const std::string& name);   // ../shared/datasets/<name>
+// Whether the running test has asked for a shared dataset: test_main.cpp checks it against the
+// test's tier (real-data tests must, the others must not; docs/TESTING.md).
+bool SharedDatasetRequested();
+void ClearSharedDatasetRequested();
 std::string BundledDatasetDir(const std::string& name);  // datasets/<name> of this repository
 std::string SourceDir();
 bool RunningInCi();
