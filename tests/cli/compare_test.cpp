@@ -109,11 +109,10 @@ TEST_F(CompareRejects, MissingGnuplotIsAnInternalErrorThatSaysWhatToInstall) {
 // Franka (its chessboard-data.txt gives the board), Jin et al.'s D415 point dataset (fixed points
 // only), ViSP's Panda (board 9x6 of 26.2 mm, which its files do not say) and the rwhe KUKA
 // recording (board 28x17, no intrinsics: calibrated from its own 27 images). Every method runs on
-// every recording, closed-loop on rwhe-kuka1 too (27 samples x 476 corners: it took six minutes
-// while its screening refitted once per sample, well under a second since it screens by deletion
-// diagnostics; docs/METHOD_YANG2025.md section 3).
+// every recording, closed-loop on rwhe-kuka1 too (27 samples x 476 corners: it screens by deletion
+// diagnostics, one refit per removed sample; docs/METHOD_YANG2025.md section 3).
 // The sanitizer build (scripts/sanitize.sh) runs the first three only: `handeye compare` on
-// rwhe-kuka1 alone takes 624 CPU seconds there (seventh session; 27 images x 476 corners, each
+// rwhe-kuka1 alone takes 624 CPU seconds there (docs/reliability.md section 7; 27 images x 476 corners, each
 // solve run again in the 5-fold: closed-loop 42 s and reprojection 31 s a solve instrumented,
 // against 0.97 s and 0.64 s in Release), more than CI has left. The same compare code, closed-loop
 // included, runs on the other three, and reprojection on rwhe-kuka1 in evaluation/reprojection_real.

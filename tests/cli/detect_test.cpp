@@ -1,5 +1,5 @@
 // handeye simulate --images -> handeye detect -> handeye calibrate, the real datasets through
-// handeye detect, and the bad inputs of issue 5 (docs/IMAGES_AND_DEPTH.md, docs/BAD_INPUT.md).
+// handeye detect, and the bad image and depth inputs (docs/IMAGES_AND_DEPTH.md, docs/BAD_INPUT.md).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -222,7 +222,7 @@ TEST_F(DetectBadInput, ZeroDepthAtTheCornerIsDroppedOrRejectedWithStrict) {
 }
 
 // The same recording kept the RealSense way (color/rgb_<i>.png, depth/d_<i>_<k>.png), found
-// through dataset.yaml files: patterns; then the depth problems of issue 5 on that path.
+// through dataset.yaml files: patterns; then the depth problems on that path.
 void MoveToPatternLayout(const std::string& data) {
   fs::create_directories(data + "/color");
   fs::create_directories(data + "/depth");

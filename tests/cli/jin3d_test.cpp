@@ -104,7 +104,7 @@ TEST(Jin3d, PointMethodsMatchTheReferenceRotationAndReportTheirSpread) {
   ::testing::Test::RecordProperty("closed_loop_noise_model", nm.at("message").get<std::string>());
   ::testing::Test::RecordProperty("closed_loop_minus_yang2025_cv5_mm",
                                   std::to_string(cv_mm["closed-loop"] - cv_mm["yang2025"]));
-  // Issue 3 asks for closed-loop's 5-fold prediction error no worse than yang2025's. The sample
+  // closed-loop's 5-fold prediction error must be no worse than yang2025's. The sample
   // means of the residuals hold an error shared by each frame's 24 corners (recorded statistic
   // 4680 against 130, 84 dof), so closed-loop weights by the lower internal 5-fold error, equal
   // weights (docs/METHOD_YANG2025.md section 11). Recorded run: 2.017 against 2.021 mm, paired

@@ -1,5 +1,5 @@
 // handeye calibrate on the real recorded datasets in ../shared/datasets, from their images,
-// against the ViSP reference eMc in their PROVENANCE.md (foundation issue: 0.2 deg / 1 mm for
+// against the ViSP reference eMc in their PROVENANCE.md (within 0.2 deg / 1 mm for
 // Park, Horaud, Daniilidis and ViSP; 0.5 deg / 3 mm for Tsai; Andreff reported as it comes).
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// handeye calibrate with the issue 7 methods: reprojection on the detected corners of a real
-// recording, its 1-sigma in result.json and in the summary, and the new flags' bad values.
+// handeye calibrate and compare with the reprojection method: on the detected corners of a real
+// recording, its 1-sigma in result.json and in the summary, and its flags' bad values.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -41,7 +41,7 @@ void Measure(const CameraIntrinsics& cam, const BoardSpec& board, const Pose& ca
 }
 
 TEST(HarrisPath, NoiseFreeRenderGivesTheTrueCornersToFiveHundredthsOfAPixel) {
-  // The requirement: < 0.05 px on a noise-free render. Views of the seed 000 scenario
+  // The Harris path's accuracy: < 0.05 px on a noise-free render. Views of the seed 000 scenario
   // (11x8 board, 0.30-0.50 m, side views tilted 20-40 deg, any roll within 60 deg).
   std::mt19937_64 rng(11);
   sim::Yang2025Options o;

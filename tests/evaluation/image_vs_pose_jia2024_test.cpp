@@ -1,5 +1,5 @@
 // Seed 002's scenario (jia2024: grid plan, space-grid method) rendered -> detected -> calibrated,
-// against the scenario's own pose-level simulation at the same effective pixel noise (issue 5):
+// against the scenario's own pose-level simulation at the same effective pixel noise:
 // the RMS errors of X must agree within 20 %.
 //
 // Design. One jia2024 scene (plan, start pose, truth) with the robot's errors switched off

@@ -1,5 +1,5 @@
 // Render -> detect -> calibrate against the pose-level simulation at the same effective noise, on
-// the same poses (issue 5): the RMS errors of X must agree within 20 %. Seed 000's depth scenario
+// the same poses: the RMS errors of X must agree within 20 %. Seed 000's depth scenario
 // (method-b from the depth read at Harris corners, 1 and 5 depth frames) and the plain eye-in-hand
 // scene (Park-Martin from PnP poses); seed 002 is image_vs_pose_jia2024_test.cpp.
 //
@@ -19,9 +19,8 @@
 // 1.1-1.3 for the plain scene's Park: one direction dominates, so an isotropic d = 3 would
 // understate the standard error). The tests assert that this is below 0.2 / 2.5 = 8 %, so the 20 % bound is 2.5
 // standard errors: a true ratio of 1 passes for 99 % of seeds, a true ratio of 1.2 fails for
-// half of them. With K = 10 (the former seed-000 test) the standard error was 18 %, and the
-// clang build's 1.25 (docs/reliability.md) was 1.4 of those on another scene (the yang2025
-// aim-offset draws were unsequenced: Yang2025Scenario.AimOffsetsAreDrawnInAFixedOrder).
+// half of them. Every random draw is a statement of its own, so gcc and clang build the same
+// scenes (docs/IMAGES_AND_DEPTH.md, "Draw order").
 #include <gtest/gtest.h>
 
 #include <cmath>

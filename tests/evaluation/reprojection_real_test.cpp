@@ -1,8 +1,8 @@
-// The reprojection method on the real recordings in ../shared/datasets (issue 7): its k-fold
+// The reprojection method on the real recordings in ../shared/datasets: its k-fold
 // prediction error (lib/evaluation/crossval.h: calibrate on 4/5 of the images, predict every board
 // corner of the held-out images in the world frame, distance to the mean of the training
 // predictions) against that of the best pose-based baseline (OpenCV's five, ViSP, our tsai and
-// park) on the same folds. Issue 7 asks for "no worse": met on the Panda and Franka recordings,
+// park) on the same folds. The criterion is "no worse": met on the Panda and Franka recordings,
 // not on the RWHE one (margins below). Every method sees the same detections: the corners of the
 // images (reprojection) and the PnP poses of the same corners (every other method and the metric).
 // The printed table is quoted in docs/METHOD_REPROJECTION.md with this command:
@@ -31,7 +31,7 @@ struct Case {
 };
 
 // `margin`: the factor over the best baseline's RMS that reprojection's RMS may reach (1 = no
-// worse; see the tests below for where issue 7's criterion holds and where it does not).
+// worse; see the tests below for where the criterion holds and where it does not).
 void CheckDataset(const std::string& dir, const Case& c, double margin) {
   const io::Dataset dataset = io::LoadDataset(dir, c.load);
   evaluation::ObservationOptions obs_options;

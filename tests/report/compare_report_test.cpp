@@ -124,7 +124,7 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
-// Issue 7: the 1-sigma of the camera mount of every method next to its result (HTML columns,
+// The 1-sigma of the camera mount of every method next to its result (HTML columns,
 // methods.csv, report.md) and the 1-sigma of every P_B of the fixed-point methods (HTML table,
 // point_uncertainty.csv, report.md) are the numbers of its result.json; a method without one
 // says "n/a: <why>" (its result.json message), never a blank or a 0. The fixture has one of each:

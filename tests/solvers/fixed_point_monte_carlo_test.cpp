@@ -41,6 +41,36 @@ struct Errors {
   }
 };
 
+// The fast smoke case of the Monte Carlo below: one scene of the default scenario (two outliers),
+// every method once. closed-loop sits at the bound of the inliers (1.02x / 1.04x over 200 trials),
+// so its error is within 4 times the bound's RMS unless it is broken (a Gaussian error exceeds 4
+// times its RMS with probability below 6.3e-5); and it removes at least one of the two outliers.
+TEST(FixedPointMonteCarlo, OneSceneClosedLoopIsNearTheBoundAndEveryMethodAnswers) {
+  std::mt19937_64 rng(test::TestSeed());
+  const sim::Yang2025Scene scene = sim::SynthesizeYang2025({}, rng);
+  const std::set<std::string> outliers(scene.outlier_ids.begin(), scene.outlier_ids.end());
+  ASSERT_EQ(outliers.size(), 2u);
+  std::vector<FixedPointSample> inliers_true;
+  for (const FixedPointSample& s : scene.train_true)
+    if (!outliers.count(s.id)) inliers_true.push_back(s);
+  const evaluation::FixedPointCrb crb = evaluation::FixedPointCramerRao(inliers_true, scene.flange_from_cam, {});
+  ASSERT_TRUE(crb.ok) << crb.message;
+  for (const std::string name : {"closed-loop", "yang2025", "method-b", "method-a"}) {
+    SCOPED_TRACE("method=" + name);
+    const HandEyeResult r = FindMethod(name)->solve_points(scene.train, {});
+    ASSERT_TRUE(r.usable()) << r.message;
+    if (name != "closed-loop") continue;
+    EXPECT_LT(RotationDistanceRad(r.flange_from_cam, scene.flange_from_cam) * kRadToDeg, 4.0 * crb.rotation_rms_deg);
+    EXPECT_LT(TranslationDistanceM(r.flange_from_cam, scene.flange_from_cam), 4.0 * crb.translation_rms_m);
+    int caught = 0;
+    for (const RejectedSample& rej : r.rejected) caught += static_cast<int>(outliers.count(rej.id));
+    EXPECT_GE(caught, 1);
+  }
+  std::vector<PoseSample> poses;
+  for (const FixedPointSample& s : scene.train) poses.push_back({s.id, s.base_from_flange, *s.cam_from_target});
+  EXPECT_TRUE(SolveOpenCv(poses, OpenCvMethod::kPark, {}).usable());
+}
+
 TEST(FixedPointMonteCarlo, ClosedLoopReachesTheBoundAndCatchesTheOutliers) {
   std::mt19937_64 rng(test::TestSeed());
   const std::vector<std::string> methods = {"closed-loop", "yang2025", "method-b", "method-a",

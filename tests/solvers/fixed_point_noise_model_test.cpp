@@ -177,7 +177,7 @@ TEST(ClosedLoopNoiseModel, FitsTheLevelsWhenTheConfiguredProportionsAreWrong) {
   EXPECT_NEAR(depth.Mean(), 1.0, 4.0 * depth.StandardError());
   EXPECT_NEAR(pixel.Mean(), 1.0, 0.05 + 4.0 * pixel.StandardError());
   // With the fitted levels the accuracy is the one of the right configuration: at the bound
-  // (issue 3's 1.25x), on the same scenes.
+  // (within 1.25x, as in solvers/fixed_point_monte_carlo), on the same scenes.
   EXPECT_LE(std::sqrt(rot_wrong / trials), 1.25 * b_rot);
   EXPECT_LE(std::sqrt(trans_wrong / trials), 1.25 * b_trans);
   EXPECT_LE(std::sqrt(rot_true / trials), 1.25 * b_rot);

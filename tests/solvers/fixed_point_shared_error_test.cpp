@@ -1,5 +1,5 @@
-// The 1-sigma of yang2025, method-b and closed-loop when the points of a sample share their error (issue 7;
-// docs/METHOD_YANG2025.md section 9): several corners per sample of the seed 000 scenario, each
+// The 1-sigma of yang2025, method-b and closed-loop when the points of a sample share their error
+// (docs/METHOD_YANG2025.md section 9): several corners per sample of the seed 000 scenario, each
 // sample's points shifted by one random offset (what one PnP pose or one depth frame does to all its
 // points), on top of the simulator's independent per-point noise. The shared-error covariance must
 // cover the empirical spread; the iid formula sigma^2 (J^T J)^-1 must not (so the test shows the
@@ -124,8 +124,7 @@ Ratios RunAndExpectCovered(double offset_m, const char* label, std::mt19937_64& 
 }
 
 // closed-loop's weighted problem (docs/METHOD_YANG2025.md section 9.1): measured, not exact. With
-// the 3 mm offset its ratios are 0.86-0.89 (recorded run; 0.84-0.87 before the
-// shared-error test of section 11), inside issue 7's "within 25 %" but not
+// the 3 mm offset its ratios are 0.86-0.89 (recorded run), inside "within 25 %" but not
 // the 10.6 % of the unweighted model; without an offset they are 1.25-1.51, conservative: the
 // weighted estimator is so precise that the positive bias of the clipped Sigma_b estimate (a
 // noise-level offset of 0.02-0.27 mm) dominates its sigma. Asserted: within 25 % of the empirical
@@ -136,6 +135,26 @@ void ExpectClosedLoopWithin25Percent(const Ratios& r, double slack) {
   EXPECT_NEAR(r.point.at("closed-loop").Ratio(), 1.0, 0.25 + slack);
   EXPECT_NEAR(r.rotation.at("closed-loop").Ratio(), 1.0, 0.25 + slack);
   EXPECT_NEAR(r.translation.at("closed-loop").Ratio(), 1.0, 0.25 + slack);
+}
+
+// The fast smoke case of the two Monte Carlo tests below: one trial with the 3 mm per-sample
+// offset. closed-loop finds the shared error (in 400 of 400 trials of the test below); for the
+// unweighted methods the shared-error model reports a larger translation sigma than the iid
+// formula (the offset is the dominant error: 2x in the Monte Carlo's ratios), and every error is
+// within 4 reported sigmas of the shared model (a Gaussian error exceeds 4 times its RMS with
+// probability below 6.3e-5).
+TEST(FixedPointSharedError, OneTrialWithAnOffsetIsCoveredAndDetected) {
+  std::mt19937_64 rng(test::TestSeed());
+  Ratios shared, iid;
+  ASSERT_NO_FATAL_FAILURE(RunTrials(1, 0.003, rng, &shared, &iid));
+  EXPECT_EQ(shared.shared_detected, 1);
+  for (const std::string name : {"yang2025", "method-b", "closed-loop"}) {
+    SCOPED_TRACE(name);
+    for (const test::RmsRatio* r : {&shared.point.at(name), &shared.rotation.at(name), &shared.translation.at(name)})
+      EXPECT_GT(r->Ratio(), 0.25) << "error " << r->RmsError() << " against a reported sigma " << std::sqrt(r->sigma_sq);
+    if (name != "closed-loop")
+      EXPECT_GT(shared.translation.at(name).sigma_sq, iid.translation.at(name).sigma_sq);
+  }
 }
 
 TEST(FixedPointSharedError, SharedOffsetIsCoveredAndTheIidFormulaIsNot) {

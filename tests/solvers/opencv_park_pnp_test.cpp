@@ -56,6 +56,30 @@ struct Rms {
   double TransM() const { return std::sqrt(trans_sq / n); }
 };
 
+// The fast smoke case of the Monte Carlo below: one scene (20 images). The gap between the two
+// poses of an image is second order in the pixel noise (0.4-0.5 % of the PnP error in the Monte
+// Carlo), so over one scene's 20 images its RMS is far below a tenth of the PnP error's.
+TEST(OpenCvParkPnp, OneSceneFirstOrderPosesAreOpenCvsToSecondOrder) {
+  std::mt19937_64 rng(test::TestSeed());
+  sim::Yang2025Options scene_options;
+  scene_options.outlier_count = 0;
+  scene_options.test_samples = 0;
+  const sim::Yang2025Scene scene = sim::SynthesizeYang2025(scene_options, rng);
+  const CornerDataset data = sim::Yang2025Corners(scene);
+  Rms pnp, gap;
+  std::vector<PoseSample> opencv;
+  for (std::size_t i = 0; i < data.samples.size(); ++i) {
+    const CornerSample& s = data.samples[i];
+    const Pose p = OpenCvDefaultPnp(data, s);
+    pnp.Add(s.cam_from_target, *scene.train_true[i].cam_from_target);
+    gap.Add(p, s.cam_from_target);
+    opencv.push_back({s.id, s.base_from_flange, p});
+  }
+  EXPECT_LT(gap.RotDeg(), 0.1 * pnp.RotDeg());
+  EXPECT_LT(gap.TransM(), 0.1 * pnp.TransM());
+  EXPECT_TRUE(SolveOpenCv(opencv, OpenCvMethod::kPark).usable());
+}
+
 TEST(OpenCvParkPnp, FirstOrderPosesAreThePosesOfOpenCvsDefaultSolvePnP) {
   std::mt19937_64 rng(test::TestSeed());
   sim::Yang2025Options scene_options;
