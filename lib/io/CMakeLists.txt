@@ -3,5 +3,6 @@
 handeye_add_library(NAME io
   SOURCES src/error.cpp src/file_util.cpp src/io_util.cpp src/pose_yaml.cpp src/camera_files.cpp
           src/truth.cpp src/manifest.cpp src/points.cpp src/dataset.cpp src/plausibility.cpp
+          src/pose_presets.cpp src/pose_source.cpp src/pose_table.cpp src/dataset_poses.cpp
   PUBLIC_DEPS handeye::geometry
   PRIVATE_DEPS yaml-cpp ${VISP_LIBRARIES} ${OpenCV_LIBS})

@@ -14,6 +14,7 @@
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
 #include "handeye/io/pose_yaml.h"
+#include "dataset_poses.h"
 #include "io_util.h"
 
 namespace handeye::io {
@@ -204,7 +205,8 @@ void ApplyFilePatterns(const std::string& dir, const Manifest& manifest, Dataset
 
 }  // namespace
 
-std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation_scale_to_m) {
+std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation_scale_to_m,
+                                     std::vector<std::vector<double>>* rows) {
   const std::string text = ReadFileToString(path);
   std::vector<std::string> lines;
   std::istringstream in(text);
@@ -250,6 +252,7 @@ std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation
     std::string why;
     if (!IsRotation(r, 1e-5, &why)) throw IoError(path, row, where + ": " + why);
     poses.push_back(MakePose(ProjectToSO3(r), translation_scale_to_m * m.topRightCorner<3, 1>()));
+    if (rows) rows->push_back(v);
   }
   return poses;
 }
@@ -337,17 +340,27 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     throw IoError(dir, "", "several robot pose sets in one folder (" + list +
                                "); keep one dataset per folder");
   }
-  if (visp_prefixes.empty() && !has_rwhe && !has_jin3d) {
+  const bool has_manifest_poses = internal::HasManifestRobotPoses(manifest);
+  if (has_manifest_poses && (has_jin3d || has_rwhe || !visp_prefixes.empty())) {
+    throw IoError(JoinPath(dir, "dataset.yaml"), "",
+                  "robot_poses names pose files, but the folder also holds " +
+                      std::string(has_jin3d ? "robot/tcp.txt" : has_rwhe ? "RobotPosesVec.txt" : visp_prefixes.begin()->second) +
+                      ": keep one source of robot poses per folder");
+  }
+  if (visp_prefixes.empty() && !has_rwhe && !has_jin3d && !has_manifest_poses) {
     throw IoError(dir, "",
                   "no dataset layout recognised: looked for pose_fPe_<i>.yaml (ViSP 3.x tutorial), "
                   "<prefix>pose_rPe_<i>.yaml (ViSP 2025 apps, e.g. franka_pose_rPe_1.yaml), "
-                  "RobotPosesVec.txt (RWHE-Calib) and robot/tcp.txt + pointUndistort/ (jin3d)");
+                  "RobotPosesVec.txt (RWHE-Calib), robot/tcp.txt + pointUndistort/ (jin3d), and a dataset.yaml "
+                  "robot_poses block with 'table' or 'files' (any controller's export, docs/BRING_YOUR_OWN_ROBOT.md)");
   }
 
   const std::string image_ext = kImageExtensions;
   const double points_scale = manifest.points_scale_to_m.value_or(1.0);
   const std::string points_unit = points_scale == 1.0 ? "m" : "mm";
-  if (has_jin3d) {
+  if (has_manifest_poses) {
+    internal::LoadManifestRobotPoses(dir, manifest, &ds);
+  } else if (has_jin3d) {
     ds.layout = "jin3d";
     const std::string poses_path = JoinPath(dir, "robot/tcp.txt");
     // PROVENANCE of the data: mm and R = Rz(yaw) Ry(pitch) Rx(roll); the manifest may say otherwise.
@@ -355,7 +368,12 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     const double jin_robot_scale = manifest.robot_translation_scale_to_m.value_or(1e-3);
     const double jin_points_scale = manifest.points_scale_to_m.value_or(1e-3);
     const std::string jin_points_unit = jin_points_scale == 1.0 ? "m" : "mm";
-    const std::vector<Pose> poses = ReadEulerPoseRows(poses_path, euler, jin_robot_scale);
+    std::vector<std::vector<double>> rows;
+    const std::vector<Pose> poses = ReadEulerPoseRows(poses_path, euler, jin_robot_scale, &rows);
+    ds.robot_reading.format = RotationFormat::kEuler;
+    ds.robot_reading.euler = SequenceOf(euler, ds.robot_reading.euler_value);
+    ds.robot_reading.translation_scale_to_m = jin_robot_scale;
+    ds.robot_reading_source = "the jin3d layout (x y z roll pitch yaw, Euler " + euler.Name() + " by axis)";
     const std::string points_dir = JoinPath(dir, "pointUndistort");
     static const std::regex point_re(R"(^(\d+)_undistort\.txt$)");
     IdMap point_files(points_dir, "point file");
@@ -378,6 +396,7 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
       DatasetSample s;
       s.id = std::to_string(k);
       s.base_from_flange = poses[k - 1];
+      s.robot_values = rows[k - 1];
       s.pose_source = poses_path + " row " + s.id;
       if (const auto* pf = point_files.Find(k)) {
         s.points_path = JoinPath(points_dir, pf->second);
@@ -402,7 +421,11 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
   } else if (has_rwhe) {
     ds.layout = "rwhe";
     const std::string poses_path = JoinPath(dir, "RobotPosesVec.txt");
-    const std::vector<Pose> poses = ReadRwheRobotPoses(poses_path, robot_scale);
+    std::vector<std::vector<double>> rows;
+    const std::vector<Pose> poses = ReadRwheRobotPoses(poses_path, robot_scale, &rows);
+    ds.robot_reading.format = RotationFormat::kMatrix;
+    ds.robot_reading.translation_scale_to_m = robot_scale;
+    ds.robot_reading_source = "the rwhe layout (RobotPosesVec.txt: row-major 4x4 base_from_flange)";
     const std::regex image_re("^(\\d+)\\.(" + image_ext + ")$", std::regex::icase);
     IdMap images(dir, "image");
     std::set<std::size_t> stem_widths;
@@ -423,6 +446,7 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     for (std::size_t k = 1; k <= poses.size(); ++k) {
       DatasetSample s;
       s.base_from_flange = poses[k - 1];
+      s.robot_values = rows[k - 1];
       s.pose_source = poses_path + " row " + std::to_string(k);
       if (const auto* img = images.Find(k)) {
         s.id = img->first;
@@ -440,6 +464,8 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     const std::string prefix = key.substr(0, key.find('|'));
     const std::string tag = key.substr(key.find('|') + 1);
     ds.layout = (prefix.empty() && tag == "fPe") ? "visp" : "visp-2025";
+    ds.robot_reading.translation_scale_to_m = robot_scale;  // theta-u vectors
+    ds.robot_reading_source = "the " + ds.layout + " layout (" + prefix + "pose_" + tag + "_<i>.yaml: t and theta-u, base_from_flange)";
     VispFiles vf(dir);
     const std::string qprefix = std::regex_replace(prefix, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)");
     const std::regex pose_re("^" + qprefix + "pose_" + tag + "_(\\d+)\\.yaml$");
@@ -499,10 +525,15 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
       DatasetSample s;
       s.id = id_file.first;
       s.pose_source = JoinPath(dir, id_file.second);
-      s.base_from_flange = ReadVispPoseYaml(s.pose_source, s.id);
+      s.robot_values = ReadVispPoseValues(s.pose_source, s.id);
+      const std::vector<double>& v = s.robot_values;
+      s.base_from_flange = MakePose(ExpSO3(Eigen::Vector3d(v[3], v[4], v[5])), Eigen::Vector3d(v[0], v[1], v[2]));
       s.base_from_flange.translation() *= robot_scale;
       if (const auto* c = vf.cpos.Find(value)) {
-        s.cam_from_target = ReadVispPoseYaml(JoinPath(dir, c->second), s.id);
+        s.target_source = JoinPath(dir, c->second);
+        s.target_values = ReadVispPoseValues(s.target_source, s.id);
+        const std::vector<double>& w = s.target_values;
+        s.cam_from_target = MakePose(ExpSO3(Eigen::Vector3d(w[3], w[4], w[5])), Eigen::Vector3d(w[0], w[1], w[2]));
       }
       if (const auto* pf = point_files.Find(value)) {
         s.points_path = JoinPath(dir, pf->second);
@@ -529,6 +560,7 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     ds.camera_path = vf.camera_file.empty() ? "" : JoinPath(dir, vf.camera_file);
   }
 
+  internal::ApplyPoseBlocks(dir, manifest, &ds);
   if (!manifest.image_pattern.empty() || !manifest.depth_pattern.empty()) ApplyFilePatterns(dir, manifest, &ds);
 
   // Every sample has points and none an image: intrinsics and board are not needed, so their
@@ -540,6 +572,8 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
   // ---- Camera: the manifest names it; otherwise the layout's camera.xml, then intrinsics.yaml.
   if (!manifest.camera_file.empty()) {
     ds.camera_path = JoinPath(dir, manifest.camera_file);
+  } else if (ds.camera_path.empty() && ds.layout == "manifest" && file_set.count("camera.xml")) {
+    ds.camera_path = JoinPath(dir, "camera.xml");
   } else if (ds.camera_path.empty() && file_set.count("intrinsics.yaml")) {
     ds.camera_path = JoinPath(dir, "intrinsics.yaml");
   }
@@ -627,9 +661,9 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
   }
 
   // ---- Units: magnitudes a robot cell can have (plausibility.h).
-  const bool jin = ds.layout == "jin3d";
-  CheckUnitPlausibility(&ds, jin ? manifest.robot_translation_scale_to_m.value_or(1e-3) : robot_scale,
+  CheckUnitPlausibility(&ds, ds.robot_reading.translation_scale_to_m,
                         manifest.robot_translation_scale_to_m ? "dataset.yaml robot_poses.translation_unit"
+                        : ds.layout == "manifest"             ? ds.robot_reading_source
                                                               : std::string("the ") + ds.layout + " default");
 
   for (const DatasetSample& s : ds.samples) ds.samples_with_points += s.points.empty() ? 0 : 1;

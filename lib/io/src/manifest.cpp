@@ -29,7 +29,8 @@ Manifest ReadManifest(const std::string& path) {
   const YAML::Node root = internal::LoadYamlFile(path);
   Manifest m;
   if (root.IsNull()) return m;  // an empty manifest states nothing
-  internal::RejectUnknownKeys(root, {"name", "description", "target", "setup", "robot_poses", "points", "camera", "depth", "files"},
+  internal::RejectUnknownKeys(root, {"name", "description", "target", "setup", "robot_poses", "target_poses", "points", "camera", "depth",
+                                     "files"},
                               path, "dataset.yaml");
   if (root["name"]) m.name = Str(root["name"], path, "'name'");
   if (root["description"]) m.description = Str(root["description"], path, "'description'");
@@ -70,24 +71,12 @@ Manifest ReadManifest(const std::string& path) {
     m.board = board;
   }
   if (const YAML::Node r = root["robot_poses"]) {
-    internal::RejectUnknownKeys(r, {"translation_unit", "euler"}, path, "'robot_poses'");
-    if (r["translation_unit"]) {
-      const std::string u = Str(r["translation_unit"], path, "'robot_poses.translation_unit'");
-      if (u == "m") {
-        m.robot_translation_scale_to_m = 1.0;
-      } else if (u == "mm") {
-        m.robot_translation_scale_to_m = 1e-3;
-      } else {
-        throw IoError(path, "", "'robot_poses.translation_unit' must be m or mm, found '" + u + "'");
-      }
-    }
-    if (r["euler"]) {
-      const std::string e = Str(r["euler"], path, "'robot_poses.euler'");
-      m.euler = ParseEulerConvention(e);
-      if (!m.euler) {
-        throw IoError(path, "", "'robot_poses.euler' must be one of xyz, xzy, yxz, yzx, zxy, zyx, found '" + e + "'");
-      }
-    }
+    std::optional<std::string> legacy_euler;
+    m.robot_pose_source = ParsePoseSourceBlock(r, path, PoseRole::kRobot, &m.robot_translation_scale_to_m, &legacy_euler);
+    if (legacy_euler) m.euler = ParseEulerConvention(*legacy_euler);
+  }
+  if (const YAML::Node t = root["target_poses"]) {
+    m.target_pose_source = ParsePoseSourceBlock(t, path, PoseRole::kTarget, nullptr, nullptr);
   }
   if (const YAML::Node p = root["points"]) {
     internal::RejectUnknownKeys(p, {"unit"}, path, "'points'");
@@ -158,7 +147,7 @@ std::string FormatManifest(const Manifest& m) {
     if (m.board->square_m > 0) os << "  square_size_m: " << FormatDouble(m.board->square_m) << "\n";
   }
   if (m.setup) os << "setup: " << ToString(*m.setup) << "\n";
-  if (m.robot_translation_scale_to_m || m.euler) {
+  if (m.robot_translation_scale_to_m || m.euler || m.robot_pose_source) {
     os << "robot_poses:\n";
     if (m.robot_translation_scale_to_m) {
       const double s = *m.robot_translation_scale_to_m;
@@ -168,7 +157,13 @@ std::string FormatManifest(const Manifest& m) {
       os << "  translation_unit: " << (s == 1.0 ? "m" : "mm") << "\n";
     }
     if (m.euler) os << "  euler: " << m.euler->Name() << "\n";
+    if (m.robot_pose_source) {
+      PoseSourceSpec spec = *m.robot_pose_source;
+      if (m.robot_translation_scale_to_m) spec.keys.translation_scale_to_m.reset();  // written above
+      os << FormatPoseSourceBlock(spec);
+    }
   }
+  if (m.target_pose_source) os << "target_poses:\n" << FormatPoseSourceBlock(*m.target_pose_source);
   if (m.points_scale_to_m) {
     const double s = *m.points_scale_to_m;
     if (s != 1.0 && s != 1e-3) {

@@ -167,7 +167,7 @@ std::vector<PointRecord> ReadJin3dPointFile(const std::string& path, const std::
 }
 
 std::vector<Pose> ReadEulerPoseRows(const std::string& path, const EulerConvention& convention,
-                                    double translation_scale_to_m) {
+                                    double translation_scale_to_m, std::vector<std::vector<double>>* out_rows) {
   const std::string text = ReadFileToString(path);
   std::vector<std::string> rows;
   std::istringstream in(text);
@@ -187,6 +187,7 @@ std::vector<Pose> ReadEulerPoseRows(const std::string& path, const EulerConventi
         Numbers(line, 6, "x y z and three Euler angles, " + convention.Name(), path, row);
     const Eigen::Matrix3d r = EulerToRotation(convention, Eigen::Vector3d(v[3], v[4], v[5]));
     poses.push_back(MakePose(r, translation_scale_to_m * Eigen::Vector3d(v[0], v[1], v[2])));
+    if (out_rows) out_rows->push_back(v);
   }
   return poses;
 }

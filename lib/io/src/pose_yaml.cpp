@@ -9,7 +9,7 @@
 
 namespace handeye::io {
 
-Pose ReadVispPoseYaml(const std::string& path, const std::string& sample_id) {
+std::vector<double> ReadVispPoseValues(const std::string& path, const std::string& sample_id) {
   const YAML::Node root = internal::LoadYamlFile(path, sample_id);
   if (!root.IsMap()) {
     throw IoError(path, sample_id, "expected a vpPoseVector map with 'rows', 'cols' and 'data'");
@@ -43,12 +43,16 @@ Pose ReadVispPoseYaml(const std::string& path, const std::string& sample_id) {
     }
   }
   static const char* kNames[6] = {"tx", "ty", "tz", "tux", "tuy", "tuz"};
-  Eigen::Matrix<double, 6, 1> v;
-  for (int i = 0; i < 6; ++i) {
-    v[i] = internal::FiniteNumber(scalars[static_cast<std::size_t>(i)], path, sample_id,
-                                  "'data' entry " + std::to_string(i + 1) + " (" + kNames[i] + ")");
+  std::vector<double> v(6);
+  for (std::size_t i = 0; i < 6; ++i) {
+    v[i] = internal::FiniteNumber(scalars[i], path, sample_id, "'data' entry " + std::to_string(i + 1) + " (" + kNames[i] + ")");
   }
-  return MakePose(ExpSO3(v.tail<3>()), v.head<3>());
+  return v;
+}
+
+Pose ReadVispPoseYaml(const std::string& path, const std::string& sample_id) {
+  const std::vector<double> v = ReadVispPoseValues(path, sample_id);
+  return MakePose(ExpSO3(Eigen::Vector3d(v[3], v[4], v[5])), Eigen::Vector3d(v[0], v[1], v[2]));
 }
 
 std::string FormatVispPoseYaml(const Pose& pose) {

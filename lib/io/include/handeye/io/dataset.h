@@ -5,6 +5,8 @@
 //                non-empty prefix), <prefix>image-<i>.png, <prefix>camera.xml, chessboard-data.txt
 //   "rwhe"       RWHE-Calib: RobotPosesVec.txt (row k = sample k, row-major 4x4, metres), <k>.png
 //                with a zero-padded stem ("01"), squaresize.txt ("20mm")
+//   "manifest"   dataset.yaml names the robot pose files (robot_poses: table or files, any
+//                controller's layout: pose_source.h); images by files.image
 //   "jin3d"      Jin et al. 3D data: robot/tcp.txt (row k = sample k, x y z roll pitch yaw in mm and
 //                rad, Euler zyx), pointUndistort/<k>_undistort.txt (corner points, mm); points.h
 // In the ViSP layouts, <prefix>points_<i>.txt beside pose_fPe_<i>.yaml gives fixed-point
@@ -38,11 +40,17 @@ struct DatasetSample {
   // Aligned 16-bit depth images of the sample (ViSP layouts: <prefix>depth-<i>.png, or several
   // frames <prefix>depth-<i>_<k>.png, sorted by k); empty when there are none.
   std::vector<std::string> depth_paths;
+  // The numbers the robot pose was read from, as written (Dataset::robot_reading turned them into
+  // base_from_flange); the convention check tries other readings on them.
+  std::vector<double> robot_values;
+  // The same for the target pose (pose_cPo file or target_poses: block); empty without one.
+  std::vector<double> target_values;
+  std::string target_source;  // the file (and line) of cam_from_target, empty without one
 };
 
 struct Dataset {
   std::string dir;
-  std::string layout;                        // "visp" | "visp-2025" | "rwhe" | "jin3d"
+  std::string layout;                        // "visp" | "visp-2025" | "rwhe" | "jin3d" | "manifest"
   std::vector<DatasetSample> samples;        // sorted by numeric id
   std::optional<CameraIntrinsics> camera;
   std::string camera_path;
@@ -58,6 +66,15 @@ struct Dataset {
   int samples_with_depth = 0;                // samples with depth images
   // Metres per depth unit (dataset.yaml depth.scale_m_per_unit); unset when not given.
   std::optional<double> depth_scale_m_per_unit;
+  // How the robot pose values read (pose_reading.h): the layout's own convention (ViSP: theta-u
+  // in m; RWHE: row-major 4x4; jin3d: Euler angles) or what dataset.yaml robot_poses says, and
+  // where that comes from ("the visp layout", "dataset.yaml robot_poses (line 3)").
+  PoseReading robot_reading;
+  std::string robot_reading_source;
+  // How the target pose values read (pose_cPo files: theta-u in m), and whether they came from a
+  // target_poses: table or files.
+  PoseReading target_reading;
+  bool target_from_manifest = false;
 };
 
 // Command-line facts. They override the files; a conflict with the manifest or a board file is
@@ -77,7 +94,9 @@ Dataset LoadDataset(const std::string& dir, const LoadOptions& options = {});
 // Robot poses of a RWHE-Calib RobotPosesVec.txt, one per non-empty line (row 1 first). Each row
 // must hold 16 finite numbers, end in 0 0 0 1, and have an orthonormal rotation (1e-5); the
 // rotation is then projected onto SO(3). `translation_scale_to_m` multiplies the translations.
-std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation_scale_to_m = 1.0);
+// `rows` (when given) receives the 16 numbers of every row as written.
+std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation_scale_to_m = 1.0,
+                                     std::vector<std::vector<double>>* rows = nullptr);
 
 // chessboard-data.txt of the ViSP 2025 apps ("Chessboard\n9 x 6\nsquare size: 0.0236 m") and
 // squaresize.txt of RWHE-Calib ("20mm"; m, mm and cm accepted).

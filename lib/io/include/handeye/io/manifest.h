@@ -9,6 +9,7 @@
 #include "handeye/geometry/euler.h"
 #include "handeye/geometry/setup.h"
 #include "handeye/geometry/target.h"
+#include "handeye/io/pose_source.h"
 
 namespace handeye::io {
 
@@ -27,6 +28,10 @@ struct Manifest {
   std::optional<Setup> setup;                           // setup: eye-in-hand | eye-to-hand
   std::optional<double> robot_translation_scale_to_m;   // robot_poses: {translation_unit: m | mm}
   std::optional<EulerConvention> euler;                 // robot_poses: {euler: zyx}
+  // The robot_poses: and target_poses: blocks in full (pose_source.h): pose files of any layout
+  // and how their values read. robot_translation_scale_to_m and euler above are the legacy keys
+  // of the same block.
+  std::optional<PoseSourceSpec> robot_pose_source, target_pose_source;
   std::optional<double> points_scale_to_m;              // points: {unit: m | mm} (points_<i>.txt)
   std::string camera_file;                              // camera: camera.xml (relative to the folder)
   // depth: {scale_m_per_unit: 0.0001}: metres per unit of the 16-bit depth images

@@ -57,8 +57,10 @@ std::vector<PointRecord> ReadJin3dPointFile(const std::string& path, const std::
 // Robot poses as rows `x y z ax ay az` (angles by axis, radians; R = EulerToRotation(convention,
 // (ax, ay, az))), one per non-empty line, row 1 first; `translation_scale_to_m` converts x y z.
 // jin3d's robot/tcp.txt is this with convention zyx and millimetres.
+// `rows` (when given) receives the six numbers of every row as written.
 std::vector<Pose> ReadEulerPoseRows(const std::string& path, const EulerConvention& convention,
-                                    double translation_scale_to_m);
+                                    double translation_scale_to_m,
+                                    std::vector<std::vector<double>>* rows = nullptr);
 
 // Plausibility of one sample's points (see kMaxPointDistanceM): IoError naming the file, sample,
 // line and the unit that would fit.

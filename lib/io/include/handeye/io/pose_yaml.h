@@ -15,6 +15,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "handeye/geometry/pose.h"
 
@@ -24,6 +25,8 @@ namespace handeye::io {
 // cols: 6. rows/cols are optional but, when present, must multiply to 6. Every number must be
 // finite. IoError (naming `path` and `sample_id`) otherwise.
 Pose ReadVispPoseYaml(const std::string& path, const std::string& sample_id = "");
+// The six numbers of the same file as written (tx ty tz tux tuy tuz), checked as above.
+std::vector<double> ReadVispPoseValues(const std::string& path, const std::string& sample_id = "");
 
 // The exact layout vpArray2D<double>::saveYAML writes for a vpPoseVector ("rows: 6\ncols: 1\ndata:
 // \n  - [v]\n" x 6), but with every number at full (round-trip) precision instead of ViSP's 6
