@@ -146,6 +146,7 @@ DatasetComparison CompareOnDataset(const io::Dataset& dataset,
   for (const MethodInfo* m : methods) need_poses = need_poses || m->input != MethodInput::kFixedPoints;
   // Points are always built: they are where every method is scored (spread, cross-validation).
   const DatasetInputs in = PrepareInputs(dataset, options.observations, need_poses, true);
+  if (options.before_solving) options.before_solving(dataset, in);
   DatasetComparison c;
   c.dataset_dir = dataset.dir;
   c.name = std::filesystem::path(dataset.dir).lexically_normal().filename().string();

@@ -97,6 +97,9 @@ struct CompareOptions {
   // Methods not to run on this dataset, with the reason the report gives (e.g. the user skipped a
   // method that takes minutes on a large board). They get a not-run row like an inapplicable one.
   std::map<std::string, std::string> skip;
+  // Called with the prepared inputs before any method runs (handeye compare runs the convention
+  // check there, convention_check.h); an exception it throws stops the comparison.
+  std::function<void(const io::Dataset&, const DatasetInputs&)> before_solving;
 };
 
 struct DatasetComparison {
