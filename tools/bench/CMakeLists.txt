@@ -15,3 +15,8 @@ handeye_set_warnings(handeye_reprojection_study)
 add_executable(handeye_fixed_point_sigma_study fixed_point_sigma_study.cpp)
 target_link_libraries(handeye_fixed_point_sigma_study PRIVATE handeye::evaluation)
 handeye_set_warnings(handeye_fixed_point_sigma_study)
+
+# The 1000-trial Monte Carlo of the convention check (docs/BRING_YOUR_OWN_ROBOT.md section 5).
+add_executable(handeye_convention_check_bench convention_check_bench.cpp)
+target_link_libraries(handeye_convention_check_bench PRIVATE handeye::evaluation)
+handeye_set_warnings(handeye_convention_check_bench)

@@ -34,9 +34,15 @@ ConventionCheckInput CheckInputFromPoints(const io::Dataset& dataset, const Fixe
   const FixedPointSample* ref = nullptr;
   for (const FixedPointSample& s : points.samples)
     if (!ref || s.points.size() > ref->points.size()) ref = &s;
+  // The target frame: the reference sample's camera frame moved to the centroid of its points, so
+  // that the fit's target spread is measured where the points are, not half a metre away.
   std::map<int, Eigen::Vector3d> ref_points;
-  if (ref)
-    for (const PointObservation& p : ref->points) ref_points[p.point_id] = p.p_in_cam;
+  if (ref) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const PointObservation& p : ref->points) centroid += p.p_in_cam;
+    centroid /= static_cast<double>(ref->points.size());
+    for (const PointObservation& p : ref->points) ref_points[p.point_id] = p.p_in_cam - centroid;
+  }
   std::map<std::string, const FixedPointSample*> by_id;
   for (const FixedPointSample& s : points.samples) by_id[s.id] = &s;
   int aligned = 0;

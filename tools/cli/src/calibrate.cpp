@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "check.h"
 #include "commands.h"
 #include "common.h"
 #include "handeye/cli/cli.h"
@@ -34,6 +35,7 @@ struct CalibrateArgs {
   PointNoiseFlags noise;
   std::string pairs = "auto";   // tsai, park: MotionPairOptions::pairs
   ReprojectionFlags reprojection;
+  bool no_check = false;  // skip the convention check (check.h)
 };
 
 nlohmann::json DetectionsJson(const evaluation::Observations& obs) {
@@ -94,6 +96,14 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   } catch (const evaluation::ObservationError& e) {
     throw InputError(e.what());
   }
+  // The convention check, before any solve: a declared reading the data contradicts stops here.
+  CheckOutcome check;
+  if (args.no_check) {
+    check.not_run = "skipped (--no-check)";
+  } else {
+    check = RunConventionCheck(dataset, inputs);
+    StopIfInconsistent(check, dataset, "calibrate", "--no-check");
+  }
   const std::optional<evaluation::Observations>& obs = inputs.poses;
   const std::optional<evaluation::FixedPointObservations>& fp = inputs.points;
 
@@ -112,6 +122,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   head << "\n";
   if (obs && obs->camera) head << "intrinsics: " << obs->camera_source << "\n";
   for (const std::string& note : dataset.notes) head << "note: " << note << "\n";
+  head << ConventionCheckSummary(check) << "\n";
   const std::vector<RejectedSample>& dropped = obs ? obs->dropped : fp ? fp->dropped : std::vector<RejectedSample>{};
   for (const RejectedSample& d : dropped) head << "dropped sample " << d.id << ": " << d.reason << "\n";
   if (obs && fp && point_files)
@@ -205,6 +216,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
     io::WriteFileAtomic((fs::path(staged.path()) / "detections.json").string(),
                         DetectionsJson(*obs).dump(2) + "\n");
   io::WriteFileAtomic((fs::path(staged.path()) / "summary.txt").string(), head.str() + table.str());
+  io::WriteFileAtomic((fs::path(staged.path()) / "check.json").string(), ConventionCheckJson(check, dataset).dump(2) + "\n");
   staged.Commit();
 
   out << head.str() << table.str();
@@ -229,6 +241,8 @@ Runner AddCalibrate(CLI::App& app) {
   sub->add_option("--pairs", args->pairs, "tsai, park: motion pairs auto | consecutive | star | star+consecutive | all (auto: all up to 200 samples)");
   args->reprojection.Register(sub);
   args->noise.Register(sub);
+  sub->add_flag("--no-check", args->no_check,
+                "Skip the convention check (robot pose reading and pairing against the target poses; handeye check)");
   return [args](std::ostream& out, std::ostream& err) { return Run(*args, out, err); };
 }
 

@@ -31,6 +31,7 @@ int RunMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   add(&AddPlan);
   add(&AddRepeatability);
   add(&AddDetect);
+  add(&AddCheck);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -36,6 +36,7 @@ struct Jia2024Images {
 int RunSimulateJia2024(const std::string& out_dir, std::uint64_t seed, double noise_px, bool force,
                        std::ostream& out, const Jia2024Images* images = nullptr);
 Runner AddDetect(CLI::App& app);
+Runner AddCheck(CLI::App& app);
 
 const char* Version();
 

@@ -9,12 +9,14 @@
 #include <memory>
 #include <sstream>
 
+#include "check.h"
 #include "commands.h"
 #include "common.h"
 #include "handeye/cli/cli.h"
 #include "handeye/evaluation/compare.h"
 #include "handeye/evaluation/monte_carlo.h"
 #include "handeye/evaluation/repeatability.h"
+#include "handeye/io/file_util.h"
 #include "handeye/report/compare_report.h"
 
 namespace handeye::cli {
@@ -42,6 +44,7 @@ struct CompareArgs {
   bool progress = false, no_progress = false;
   // Seed 002 repeatability (jia2024 scenario): runs, 0 for none.
   int repeatability_runs = 0;
+  bool no_check = false;  // skip the convention check of each dataset (check.h)
 };
 
 std::vector<double> ParseList(const std::string& text, const std::string& flag) {
@@ -151,6 +154,7 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
   options.crossval.folds = args.folds;
   if (!options.crossval.IsValid(&why)) throw InputError("--folds: " + why);
   std::vector<DatasetSpec> specs;  // all parsed first: a bad option fails before any work
+  std::vector<std::pair<std::string, nlohmann::json>> checks;  // per dataset: the convention check
   for (const std::string& text : args.datasets) specs.push_back(ParseDatasetSpec(text, args));
   for (const DatasetSpec& spec : specs) {
     DatasetFlags flags = spec.flags;
@@ -163,6 +167,13 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
     one.observations.from_images = spec.from_images;
     one.observations.calibrate_intrinsics = spec.calibrate_intrinsics;
     one.skip = spec.skip;
+    if (!args.no_check) {
+      one.before_solving = [&checks](const io::Dataset& d, const evaluation::DatasetInputs& in) {
+        const CheckOutcome c = RunConventionCheck(d, in);
+        StopIfInconsistent(c, d, "compare", "--no-check");
+        checks.emplace_back(std::filesystem::path(d.dir).lexically_normal().filename().string(), ConventionCheckJson(c, d));
+      };
+    }
     try {
       rep.datasets.push_back(evaluation::CompareOnDataset(dataset, methods, solver_options, one,
                                                           ProgressPrinter(err, show, "compare")));
@@ -205,6 +216,11 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
 
   StagedDir staged(args.out);
   report::WriteCompareReport(rep, staged.path());
+  if (!checks.empty()) {
+    fs::create_directories(fs::path(staged.path()) / "checks");
+    for (const auto& [name, j] : checks)
+      io::WriteFileAtomic((fs::path(staged.path()) / "checks" / (name + ".json")).string(), j.dump(2) + "\n");
+  }
   staged.Commit();
 
   // The short version on stdout: per dataset, which methods ran and the best of each column.
@@ -257,6 +273,7 @@ Runner AddCompare(CLI::App& app) {
   sub->add_option("--repeatability-runs", args->repeatability_runs,
                   "Seed 002 Tables 1-2: this many repeated calibrations of the jia2024 scenario (grid, "
                   "opencv-tsai, opencv-park; default 0: none)");
+  sub->add_flag("--no-check", args->no_check, "Skip the convention check of each dataset (handeye check)");
   sub->add_flag("--progress", args->progress, "Show progress on stderr even when it is not a terminal");
   sub->add_flag("--no-progress", args->no_progress, "Never show progress");
   return [args](std::ostream& out, std::ostream& err) { return Run(*args, out, err); };

@@ -17,7 +17,8 @@ ConventionCheckInput CheckInputFromTargets(const io::Dataset& dataset, const Obs
 
 // Point datasets (fixed points, no target pose): the points of each sample are rigidly aligned
 // (Kabsch, no scale) to those of a reference sample (the one with most points), which gives a
-// cam_from_target with the reference camera frame as the target frame. A sample with fewer than
+// cam_from_target whose target frame is the reference camera frame moved to the centroid of the
+// reference points. A sample with fewer than
 // 3 points in common with the reference, or collinear ones, has none; `why_not` says why when
 // fewer than 3 samples have one.
 ConventionCheckInput CheckInputFromPoints(const io::Dataset& dataset, const FixedPointObservations& points,
