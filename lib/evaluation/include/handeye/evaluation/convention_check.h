@@ -64,10 +64,14 @@ struct ConventionCheckOptions {
   // pitch) is dominated by noise; near 180 deg its sign is arbitrary.
   double min_pitch_angle_deg = 10.0;
   double max_pitch_angle_deg = 170.0;
-  // Score thresholds, in units of the measured noise (docs/CLI.md: set from the Monte Carlo of
-  // tools/bench, where the true reading scores at most 1.6 and every wrong one above 30).
+  // Score thresholds, in units of the measured noise. In the 1000-trial Monte Carlo of
+  // tools/bench (docs/BRING_YOUR_OWN_ROBOT.md section 5) the true reading scores 1.0 in every
+  // trial and no wrong declaration scores below 53; on the real recordings the runner-up of the
+  // declared reading scores 6 (visp-franka-d435-2025: mm for m, a recording with 5 mm of noise)
+  // to 65.
+  // Consistent up to 3; clearly inconsistent above 5, between them and the wrong readings.
   double consistent_ratio = 3.0;
-  double inconsistent_ratio = 10.0;
+  double inconsistent_ratio = 5.0;
   // Floors of the measured noise: no exported pose is more precise, and noise-free data would
   // otherwise make rounding differences look inconsistent.
   double min_angle_noise_deg = 1e-3;
