@@ -1,4 +1,5 @@
 #include "handeye/geometry/camera.h"
+#include "handeye/geometry/camera_jacobian.h"
 
 #include <cmath>
 #include <opencv2/calib3d.hpp>
@@ -26,6 +27,31 @@ Eigen::Vector2d CameraIntrinsics::Project(const Eigen::Vector3d& p) const {
   const double xd = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
   const double yd = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
   return {fx_px * xd + cx_px, fy_px * yd + cy_px};
+}
+
+ProjectionJacobian ProjectWithJacobian(const CameraIntrinsics& c, const Eigen::Vector3d& p) {
+  const double iz = 1.0 / p.z();
+  const double x = p.x() * iz, y = p.y() * iz;
+  const double r2 = x * x + y * y;
+  const double k1 = c.distortion[0], k2 = c.distortion[1], p1 = c.distortion[2],
+               p2 = c.distortion[3], k3 = c.distortion[4];
+  const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
+  const double d_radial = k1 + r2 * (2.0 * k2 + 3.0 * r2 * k3);  // d radial / d r2
+  const double xd = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x);
+  const double yd = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y;
+  Eigen::Matrix2d d_distorted;  // d(xd, yd) / d(x, y)
+  d_distorted(0, 0) = radial + 2.0 * x * x * d_radial + 2.0 * p1 * y + 6.0 * p2 * x;
+  d_distorted(0, 1) = 2.0 * x * y * d_radial + 2.0 * p1 * x + 2.0 * p2 * y;
+  d_distorted(1, 0) = d_distorted(0, 1);
+  d_distorted(1, 1) = radial + 2.0 * y * y * d_radial + 6.0 * p1 * y + 2.0 * p2 * x;
+  Eigen::Matrix<double, 2, 3> d_normalised;  // d(x, y) / d p
+  d_normalised << iz, 0, -x * iz, 0, iz, -y * iz;
+  ProjectionJacobian out;
+  out.px = {c.fx_px * xd + c.cx_px, c.fy_px * yd + c.cy_px};
+  out.d_point = Eigen::DiagonalMatrix<double, 2>(c.fx_px, c.fy_px) * d_distorted * d_normalised;
+  out.d_intrinsics << xd, 0, 1, 0, c.fx_px * x * r2, c.fx_px * x * r2 * r2,  //
+      0, yd, 0, 1, c.fy_px * y * r2, c.fy_px * y * r2 * r2;
+  return out;
 }
 
 CameraIntrinsics CameraIntrinsics::Scaled(double factor) const {

@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "grid_internal.h"
 #include "handeye/solvers/validate.h"
 
 namespace handeye {
@@ -60,211 +61,6 @@ GridSegments FromLabels(const std::vector<PoseSample>& samples,
   return seg;
 }
 
-// Least-squares fixed point c (flange frame) of a set of flange poses: base_from_flange_i * c is
-// the same point for every i. Returns the RMS spread of that point.
-double CommonFixedPoint(const std::vector<PoseSample>& samples, const std::vector<std::size_t>& idx,
-                        Eigen::Vector3d* c) {
-  const std::size_t n = idx.size();
-  Eigen::MatrixXd a(3 * (n - 1), 3);
-  Eigen::VectorXd b(3 * (n - 1));
-  const Pose& p0 = samples[idx[0]].base_from_flange;
-  for (std::size_t k = 1; k < n; ++k) {
-    const Pose& pk = samples[idx[k]].base_from_flange;
-    a.block<3, 3>(3 * (k - 1), 0) = pk.linear() - p0.linear();
-    b.segment<3>(3 * (k - 1)) = p0.translation() - pk.translation();
-  }
-  *c = a.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(b);
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::size_t k : idx) mean += samples[k].base_from_flange * *c;
-  mean /= static_cast<double>(n);
-  double ss = 0.0;
-  for (std::size_t k : idx) ss += (samples[k].base_from_flange * *c - mean).squaredNorm();
-  return std::sqrt(ss / static_cast<double>(n));
-}
-
-// Sample ids in visiting order: numeric ids ("2" < "10") by value, before any other id, which
-// sort as strings. The recognised segments follow this order, not the order of the input, so that
-// permuting the samples cannot change a group's reference (its first member, the start pose "1" of
-// a plan) and with it the answer (solvers/properties GridMethodProperties.SampleOrder).
-bool IdBefore(const std::string& a, const std::string& b) {
-  auto numeric = [](const std::string& s) {
-    return !s.empty() && std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
-  };
-  const bool na = numeric(a), nb = numeric(b);
-  if (na != nb) return na;
-  if (!na) return a < b;
-  const std::string sa = a.substr(std::min(a.find_first_not_of('0'), a.size()));
-  const std::string sb = b.substr(std::min(b.find_first_not_of('0'), b.size()));
-  if (sa.size() != sb.size()) return sa.size() < sb.size();
-  return sa != sb ? sa < sb : a < b;
-}
-
-}  // namespace
-
-GridSegments RecogniseGridSegments(const std::vector<PoseSample>& samples, const GridOptions& grid) {
-  GridSegments seg;
-  seg.source = "recognised from robot poses";
-  const double max_rot = grid.max_translation_rotation_deg * kDegToRad;
-  std::vector<bool> used(samples.size(), false);
-  std::vector<std::size_t> order(samples.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return IdBefore(samples[a].id, samples[b].id);
-  });
-  auto same_orientation = [&](std::size_t a, std::size_t b) {
-    return RotationDistanceRad(samples[a].base_from_flange.linear(),
-                               samples[b].base_from_flange.linear()) < max_rot;
-  };
-  auto same_origin = [&](std::size_t a, std::size_t b) {
-    return (samples[a].base_from_flange.translation() - samples[b].base_from_flange.translation())
-               .norm() < grid.max_origin_motion_m;
-  };
-  // Greedy clustering: each sample, in id order (IdBefore), joins the first group whose reference
-  // (first sample) it `matches`; it is kept there unless it `repeats` a member. Groups of two or
-  // more are returned.
-  auto cluster = [&](const std::function<bool(std::size_t, std::size_t)>& matches,
-                     const std::function<bool(std::size_t, std::size_t)>& repeats) {
-    std::vector<std::vector<std::size_t>> groups, out;
-    for (std::size_t i : order) {
-      auto it = std::find_if(groups.begin(), groups.end(),
-                             [&](const std::vector<std::size_t>& g) { return matches(g[0], i); });
-      if (it == groups.end()) {
-        groups.push_back({i});
-      } else if (std::none_of(it->begin(), it->end(), [&](std::size_t k) { return repeats(k, i); })) {
-        it->push_back(i);
-      }
-    }
-    for (auto& g : groups)
-      if (g.size() >= 2) {
-        out.push_back(g);
-        for (std::size_t i : g) used[i] = true;
-      }
-    return out;
-  };
-  // Translation groups: the orientation of the group's first sample. Rotation groups: its flange
-  // origin, distinct orientations (a repeated orientation is dropped).
-  seg.translation_groups = cluster(same_orientation, [](std::size_t, std::size_t) { return false; });
-  seg.rotation_groups = cluster(same_origin, same_orientation);
-  // Compensation: the remaining samples, if at least four turn about one point off the origin.
-  std::vector<std::size_t> rest;
-  for (std::size_t i : order)
-    if (!used[i]) rest.push_back(i);
-  if (rest.size() >= 4) {
-    Eigen::Vector3d c;
-    if (CommonFixedPoint(samples, rest, &c) < grid.max_compensation_fixed_point_m &&
-        c.norm() > grid.max_origin_motion_m)
-      seg.compensation = rest;
-  }
-  return seg;
-}
-
-// ---- building blocks ----------------------------------------------------------------------
-
-Eigen::Vector3d TwoPointCentre(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2,
-                               const Eigen::Vector3d& axis, double beta_rad) {
-  const Eigen::Vector3d s = p2 - p1;
-  return 0.5 * (p1 + p2 - axis.cross(s) / std::tan(0.5 * beta_rad));
-}
-
-bool FitCircle3d(const std::vector<Eigen::Vector3d>& points, Eigen::Vector3d* centre,
-                 Eigen::Vector3d* normal, double* radius) {
-  const std::size_t n = points.size();
-  if (n < 3) return false;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(n);
-  Eigen::MatrixXd d(n, 3);
-  for (std::size_t i = 0; i < n; ++i) d.row(i) = (points[i] - mean).transpose();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(d, Eigen::ComputeThinV);
-  const Eigen::Vector3d sv = svd.singularValues();
-  if (!(sv(1) > 1e-12 * std::max(1.0, sv(0)))) return false;  // collinear or coincident
-  const Eigen::Vector3d e1 = svd.matrixV().col(0), e2 = svd.matrixV().col(1);
-  // Kasa fit in the plane: x^2 + y^2 = 2 a x + 2 b y + k.
-  Eigen::MatrixXd a(n, 3);
-  Eigen::VectorXd b(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = (points[i] - mean).dot(e1), y = (points[i] - mean).dot(e2);
-    a.row(i) << 2.0 * x, 2.0 * y, 1.0;
-    b(i) = x * x + y * y;
-  }
-  const Eigen::Vector3d sol = a.colPivHouseholderQr().solve(b);
-  *centre = mean + sol(0) * e1 + sol(1) * e2;
-  *normal = svd.matrixV().col(2);
-  *radius = std::sqrt(std::max(0.0, sol(2) + sol(0) * sol(0) + sol(1) * sol(1)));
-  return centre->allFinite();
-}
-
-bool ClosestPointOfLines(const std::vector<Eigen::Vector3d>& points,
-                         const std::vector<Eigen::Vector3d>& directions, Eigen::Vector3d* closest) {
-  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    const Eigen::Matrix3d proj = Eigen::Matrix3d::Identity() - directions[k] * directions[k].transpose();
-    a += proj;
-    b += proj * points[k];
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
-  if (!(eig.eigenvalues()(0) > 1e-12)) return false;
-  *closest = a.ldlt().solve(b);
-  return closest->allFinite();
-}
-
-bool FitSphere(const std::vector<Eigen::Vector3d>& points, Eigen::Vector3d* centre, double* radius,
-               double* condition) {
-  const std::size_t n = points.size();
-  if (n < 4) return false;
-  // Centred for conditioning: |p|^2 = 2 p.c + k, k = r^2 - |c|^2.
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= static_cast<double>(n);
-  Eigen::MatrixXd a(n, 4);
-  Eigen::VectorXd b(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d p = points[i] - mean;
-    a.row(i) << 2.0 * p.transpose(), 1.0;
-    b(i) = p.squaredNorm();
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::Vector4d sv = svd.singularValues();
-  *condition = sv(3) > 0.0 ? sv(0) / sv(3) : std::numeric_limits<double>::infinity();
-  if (!(sv(3) > 1e-12 * sv(0))) return false;
-  const Eigen::Vector4d sol = svd.solve(b);
-  *centre = mean + sol.head<3>();
-  *radius = std::sqrt(std::max(0.0, sol(3) + sol.head<3>().squaredNorm()));
-  return centre->allFinite();
-}
-
-const char* ToString(GridRotationFrom v) {
-  return v == GridRotationFrom::kDirections ? "directions" : "registration";
-}
-const char* ToString(GridPositionFrom v) {
-  return v == GridPositionFrom::kCircle ? "circle" : "two-point";
-}
-const char* ToString(GridCompensation v) {
-  switch (v) {
-    case GridCompensation::kNone: return "none";
-    case GridCompensation::kSphere: return "sphere";
-    case GridCompensation::kLinear: return "linear";
-  }
-  return "?";
-}
-bool GridOptions::IsValid(std::string* why) const {
-  auto bad = [&](const char* name) {
-    if (why) *why = std::string("invalid GridOptions: ") + name + " must be finite and > 0";
-    return false;
-  };
-  auto ok = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!ok(max_translation_rotation_deg)) return bad("max_translation_rotation_deg");
-  if (!ok(max_origin_motion_m)) return bad("max_origin_motion_m");
-  if (!ok(min_translation_m)) return bad("min_translation_m");
-  if (!ok(min_rotation_deg) || min_rotation_deg >= 180.0) return bad("min_rotation_deg (< 180)");
-  if (!ok(axis_tolerance_deg)) return bad("axis_tolerance_deg");
-  if (!ok(min_axis_angle_deg) || min_axis_angle_deg > 90.0) return bad("min_axis_angle_deg (<= 90)");
-  if (!ok(max_compensation_fixed_point_m)) return bad("max_compensation_fixed_point_m");
-  return true;
-}
-
-namespace {
 
 // ---- rotation -----------------------------------------------------------------------------
 
@@ -445,7 +241,7 @@ bool Compensate(const std::vector<PoseSample>& samples, const std::vector<std::s
                 Eigen::Vector3d* translation) {
   r->attempted = true;
   r->translation_before_m = estimate.translation();
-  const double fixed_rms = CommonFixedPoint(samples, comp, &r->planned_centre_in_flange);
+  const double fixed_rms = grid_internal::CommonFixedPoint(samples, comp, &r->planned_centre_in_flange);
   if (!(fixed_rms < grid.max_compensation_fixed_point_m)) {
     r->note = "compensation samples do not turn about one point (fixed-point RMS " +
               Fmt(fixed_rms * 1e3) + " mm > max_compensation_fixed_point_m)";
@@ -504,6 +300,137 @@ bool Compensate(const std::vector<PoseSample>& samples, const std::vector<std::s
   return r->applied;
 }
 
+// The segments of the grid: from the plan's labels when there are some (checked: no sample twice
+// in one group, at least one id matching), else recognised from the robot poses.
+bool SegmentsOf(const std::vector<PoseSample>& samples, const std::vector<GridLabel>& labels,
+                const GridOptions& grid, GridSegments* segments, Failure* f) {
+  if (labels.empty()) {
+    *segments = RecogniseGridSegments(samples, grid);
+    return true;
+  }
+  std::map<std::string, int> seen;
+  std::map<std::string, int> seen_role;
+  for (const GridLabel& l : labels) {
+    ++seen[l.id];
+    if (++seen_role[l.id + "/" + ToString(l.role) + "/" + std::to_string(l.group)] > 1) {
+      *f = {SolveStatus::kInvalidInput, "grid: plan labels put sample " + l.id + " in " +
+                                            ToString(l.role) + " group " +
+                                            std::to_string(l.group) + " twice"};
+      return false;
+    }
+  }
+  std::size_t matched = 0;
+  for (const PoseSample& s : samples) matched += seen.count(s.id);
+  if (matched == 0) {
+    *f = {SolveStatus::kInvalidInput,
+          "grid: no sample id matches the plan labels (first label id: " + labels[0].id + ")"};
+    return false;
+  }
+  Failure unused{SolveStatus::kConverged, ""};
+  *segments = FromLabels(samples, labels, &unused);
+  return true;
+}
+
+// Both kinds of segment are needed: translations for the rotation, rotations for the position.
+bool CheckSegments(const GridSegments& seg, const GridOptions& grid, Failure* f) {
+  if (seg.translation_groups.empty()) {
+    *f = {SolveStatus::kDegenerate,
+          "grid: no pure translations (" + seg.source +
+              "): the rotation needs at least two poses with the same orientation (relative "
+              "rotation below max_translation_rotation_deg = " +
+              Fmt(grid.max_translation_rotation_deg) + " deg)"};
+    return false;
+  }
+  if (seg.rotation_groups.empty()) {
+    *f = {SolveStatus::kDegenerate,
+          "grid: no rotation segments (" + seg.source +
+              "): the position needs at least two poses rotated about one point (flange "
+              "origin fixed within max_origin_motion_m = " +
+              Fmt(grid.max_origin_motion_m * 1e3) + " mm, or labelled in the plan)"};
+    return false;
+  }
+  return true;
+}
+
+// The flange origin in the camera frame: the point closest to every rotation axis line.
+bool FlangeOrigin(const std::vector<PoseSample>& samples, const GridOptions& grid,
+                  const Eigen::Matrix3d& cam_r_flange, GridReport* rep, Eigen::Vector3d* c,
+                  Failure* f) {
+  Lines lines;
+  for (const auto& g : rep->segments.rotation_groups) {
+    const std::vector<RotationPair> pairs = RotationPairs(samples, g, cam_r_flange, grid);
+    rep->rotation_pairs += static_cast<int>(pairs.size());
+    if (grid.position == GridPositionFrom::kTwoPoint) TwoPointLines(pairs, &lines);
+    else CircleLines(pairs, grid, &lines);
+  }
+  rep->axis_lines = static_cast<int>(lines.points.size());
+  if (lines.points.size() < 2) {
+    std::string msg = "grid (" + std::string(ToString(grid.position)) + "): " +
+                      std::to_string(lines.points.size()) + " rotation axis line(s) from " +
+                      std::to_string(rep->rotation_pairs) + " rotation pair(s) (rotations of at least " +
+                      Fmt(grid.min_rotation_deg) + " deg); at least two axes are needed";
+    if (grid.position == GridPositionFrom::kCircle)
+      msg += "; the circle fit needs 3 or more samples rotating about one axis (within " +
+             Fmt(grid.axis_tolerance_deg) + " deg) in one rotation group";
+    *f = {SolveStatus::kDegenerate, msg};
+    return false;
+  }
+  const double spread = AxisSpreadDeg(lines.directions);
+  if (spread < grid.min_axis_angle_deg) {
+    *f = {SolveStatus::kDegenerate,
+          "grid: every rotation is about nearly the same axis (largest angle between axes " +
+              Fmt(spread) + " deg < min_axis_angle_deg = " + Fmt(grid.min_axis_angle_deg) +
+              " deg): the flange origin along it is not observable"};
+    return false;
+  }
+  if (!ClosestPointOfLines(lines.points, lines.directions, c)) {
+    *f = {SolveStatus::kDegenerate, "grid: the rotation axes are parallel"};
+    return false;
+  }
+  double ss = 0.0;
+  for (std::size_t k = 0; k < lines.points.size(); ++k) {
+    const Eigen::Vector3d v = *c - lines.points[k];
+    ss += (v - lines.directions[k] * lines.directions[k].dot(v)).squaredNorm();
+  }
+  rep->line_rms_m = std::sqrt(ss / static_cast<double>(lines.points.size()));
+  rep->flange_origin_in_cam = *c;
+  return true;
+}
+
+// Seed 002 eq. (18)-(19) on the compensation samples; appends its note to `message`.
+bool CompensateMount(const std::vector<PoseSample>& samples, const GridOptions& grid,
+                     GridReport* rep, Pose* flange_from_cam, std::string* message,
+                     std::vector<std::string>* warnings, Failure* f) {
+  const GridSegments& seg = rep->segments;
+  if (seg.compensation.size() < 4) {
+    *f = {SolveStatus::kInvalidInput,
+          "grid: compensation requested but " + std::to_string(seg.compensation.size()) +
+              " compensation samples found (" + seg.source +
+              "); eq. (18) needs at least 4 rotations about the estimated camera centre "
+              "(handeye plan --method grid --estimate ...)"};
+    return false;
+  }
+  GridCompensationReport& cr = rep->compensation;
+  Eigen::Vector3d t;
+  cr.spread_before_m = TargetSpread(samples, *flange_from_cam);
+  if (Compensate(samples, seg.compensation, grid, *flange_from_cam, &cr, &t)) {
+    Pose compensated = *flange_from_cam;
+    compensated.translation() = t;
+    cr.spread_after_m = TargetSpread(samples, compensated);
+    cr.note = std::string(ToString(grid.compensation)) + " compensation moved the camera by " +
+              Fmt((t - flange_from_cam->translation()).norm() * 1e3) + " mm (|delta| " +
+              Fmt(cr.delta_m.norm() * 1e3) + " mm, fit RMS " + Fmt(cr.fit_rms_m * 1e3) +
+              " mm, condition " + Fmt(cr.condition) + "); target spread " +
+              Fmt(cr.spread_before_m * 1e3) + " -> " + Fmt(cr.spread_after_m * 1e3) + " mm (" +
+              (cr.spread_after_m < cr.spread_before_m ? "improved" : "not improved") + ")";
+    *flange_from_cam = compensated;
+  } else {
+    warnings->push_back("compensation not applied: " + cr.note);
+  }
+  *message += "; " + cr.note;
+  return true;
+}
+
 }  // namespace
 
 HandEyeResult SolveGrid(const std::vector<PoseSample>& samples, const GridOptions& grid,
@@ -516,144 +443,56 @@ HandEyeResult SolveGrid(const std::vector<PoseSample>& samples, const GridOption
   GridReport local;
   GridReport& rep = report ? *report : local;
   rep = GridReport{};
-  auto fail = [&](SolveStatus status, const std::string& message) {
+  const auto fail = [&result, &name, &options, start](const Failure& f) {
     result.method = name;
     result.setup = options.setup;
-    result.status = status;
-    result.message = message;
+    result.status = f.status;
+    result.message = f.message;
     result.elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
   };
   std::string why;
-  if (!grid.IsValid(&why)) return fail(SolveStatus::kInvalidInput, why);
+  if (!grid.IsValid(&why)) return fail({SolveStatus::kInvalidInput, why});
   if (options.setup != Setup::kEyeInHand)
-    return fail(SolveStatus::kInvalidInput,
-                "grid: eye-in-hand only (seed 002 moves the camera on the flange); use another "
-                "method for eye-to-hand");
+    return fail({SolveStatus::kInvalidInput,
+                 "grid: eye-in-hand only (seed 002 moves the camera on the flange); use another "
+                 "method for eye-to-hand"});
   // The shared checks (ids, finite, orthonormal, count), but not the motion conditioning: pure
   // translations are most of this method's input and are checked below in the method's terms.
   SolverOptions base = options;
   base.min_motion_rotation_deg = 0.0;
   base.min_axis_angle_deg = 0.0;
   const InputCheck check = CheckSamples(samples, base);
-  if (!check.ok() && check.status == SolveStatus::kInvalidInput) return fail(check.status, check.message);
+  if (!check.ok() && check.status == SolveStatus::kInvalidInput)
+    return fail({check.status, check.message});
   result.method = name;
   result.setup = options.setup;
 
-  // Segments.
-  if (!labels.empty()) {
-    std::map<std::string, int> seen;
-    std::map<std::string, int> seen_role;
-    for (const GridLabel& l : labels) {
-      ++seen[l.id];
-      if (++seen_role[l.id + "/" + ToString(l.role) + "/" + std::to_string(l.group)] > 1)
-        return fail(SolveStatus::kInvalidInput, "grid: plan labels put sample " + l.id + " in " +
-                                                    ToString(l.role) + " group " +
-                                                    std::to_string(l.group) + " twice");
-    }
-    std::size_t matched = 0;
-    for (const PoseSample& s : samples) matched += seen.count(s.id);
-    if (matched == 0)
-      return fail(SolveStatus::kInvalidInput,
-                  "grid: no sample id matches the plan labels (first label id: " + labels[0].id + ")");
-    Failure f{SolveStatus::kConverged, ""};
-    rep.segments = FromLabels(samples, labels, &f);
-  } else {
-    rep.segments = RecogniseGridSegments(samples, grid);
-  }
-  const GridSegments& seg = rep.segments;
-  if (seg.translation_groups.empty())
-    return fail(SolveStatus::kDegenerate,
-                "grid: no pure translations (" + seg.source +
-                    "): the rotation needs at least two poses with the same orientation (relative "
-                    "rotation below max_translation_rotation_deg = " +
-                    Fmt(grid.max_translation_rotation_deg) + " deg)");
-  if (seg.rotation_groups.empty())
-    return fail(SolveStatus::kDegenerate,
-                "grid: no rotation segments (" + seg.source +
-                    "): the position needs at least two poses rotated about one point (flange "
-                    "origin fixed within max_origin_motion_m = " +
-                    Fmt(grid.max_origin_motion_m * 1e3) + " mm, or labelled in the plan)");
-
-  // Rotation.
   Failure f{SolveStatus::kConverged, ""};
+  if (!SegmentsOf(samples, labels, grid, &rep.segments, &f)) return fail(f);
+  const GridSegments& seg = rep.segments;
+  if (!CheckSegments(seg, grid, &f)) return fail(f);
+  // Rotation.
   Eigen::Matrix3d cam_r_flange;
   const bool rot_ok =
       grid.rotation == GridRotationFrom::kDirections
           ? RotationFromDirections(samples, seg, grid, &cam_r_flange, &rep.translation_pairs, &f)
           : RotationFromRegistration(samples, seg, &cam_r_flange, &rep.translation_pairs, &f);
-  if (!rot_ok) return fail(f.status, f.message);
+  if (!rot_ok) return fail(f);
   rep.cam_r_flange = cam_r_flange;
-
   // Position.
-  Lines lines;
-  for (const auto& g : seg.rotation_groups) {
-    const std::vector<RotationPair> pairs = RotationPairs(samples, g, cam_r_flange, grid);
-    rep.rotation_pairs += static_cast<int>(pairs.size());
-    if (grid.position == GridPositionFrom::kTwoPoint) TwoPointLines(pairs, &lines);
-    else CircleLines(pairs, grid, &lines);
-  }
-  rep.axis_lines = static_cast<int>(lines.points.size());
-  if (lines.points.size() < 2) {
-    std::string msg = "grid (" + std::string(ToString(grid.position)) + "): " +
-                      std::to_string(lines.points.size()) + " rotation axis line(s) from " +
-                      std::to_string(rep.rotation_pairs) + " rotation pair(s) (rotations of at least " +
-                      Fmt(grid.min_rotation_deg) + " deg); at least two axes are needed";
-    if (grid.position == GridPositionFrom::kCircle)
-      msg += "; the circle fit needs 3 or more samples rotating about one axis (within " +
-             Fmt(grid.axis_tolerance_deg) + " deg) in one rotation group";
-    return fail(SolveStatus::kDegenerate, msg);
-  }
-  const double spread = AxisSpreadDeg(lines.directions);
-  if (spread < grid.min_axis_angle_deg)
-    return fail(SolveStatus::kDegenerate,
-                "grid: every rotation is about nearly the same axis (largest angle between axes " +
-                    Fmt(spread) + " deg < min_axis_angle_deg = " + Fmt(grid.min_axis_angle_deg) +
-                    " deg): the flange origin along it is not observable");
   Eigen::Vector3d c;
-  if (!ClosestPointOfLines(lines.points, lines.directions, &c))
-    return fail(SolveStatus::kDegenerate, "grid: the rotation axes are parallel");
-  double ss = 0.0;
-  for (std::size_t k = 0; k < lines.points.size(); ++k) {
-    const Eigen::Vector3d v = c - lines.points[k];
-    ss += (v - lines.directions[k] * lines.directions[k].dot(v)).squaredNorm();
-  }
-  rep.line_rms_m = std::sqrt(ss / static_cast<double>(lines.points.size()));
-  rep.flange_origin_in_cam = c;
+  if (!FlangeOrigin(samples, grid, cam_r_flange, &rep, &c, &f)) return fail(f);
   Pose flange_from_cam = MakePose(cam_r_flange, c).inverse();
-
   // Compensation.
   std::string message = "rotation from " + std::string(ToString(grid.rotation)) + " (" +
                         std::to_string(rep.translation_pairs) + " translation pairs), position from " +
                         ToString(grid.position) + " (" + std::to_string(rep.axis_lines) +
                         " axis lines), segments " + seg.source;
-  if (grid.compensation != GridCompensation::kNone) {
-    if (seg.compensation.size() < 4)
-      return fail(SolveStatus::kInvalidInput,
-                  "grid: compensation requested but " + std::to_string(seg.compensation.size()) +
-                      " compensation samples found (" + seg.source +
-                      "); eq. (18) needs at least 4 rotations about the estimated camera centre "
-                      "(handeye plan --method grid --estimate ...)");
-    GridCompensationReport& cr = rep.compensation;
-    Eigen::Vector3d t;
-    cr.spread_before_m = TargetSpread(samples, flange_from_cam);
-    if (Compensate(samples, seg.compensation, grid, flange_from_cam, &cr, &t)) {
-      Pose compensated = flange_from_cam;
-      compensated.translation() = t;
-      cr.spread_after_m = TargetSpread(samples, compensated);
-      cr.note = std::string(ToString(grid.compensation)) + " compensation moved the camera by " +
-                Fmt((t - flange_from_cam.translation()).norm() * 1e3) + " mm (|delta| " +
-                Fmt(cr.delta_m.norm() * 1e3) + " mm, fit RMS " + Fmt(cr.fit_rms_m * 1e3) +
-                " mm, condition " + Fmt(cr.condition) + "); target spread " +
-                Fmt(cr.spread_before_m * 1e3) + " -> " + Fmt(cr.spread_after_m * 1e3) + " mm (" +
-                (cr.spread_after_m < cr.spread_before_m ? "improved" : "not improved") + ")";
-      flange_from_cam = compensated;
-    } else {
-      result.warnings.push_back("compensation not applied: " + cr.note);
-    }
-    message += "; " + cr.note;
-  }
+  if (grid.compensation != GridCompensation::kNone &&
+      !CompensateMount(samples, grid, &rep, &flange_from_cam, &message, &result.warnings, &f))
+    return fail(f);
   FinishResult(samples, flange_from_cam, SolveStatus::kConverged, message, options, &result);
   result.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "handeye/geometry/fixed_point_types.h"
+#include "handeye/solvers/statistics.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye {
@@ -36,9 +37,6 @@ namespace handeye {
 // (see types.h), at the measured position p_in_cam (z > 0), square metres.
 Eigen::Matrix3d PointCovarianceInCam(const Eigen::Vector3d& p_in_cam,
                                      const FixedPointOptions& options);
-
-// Upper quantile of the chi-square distribution: x with P(chi2_dof > x) = tail_probability.
-double ChiSquareQuantile(int dof, double tail_probability);
 
 // A linear estimate of hand_from_cam: the 9 rotation entries solved as free unknowns (not a
 // rotation) and the translation solved with them.
