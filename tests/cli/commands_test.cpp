@@ -144,7 +144,7 @@ TEST(Cli, SingleMethodAndListSelection) {
   ASSERT_EQ(RunCli({"simulate", "--out", dir + "/d"}).code, 0);
   ASSERT_EQ(RunCli({"calibrate", "--dataset", dir + "/d", "--method", "opencv-park,visp", "--out", dir + "/o"}).code, 0);
   EXPECT_EQ(test::ListFiles(dir + "/o"),
-            (std::vector<std::string>{"opencv-park/eMc.yaml", "opencv-park/result.json",
+            (std::vector<std::string>{"check.json", "opencv-park/eMc.yaml", "opencv-park/result.json",
                                       "summary.txt", "visp/eMc.yaml", "visp/result.json"}));
 }
 
