@@ -11,3 +11,6 @@ handeye_add_test(NAME evaluation/image_observations TIER fast SOURCES image_obse
                  DEPS handeye::evaluation handeye::sim)
 handeye_add_test(NAME evaluation/reprojection_real TIER real-data SOURCES reprojection_real_test.cpp
                  DEPS handeye::evaluation handeye::solvers)
+handeye_add_test(NAME evaluation/convention_check TIER fast SOURCES convention_check_test.cpp
+                 DEPS handeye::evaluation handeye::sim
+                 STATISTICAL ConventionCheckStatistical.MonteCarloRates)

@@ -11,3 +11,5 @@ handeye_add_test(NAME io/points TIER fast SOURCES points_test.cpp DEPS handeye::
 handeye_add_test(NAME io/depth_files TIER fast SOURCES depth_files_test.cpp DEPS handeye::io)
 handeye_add_test(NAME io/plausibility TIER fast SOURCES plausibility_test.cpp DEPS handeye::io)
 handeye_add_test(NAME io/fuzz_regressions TIER fast SOURCES fuzz_regressions_test.cpp DEPS handeye::io)
+handeye_add_test(NAME io/pose_source TIER fast SOURCES pose_source_test.cpp DEPS handeye::io
+                 REAL_DATA PoseBlock.RealLayoutsDeclareTheirReading)
