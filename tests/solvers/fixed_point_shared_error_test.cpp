@@ -152,8 +152,9 @@ TEST(FixedPointSharedError, OneTrialWithAnOffsetIsCoveredAndDetected) {
     SCOPED_TRACE(name);
     for (const test::RmsRatio* r : {&shared.point.at(name), &shared.rotation.at(name), &shared.translation.at(name)})
       EXPECT_GT(r->Ratio(), 0.25) << "error " << r->RmsError() << " against a reported sigma " << std::sqrt(r->sigma_sq);
-    if (name != "closed-loop")
+    if (name != "closed-loop") {
       EXPECT_GT(shared.translation.at(name).sigma_sq, iid.translation.at(name).sigma_sq);
+    }
   }
 }
 
