@@ -61,7 +61,7 @@ Eigen::Matrix<double, 6, 1> MountError(const Pose& estimate, const Pose& truth) 
 // The fast smoke case of the Monte Carlo below: one scene of the same set-up, every solver and the
 // bound once, with bounds that hold for a single trial. The pixel-only variant's reported
 // covariance is the Cramer-Rao bound evaluated at its estimate, with the noise estimated from the
-// residuals (relative standard error 1 / sqrt(2 dof), under 2 % for these 1700+ dof): its 1-sigma
+// residuals (relative standard error 1 / sqrt(2 dof), 1.2 % for these 3500 dof): its 1-sigma
 // within 10 % of the bound. Each error against its own reported covariance: the squared
 // Mahalanobis norm of a Gaussian 6-vector is chi-square with 6 dof, below 22.46 with probability
 // 0.999.
