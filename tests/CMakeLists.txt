@@ -28,3 +28,6 @@ if(TARGET handeye_bench)
            COMMAND handeye_bench --benchmark_filter=^park/20$ --benchmark_min_time=0.01)
   set_tests_properties(bench/smoke PROPERTIES LABELS fast)
 endif()
+# Code, tests, docs and scripts describe the project as it is (docs/TESTING.md, "The wording check").
+add_test(NAME scripts/check_wording COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-wording.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(scripts/check_wording PROPERTIES LABELS fast)

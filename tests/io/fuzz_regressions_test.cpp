@@ -1,7 +1,7 @@
-// Inputs found by the fuzz targets (tests/fuzz, docs/reliability.md section 6) that once escaped
-// as an exception other than io::IoError (the CLI's "internal error", exit 1). Each file in
-// tests/io/regressions is the fuzzer's crash input, kept verbatim; it must now be an IoError that
-// names the file.
+// Inputs found by the fuzz targets (tests/fuzz, docs/reliability.md section 6) that escape as an
+// exception other than io::IoError (the CLI's "internal error", exit 1) unless the readers check
+// for them. Each file in tests/io/regressions is the fuzzer's crash input, kept verbatim; it must be
+// an IoError that names the file.
 #include <gtest/gtest.h>
 
 #include "handeye/io/camera_files.h"
@@ -72,8 +72,8 @@ TEST(FuzzRegressions, OpenCvCameraYamlThatMakesOpenCvThrowLengthError) {
 }
 
 TEST(FuzzRegressions, OpenCvCameraYamlOnWhichOpenCvNeverReturns) {
-  // cv::FileStorage::open (OpenCV 4.6) looped forever on this input (libFuzzer timeout); the reader
-  // now parses with yaml-cpp. The minimal form of the pattern, checked by hand, is the second file.
+  // cv::FileStorage::open (OpenCV 4.6) loops forever on this input (libFuzzer timeout), so the
+  // reader parses with yaml-cpp. The minimal form of the pattern, checked by hand, is the second file.
   // A hang would make this test time out (ctest's limit) rather than fail an expectation.
   ExpectIoError(Regression("camera_yaml_opencv_hang.yaml"), [](const std::string& p) { ReadOpenCvCameraYaml(p); },
                 "no 'camera_matrix'");

@@ -355,11 +355,11 @@ INSTANTIATE_TEST_SUITE_P(Registry, FixedPointMethodProperties,
 // The method is closed form (SVD, Kabsch, a circle or two-point centre, closest point of lines, a
 // linear or sphere fit), with every threshold a comparison of robot motions; each property below is
 // an exact identity of that arithmetic, on noisy data as well as noise-free, so both are held to
-// 1e-9 (rounding: measured below 3e-13 m on 0.17 m, 2e-15 rad). Two defects this found, fixed in
-// lib/solvers/src/grid.cpp: the reference of a rotation group was the first sample in input order
-// (a permutation changed the answer, and the circle variants failed outright), and a planned
-// rotation of exactly min_rotation_deg (2 deg, jia2024's step) was used or not by rounding, so a
-// change of base frame moved the noisy answer by up to 5.8 mm.
+// 1e-9 (rounding: measured below 3e-13 m on 0.17 m, 2e-15 rad). Two things they hold
+// lib/solvers/src/grid.cpp to: the reference of a rotation group does not depend on the input
+// order (with the first sample in input order a permutation would change the answer, and the
+// circle variants would fail), and a planned rotation of exactly min_rotation_deg (2 deg,
+// jia2024's step) is used whatever the rounding, so a change of base frame cannot move the answer.
 // Eye-in-hand vs eye-to-hand does not apply: the grid method is eye-in-hand only (seed 002 moves
 // the camera on the flange); asserted: eye-to-hand input is refused with that message, never
 // answered.

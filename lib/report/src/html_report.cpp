@@ -152,7 +152,7 @@ void DatasetSection(std::ostringstream& h, const evaluation::DatasetComparison& 
        "gives none, and why. Green: best of the column.</p>\n";
   for (const MethodRow& r : rows)
     for (const std::string& w : r.warnings) h << "<p class=\"note\">warning (" << Esc(r.method) << "): " << Esc(w) << "</p>\n";
-  // Uncertainty (issue 7): how each method's 1-sigma of the camera mount was obtained (the numbers
+  // Uncertainty: how each method's 1-sigma of the camera mount was obtained (the numbers
   // are the table's columns), then the 1-sigma of every fixed point P_B of the fixed-point methods.
   for (const evaluation::MethodRun& run : d.runs) {
     const MountUncertainty& u = run.result.uncertainty;

@@ -166,8 +166,8 @@ std::vector<RotationPair> RotationPairs(const std::vector<PoseSample>& samples,
     const double beta = w.norm();
     // A rotation planned at exactly the threshold (jia2024: 6 deg in 3 steps of 2 deg, the
     // default min_rotation_deg) is used: without the 1e-9 relative margin, the rounding of the
-    // relative motion decided it, so a change of base frame changed the answer under noise
-    // (solvers/properties GridMethodProperties.BaseFrameChange).
+    // relative motion would decide it, and a change of base frame would change the answer under
+    // noise (solvers/properties GridMethodProperties.BaseFrameChange).
     if (beta < grid.min_rotation_deg * kDegToRad * (1.0 - 1e-9)) continue;
     RotationPair rp;
     rp.p_ref = Position(samples[g[0]]);
