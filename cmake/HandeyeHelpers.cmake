@@ -1,24 +1,7 @@
-# Precompiled headers: the third-party headers that nearly every file of a target includes
-# (Eigen, and per target yaml-cpp, OpenCV core, nlohmann-json, CLI11) are parsed once per target
-# instead of once per file (docs/TESTING.md, "Build"). The objects are the same without them.
-option(HANDEYE_PRECOMPILE_HEADERS "Precompile the third-party headers of each library target" ON)
-
-# handeye_precompile(<target> <header>...): target_precompile_headers when enabled.
-function(handeye_precompile target)
-  if(HANDEYE_PRECOMPILE_HEADERS AND ARGN)
-    set(headers "")
-    foreach(h ${ARGN})
-      list(APPEND headers "<${h}>")
-    endforeach()
-    target_precompile_headers(${target} PRIVATE ${headers})
-  endif()
-endfunction()
-
-# handeye_add_library(NAME <layer> SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ... PRECOMPILE ...)
+# handeye_add_library(NAME <layer> SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
 # One layer = one folder = one target handeye_<layer>, alias handeye::<layer>, exported.
-# PRECOMPILE: third-party headers most of its files include (handeye_precompile).
 function(handeye_add_library)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS;PRECOMPILE" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   set(target handeye_${ARG_NAME})
   add_library(${target} ${ARG_SOURCES})
   add_library(handeye::${ARG_NAME} ALIAS ${target})
@@ -30,7 +13,6 @@ function(handeye_add_library)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   handeye_set_warnings(${target})
-  handeye_precompile(${target} ${ARG_PRECOMPILE})
   install(TARGETS ${target} EXPORT handeyeTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -29,8 +29,7 @@ if [ "${FUZZ_SKIP_BUILD:-0}" != 1 ]; then
   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" \
     -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-    -DHANDEYE_FUZZ=ON -DHANDEYE_BUILD_TESTS=OFF -DHANDEYE_BUILD_TOOLS=OFF \
-    -DHANDEYE_PRECOMPILE_HEADERS=OFF "${launcher[@]}" >/dev/null
+    -DHANDEYE_FUZZ=ON -DHANDEYE_BUILD_TESTS=OFF -DHANDEYE_BUILD_TOOLS=OFF "${launcher[@]}" >/dev/null
 fi
 
 all=(pose_yaml camera_xml camera_yaml manifest truth rwhe_poses board_txt jin3d points result_json)

@@ -22,16 +22,13 @@ if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCH
 # this build, with bounds derived for the count they run (tests/support/include/handeye/test/budget.h).
 # No -Werror here: the normal build (scripts/build.sh, gcc) keeps -Werror with every warning; this
 # build exists to run the tests under the sanitizers, not to judge another compiler's warnings.
-# No precompiled headers (HANDEYE_PRECOMPILE_HEADERS): this clang build's cold time and cache
-# use are the ones measured without them (docs/reliability.md section 7).
 cxx=${CXX:-clang++-14}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g0"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DHANDEYE_WARNINGS_AS_ERRORS=OFF -DHANDEYE_TEST_PER_BINARY=ON -DHANDEYE_PRECOMPILE_HEADERS=OFF \
-  "${launcher[@]}" >/dev/null
+  -DHANDEYE_WARNINGS_AS_ERRORS=OFF -DHANDEYE_TEST_PER_BINARY=ON "${launcher[@]}" >/dev/null
 # SANITIZE_DEADLINE (seconds since the epoch; .ci/run sets it from CI's 25-minute limit): the build
 # and the tests stop there. A test that ran and failed, or a sanitizer report, fails this script
 # as always; what the deadline cut off is listed by name, and then the script exits 0, because
@@ -58,7 +55,7 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$root/scri
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
 # ctest starts the longest tests first when it knows their costs; a clean checkout does not, so
 # it gets the costs measured in a full run (scripts/sanitize-costs.txt: CPU seconds per test binary,
-# from scripts/sanitize-times.sh; ctest updates its own copy).
+# seventh session; ctest updates its own copy).
 cost=build-asan/Testing/Temporary/CTestCostData.txt
 # (A cost file without the shipped file's first test name is from another test layout: replaced.)
 first=$(head -1 scripts/sanitize-costs.txt | cut -d' ' -f1)

@@ -12,7 +12,6 @@ target_link_libraries(handeye_cli PUBLIC handeye::report handeye::detection hand
                       PRIVATE CLI11::CLI11)
 target_compile_definitions(handeye_cli PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")
 handeye_set_warnings(handeye_cli)
-handeye_precompile(handeye_cli CLI/CLI.hpp Eigen/Geometry opencv2/core.hpp nlohmann/json.hpp)
 
 add_executable(handeye main.cpp)
 target_link_libraries(handeye PRIVATE handeye::cli)

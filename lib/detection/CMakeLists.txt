@@ -1,5 +1,4 @@
 handeye_add_library(NAME detection
   SOURCES src/chessboard.cpp src/target_pose.cpp src/image.cpp src/targets.cpp
           src/intrinsics.cpp src/harris.cpp src/depth.cpp
-  PUBLIC_DEPS handeye::geometry ${OpenCV_LIBS}
-  PRECOMPILE Eigen/Geometry opencv2/core.hpp)
+  PUBLIC_DEPS handeye::geometry ${OpenCV_LIBS})

@@ -3,5 +3,4 @@ handeye_add_library(NAME evaluation
           src/point_accuracy.cpp src/compare.cpp src/monte_carlo.cpp src/repeatability.cpp
           src/image_observations.cpp src/convention_check.cpp src/convention_trials.cpp
           src/convention_input.cpp
-  PUBLIC_DEPS handeye::solvers handeye::io handeye::detection handeye::sim
-  PRECOMPILE Eigen/Geometry opencv2/core.hpp)
+  PUBLIC_DEPS handeye::solvers handeye::io handeye::detection handeye::sim)

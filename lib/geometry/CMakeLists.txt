@@ -1,5 +1,4 @@
 handeye_add_library(NAME geometry
   SOURCES src/pose.cpp src/euler.cpp src/pose_reading.cpp src/camera.cpp src/target.cpp src/setup.cpp
           src/visp_convert.cpp src/opencv_convert.cpp src/grid_types.cpp
-  PUBLIC_DEPS Eigen3::Eigen ${OpenCV_LIBS} ${VISP_LIBRARIES}
-  PRECOMPILE Eigen/Core Eigen/Geometry)
+  PUBLIC_DEPS Eigen3::Eigen ${OpenCV_LIBS} ${VISP_LIBRARIES})

@@ -5,5 +5,4 @@ handeye_add_library(NAME io
           src/truth.cpp src/manifest.cpp src/points.cpp src/dataset.cpp src/plausibility.cpp
           src/pose_presets.cpp src/pose_source.cpp src/pose_table.cpp src/dataset_poses.cpp
   PUBLIC_DEPS handeye::geometry
-  PRIVATE_DEPS yaml-cpp ${VISP_LIBRARIES} ${OpenCV_LIBS}
-  PRECOMPILE Eigen/Geometry yaml-cpp/yaml.h)
+  PRIVATE_DEPS yaml-cpp ${VISP_LIBRARIES} ${OpenCV_LIBS})

@@ -3,5 +3,4 @@ handeye_add_library(NAME sim
   SOURCES src/random.cpp src/scene.cpp src/noise.cpp src/yang2025.cpp
           src/pnp_noise.cpp src/grid_plan.cpp src/jia2024.cpp src/render.cpp src/corners.cpp
   PUBLIC_DEPS handeye::geometry
-  PRIVATE_DEPS ${OpenCV_LIBS}
-  PRECOMPILE Eigen/Geometry)
+  PRIVATE_DEPS ${OpenCV_LIBS})
