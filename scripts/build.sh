@@ -16,10 +16,8 @@ for a in "$@"; do
 done
 # ccache only speeds up rebuilds; the build is the same without it.
 # Paths inside the checkout are hashed relative to it, so a clone in another folder (CI's)
-# reuses the objects compiled in this one. The sloppiness lets ccache cache the files compiled
-# with a precompiled header (HANDEYE_PRECOMPILE_HEADERS, cmake/HandeyeHelpers.cmake).
+# reuses the objects compiled in this one.
 export CCACHE_BASEDIR="$(pwd)" CCACHE_NOHASHDIR=1
-export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
 launcher=()
 if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 # -O2, not CMake's Release default -O3: gcc 12 spends twice the CPU time on our Eigen-heavy files at

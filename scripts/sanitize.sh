@@ -55,7 +55,7 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$root/scri
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
 # ctest starts the longest tests first when it knows their costs; a clean checkout does not, so
 # it gets the costs measured in a full run (scripts/sanitize-costs.txt: CPU seconds per test binary,
-# seventh session; ctest updates its own copy).
+# from scripts/sanitize-times.sh; ctest updates its own copy).
 cost=build-asan/Testing/Temporary/CTestCostData.txt
 # (A cost file without the shipped file's first test name is from another test layout: replaced.)
 first=$(head -1 scripts/sanitize-costs.txt | cut -d' ' -f1)
