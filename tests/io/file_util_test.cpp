@@ -71,7 +71,7 @@ TEST(ReadFileToString, UnreadableFileIsNamed) {
   if (root) {
     ASSERT_EQ(::seteuid(0), 0);
   }
-  EXPECT_TRUE(MessageNames(e, "camera.xml", "", "cannot open"));
+  EXPECT_TRUE(MessageNames(e, "camera.xml", "", "permission denied"));
 }
 
 TEST(FormatDouble, IsShortestRoundTrip) {

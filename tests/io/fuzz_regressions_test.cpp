@@ -74,12 +74,13 @@ TEST(FuzzRegressions, OpenCvCameraYamlThatMakesOpenCvThrowLengthError) {
 TEST(FuzzRegressions, OpenCvCameraYamlOnWhichOpenCvNeverReturns) {
   // cv::FileStorage::open (OpenCV 4.6) looped forever on this input (libFuzzer timeout); the reader
   // now parses with yaml-cpp. The minimal form of the pattern, checked by hand, is the second file.
-  // A hang would make this test time out (ctest's limit) rather than fail an expectation.
+  // A hang would make this test time out (ctest's limit) rather than fail an expectation. The
+  // line at column 0 starts a second YAML document, which yaml-cpp alone would drop unread.
   ExpectIoError(Regression("camera_yaml_opencv_hang.yaml"), [](const std::string& p) { ReadOpenCvCameraYaml(p); },
-                "no 'camera_matrix'");
+                "a second YAML document starts at line 3");
   const std::string minimal = test::ScratchDir("fuzz_camera_yaml_hang") + "/intrinsics.yaml";
   WriteFileAtomic(minimal, "%YAML:1.0\n r: 3\n.5\n-");
-  ExpectIoError(minimal, [](const std::string& p) { ReadOpenCvCameraYaml(p); }, "no 'camera_matrix'");
+  ExpectIoError(minimal, [](const std::string& p) { ReadOpenCvCameraYaml(p); }, "a second YAML document starts at line 3");
 }
 
 }  // namespace

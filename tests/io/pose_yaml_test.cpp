@@ -5,7 +5,7 @@
 
 #include <filesystem>
 #include <random>
-#include <regex>
+#include <cctype>
 
 #include "handeye/geometry/visp_convert.h"
 #include "handeye/test/datasets.h"
@@ -52,9 +52,22 @@ TEST(PoseYaml, FormatIsByteCompatibleWithVispSaveYaml) {
   std::mt19937_64 rng(handeye::test::TestSeed());
   const Pose p = RandomPose(rng);
   ASSERT_TRUE(vpPoseVector::saveYAML(dir + "/visp_random.yaml", ToVispPoseVector(p)));
-  const std::regex number(R"(-?[0-9][0-9.eE+-]*)");
-  EXPECT_EQ(std::regex_replace(FormatVispPoseYaml(p), number, "N"),
-            std::regex_replace(ReadText(dir + "/visp_random.yaml"), number, "N"));
+  // Each number (an optional '-', a digit, then digits, '.', 'e', 'E', '+', '-') becomes N.
+  const auto numbers_as_n = [](const std::string& text) {
+    std::string out;
+    for (std::size_t i = 0; i < text.size();) {
+      const bool minus = text[i] == '-' && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i + 1]));
+      if (!minus && !std::isdigit(static_cast<unsigned char>(text[i]))) {
+        out += text[i++];
+        continue;
+      }
+      i += minus ? 2 : 1;
+      while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || std::string(".eE+-").find(text[i]) != std::string::npos)) ++i;
+      out += 'N';
+    }
+    return out;
+  };
+  EXPECT_EQ(numbers_as_n(FormatVispPoseYaml(p)), numbers_as_n(ReadText(dir + "/visp_random.yaml")));
 }
 
 TEST(PoseYaml, RoundTripsThroughVispBothWays) {

@@ -13,6 +13,7 @@
 
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
+#include "handeye/io/input_file.h"
 #include "io_util.h"
 
 namespace handeye::io {
@@ -243,7 +244,7 @@ bool IsIntegral(double v) { return std::floor(v) == v && std::abs(v) < 1e9; }
 }  // namespace
 
 CameraIntrinsics ReadVispCameraXml(const std::string& path, const std::string& camera_name) {
-  const std::string text = ReadFileToString(path);
+  const std::string text = ReadInputFile(path, InputKind::kCameraFile);
   const std::unique_ptr<XmlNode> root = XmlReader(text, path).ParseDocument();
   if (root->name != "root") {
     throw IoError(path, "", "root element is <" + root->name +
@@ -421,7 +422,7 @@ int OpenCvInteger(const YAML::Node& n, const std::string& path, const std::strin
 }  // namespace
 
 CameraIntrinsics ReadOpenCvCameraYaml(const std::string& path) {
-  std::string text = ReadFileToString(path);
+  std::string text = ReadInputFile(path, InputKind::kCameraFile);
   // OpenCV writes "%YAML:1.0", which is not a YAML directive; it becomes a comment (same line count).
   if (text.rfind("%YAML", 0) == 0) text[0] = '#';
   const YAML::Node root = internal::ParseYamlText(text, path);

@@ -6,15 +6,17 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include "handeye/io/camera_files.h"
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
+#include "handeye/io/input_file.h"
 #include "handeye/io/pose_yaml.h"
+#include "handeye/io/text_scan.h"
 #include "io_util.h"
+#include "lookalike.h"
 
 namespace handeye::io {
 namespace {
@@ -22,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using internal::JoinPath;
 
-const char* const kImageExtensions = "png|jpg|jpeg|bmp|pgm|ppm|tif|tiff";
+const std::vector<std::string> kImageExtensions = {"png", "jpg", "jpeg", "bmp", "pgm", "ppm", "tif", "tiff"};
 
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -99,17 +101,29 @@ void MergeBoard(BoardMerge* m, const BoardFacts& f, const std::string& source,
   }
 }
 
+// At most 60 characters of `text`, for a message.
+std::string Shown(const std::string& text) {
+  const std::string t = Trim(text);
+  return t.size() <= 60 ? t : t.substr(0, 60) + "... (" + std::to_string(t.size()) + " characters)";
+}
+
 double ParseLength(const std::string& text, const std::string& path, const std::string& what) {
-  static const std::regex re(R"(^\s*([-+0-9.eE]+)\s*(m|mm|cm)\s*$)");
-  std::smatch m;
   double v = 0;
-  if (!std::regex_match(text, m, re) || !internal::ParseDouble(m[1].str(), &v) || !(v > 0) ||
-      !std::isfinite(v)) {
+  std::string unit;
+  if (!ScanLength(text, {"m", "mm", "cm"}, false, &v, &unit) || !(v > 0)) {
     throw IoError(path, "", what + " must be a positive length with a unit (m, cm or mm), found '" +
-                                Trim(text) + "'");
+                                Shown(text) + "'");
   }
-  const std::string unit = m[2].str();
   return unit == "m" ? v : unit == "cm" ? 1e-2 * v : 1e-3 * v;
+}
+
+// <prefix>depth-<i>.png or <prefix>depth-<i>_<k>.png, ignoring case; *frame is "" without _<k>.
+bool MatchDepthName(const std::string& f, const std::string& prefix, std::string* id, std::string* frame) {
+  frame->clear();
+  if (MatchNumbered(f, prefix + "depth-", ".png", id, /*icase=*/true)) return true;
+  const std::size_t us = f.rfind('_');
+  return us != std::string::npos && MatchNumbered(f.substr(0, us), prefix + "depth-", "", id, true) &&
+         MatchNumbered(f.substr(us), "_", ".png", frame, true);
 }
 
 struct VispFiles {
@@ -134,37 +148,22 @@ void ApplyFilePatterns(const std::string& dir, const Manifest& manifest, Dataset
     const std::size_t slash = pattern.rfind('/');
     const std::string folder = slash == std::string::npos ? "" : pattern.substr(0, slash);
     const std::string name = slash == std::string::npos ? pattern : pattern.substr(slash + 1);
-    std::string re;
-    int id_group = 0, frame_group = 0, groups = 0;
-    for (std::size_t i = 0; i < name.size();) {
-      if (name.compare(i, 4, "{id}") == 0) {
-        re += "(\\d+)";
-        id_group = ++groups;
-        i += 4;
-      } else if (name.compare(i, 7, "{frame}") == 0) {
-        re += "(\\d+)";
-        frame_group = ++groups;
-        i += 7;
-      } else {
-        if (std::string(".^$|()[]{}*+?\\").find(name[i]) != std::string::npos) re += '\\';
-        re += name[i++];
-      }
-    }
-    const std::regex name_re("^" + re + "$");
+    const NamePattern name_pattern(name);
+    const bool frame_group = name.find("{frame}") != std::string::npos;
     const std::string folder_path = folder.empty() ? dir : JoinPath(dir, folder);
     std::error_code ec;
     if (!fs::is_directory(folder_path, ec))
       throw IoError(manifest_path, "", "'" + key + "' '" + pattern + "': folder " + folder_path + " does not exist");
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(folder_path, ec)) names.push_back(e.path().filename().string());
+    RecordInputFolder(folder_path);
     std::sort(names.begin(), names.end());
     std::map<unsigned long long, std::map<unsigned long long, std::string>> found;
     for (const std::string& f : names) {
-      std::smatch m;
-      if (!std::regex_match(f, m, name_re)) continue;
+      std::string id, frame;
+      if (!name_pattern.Match(f, &id, &frame)) continue;
       const std::string rel = folder.empty() ? f : folder + "/" + f;
-      const std::string id = m[id_group].str();
-      const std::string frame = frame_group ? m[frame_group].str() : "0";
+      if (!frame_group) frame = "0";
       if (id.size() > 18 || frame.size() > 18) throw IoError(JoinPath(dir, rel), id, "id or frame number has too many digits");
       if (!by_value.count(IdValue(id)))
         throw IoError(JoinPath(dir, rel), id, rel + " (dataset.yaml " + key + ") has no robot pose: no sample " + id);
@@ -205,7 +204,7 @@ void ApplyFilePatterns(const std::string& dir, const Manifest& manifest, Dataset
 }  // namespace
 
 std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation_scale_to_m) {
-  const std::string text = ReadFileToString(path);
+  const std::string text = ReadInputFile(path, InputKind::kPoseTable);
   std::vector<std::string> lines;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
@@ -255,7 +254,7 @@ std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation
 }
 
 BoardFacts ReadChessboardDataTxt(const std::string& path) {
-  const std::string text = ReadFileToString(path);
+  const std::string text = ReadInputFile(path, InputKind::kSmallText);
   std::istringstream in(text);
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) {
@@ -268,31 +267,31 @@ BoardFacts ReadChessboardDataTxt(const std::string& path) {
   if (Lower(lines[0]) != "chessboard") {
     throw IoError(path, "", "line 1: target type '" + lines[0] + "' is not supported (expected Chessboard)");
   }
-  static const std::regex size_re(R"(^(\d+)\s*[xX]\s*(\d+)$)");
-  std::smatch m;
-  if (!std::regex_match(lines[1], m, size_re)) {
-    throw IoError(path, "", "line 2: expected '<cols> x <rows>' inner corners, found '" + lines[1] + "'");
+  long cols = 0, rows = 0;
+  if (!ScanBoardSize(lines[1], &cols, &rows)) {
+    throw IoError(path, "", "line 2: expected '<cols> x <rows>' inner corners, found '" + Shown(lines[1]) + "'");
   }
-  // At least 2 x 2 inner corners (BoardSpec::IsValid); more than 4 digits is no printed board
-  // (and would overflow std::stoi).
-  for (int k : {1, 2}) {
-    if (m[k].str().size() > 4 || std::stoi(m[k].str()) < 2) {
-      throw IoError(path, "", "line 2: inner corners must be 2 to 9999 per side, found '" + lines[1] + "'");
-    }
+  // At least 2 x 2 inner corners (BoardSpec::IsValid); more than 9999 is no printed board.
+  if (cols < 2 || rows < 2 || cols > 9999 || rows > 9999) {
+    throw IoError(path, "", "line 2: inner corners must be 2 to 9999 per side, found '" + Shown(lines[1]) + "'");
   }
   BoardFacts f;
-  f.cols = std::stoi(m[1].str());
-  f.rows = std::stoi(m[2].str());
-  static const std::regex sq_re(R"(^square\s*size\s*:\s*(.*)$)", std::regex::icase);
-  if (!std::regex_match(lines[2], m, sq_re)) {
-    throw IoError(path, "", "line 3: expected 'square size: <s> m', found '" + lines[2] + "'");
-  }
-  f.square_m = ParseLength(m[1].str(), path, "line 3: square size");
+  f.cols = static_cast<int>(cols);
+  f.rows = static_cast<int>(rows);
+  // "square size: <s> m", any case, blanks around the words and the colon.
+  std::string rest = Lower(lines[2]);
+  bool ok = rest.rfind("square", 0) == 0;
+  if (ok) rest = Trim(rest.substr(6));
+  ok = ok && rest.rfind("size", 0) == 0;
+  if (ok) rest = Trim(rest.substr(4));
+  ok = ok && !rest.empty() && rest[0] == ':';
+  if (!ok) throw IoError(path, "", "line 3: expected 'square size: <s> m', found '" + Shown(lines[2]) + "'");
+  f.square_m = ParseLength(lines[2].substr(lines[2].find(':') + 1), path, "line 3: square size");
   return f;
 }
 
 double ReadSquareSizeTxt(const std::string& path) {
-  return ParseLength(ReadFileToString(path), path, "square size");
+  return ParseLength(ReadInputFile(path, InputKind::kSmallText), path, "square size");
 }
 
 Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
@@ -307,20 +306,24 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
   if (ec) throw IoError(dir, "", "cannot list dataset folder: " + ec.message());
   for (const auto& entry : it) files.push_back(entry.path().filename().string());
   std::sort(files.begin(), files.end());
+  RecordInputFolder(dir);
   const std::set<std::string> file_set(files.begin(), files.end());
 
   Dataset ds;
   ds.dir = dir;
+  std::set<std::string> read_names;  // files of `dir` the layout reads, for the look-alike note
+  std::string expected_names;        // the layout's sample file names, for that note
   if (file_set.count("dataset.yaml")) ds.manifest = ReadManifest(JoinPath(dir, "dataset.yaml"));
   const Manifest manifest = ds.manifest.value_or(Manifest{});
   const double robot_scale = manifest.robot_translation_scale_to_m.value_or(1.0);
 
   // ---- Layout detection.
-  static const std::regex visp_pose_re(R"(^(.*)pose_(fPe|rPe)_(\d+)\.yaml$)");
   std::map<std::string, std::string> visp_prefixes;  // prefix + tag -> example file
   for (const auto& f : files) {
-    std::smatch m;
-    if (std::regex_match(f, m, visp_pose_re)) visp_prefixes.emplace(m[1].str() + "|" + m[2].str(), f);
+    std::string prefix, id;
+    for (const char* tag : {"fPe", "rPe"})
+      if (MatchAfterPrefix(f, std::string("pose_") + tag + "_", ".yaml", &prefix, &id))
+        visp_prefixes.emplace(prefix + "|" + tag, f);
   }
   const bool has_rwhe = file_set.count("RobotPosesVec.txt") > 0;
   const bool has_jin3d = fs::is_regular_file(JoinPath(dir, "robot/tcp.txt"), ec) &&
@@ -344,7 +347,6 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
                   "RobotPosesVec.txt (RWHE-Calib) and robot/tcp.txt + pointUndistort/ (jin3d)");
   }
 
-  const std::string image_ext = kImageExtensions;
   const double points_scale = manifest.points_scale_to_m.value_or(1.0);
   const std::string points_unit = points_scale == 1.0 ? "m" : "mm";
   if (has_jin3d) {
@@ -357,15 +359,22 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     const std::string jin_points_unit = jin_points_scale == 1.0 ? "m" : "mm";
     const std::vector<Pose> poses = ReadEulerPoseRows(poses_path, euler, jin_robot_scale);
     const std::string points_dir = JoinPath(dir, "pointUndistort");
-    static const std::regex point_re(R"(^(\d+)_undistort\.txt$)");
     IdMap point_files(points_dir, "point file");
     std::vector<std::string> point_names;
     for (const auto& entry : fs::directory_iterator(points_dir, ec)) point_names.push_back(entry.path().filename().string());
+    RecordInputFolder(points_dir);
     std::sort(point_names.begin(), point_names.end());
+    std::set<std::string> point_names_read;
     for (const auto& f : point_names) {
-      std::smatch m;
-      if (std::regex_match(f, m, point_re)) point_files.Add(m[1].str(), f);
+      std::string id;
+      if (MatchNumbered(f, "", "_undistort.txt", &id)) {
+        point_files.Add(id, f);
+        point_names_read.insert(f);
+      }
     }
+    const std::string point_note = internal::LookAlikeNote(points_dir, point_names, point_names_read, "<k>_undistort.txt");
+    if (!point_note.empty()) ds.notes.push_back("pointUndistort/: " + point_note);
+    expected_names = "robot/tcp.txt and pointUndistort/<k>_undistort.txt";
     for (const auto& [value, id_file] : point_files.All()) {
       if (value < 1 || value > poses.size()) {
         throw IoError(JoinPath(points_dir, id_file.second), id_file.first,
@@ -403,14 +412,15 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     ds.layout = "rwhe";
     const std::string poses_path = JoinPath(dir, "RobotPosesVec.txt");
     const std::vector<Pose> poses = ReadRwheRobotPoses(poses_path, robot_scale);
-    const std::regex image_re("^(\\d+)\\.(" + image_ext + ")$", std::regex::icase);
+    expected_names = "RobotPosesVec.txt and <k>.png (or another image extension) with <k> in digits 0-9";
     IdMap images(dir, "image");
     std::set<std::size_t> stem_widths;
     for (const auto& f : files) {
-      std::smatch m;
-      if (!std::regex_match(f, m, image_re)) continue;
-      images.Add(m[1].str(), f);
-      stem_widths.insert(m[1].str().size());
+      std::string id;
+      if (!MatchNumberedWithExtension(f, "", kImageExtensions, &id)) continue;
+      images.Add(id, f);
+      read_names.insert(f);
+      stem_widths.insert(id.size());
     }
     for (const auto& [value, id_file] : images.All()) {
       if (value < 1 || value > poses.size()) {
@@ -441,31 +451,28 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     const std::string tag = key.substr(key.find('|') + 1);
     ds.layout = (prefix.empty() && tag == "fPe") ? "visp" : "visp-2025";
     VispFiles vf(dir);
-    const std::string qprefix = std::regex_replace(prefix, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)");
-    const std::regex pose_re("^" + qprefix + "pose_" + tag + "_(\\d+)\\.yaml$");
-    const std::regex cpo_re("^" + qprefix + "pose_cPo_(\\d+)\\.yaml$");
-    const std::regex image_re("^" + qprefix + "image-(\\d+)\\.(" + image_ext + ")$", std::regex::icase);
-    const std::regex points_re("^" + qprefix + "points_(\\d+)\\.txt$");
-    const std::regex depth_re("^" + qprefix + "depth-(\\d+)(_(\\d+))?\\.png$", std::regex::icase);
     IdMap point_files(dir, "point file");
     // sample id value -> (frame index, file); a single depth-<i>.png is frame 0.
     std::map<unsigned long long, std::map<unsigned long long, std::string>> depth_files;
+    expected_names = prefix + "pose_" + tag + "_<i>.yaml, " + prefix + "pose_cPo_<i>.yaml, " + prefix + "image-<i>.png, " +
+                     prefix + "points_<i>.txt, " + prefix + "depth-<i>[_<k>].png with <i> in digits 0-9";
     for (const auto& f : files) {
-      std::smatch m;
-      if (std::regex_match(f, m, pose_re)) vf.poses.Add(m[1].str(), f);
-      else if (std::regex_match(f, m, cpo_re)) vf.cpos.Add(m[1].str(), f);
-      else if (std::regex_match(f, m, image_re)) vf.images.Add(m[1].str(), f);
-      else if (std::regex_match(f, m, points_re)) point_files.Add(m[1].str(), f);
-      else if (std::regex_match(f, m, depth_re)) {
-        const unsigned long long frame = m[3].matched ? IdValue(m[3].str()) : 0;
-        if (m[1].str().size() > 18 || m[3].str().size() > 18)
-          throw IoError(JoinPath(dir, f), m[1].str(), "depth image id has too many digits");
-        const auto [it, inserted] = depth_files[IdValue(m[1].str())].emplace(frame, f);
+      std::string id, frame;
+      bool matched = true;
+      if (MatchNumbered(f, prefix + "pose_" + tag + "_", ".yaml", &id)) vf.poses.Add(id, f);
+      else if (MatchNumbered(f, prefix + "pose_cPo_", ".yaml", &id)) vf.cpos.Add(id, f);
+      else if (MatchNumberedWithExtension(f, prefix + "image-", kImageExtensions, &id)) vf.images.Add(id, f);
+      else if (MatchNumbered(f, prefix + "points_", ".txt", &id)) point_files.Add(id, f);
+      else if (MatchDepthName(f, prefix, &id, &frame)) {
+        if (id.size() > 18 || frame.size() > 18) throw IoError(JoinPath(dir, f), id, "depth image id has too many digits");
+        const auto [it, inserted] = depth_files[IdValue(id)].emplace(frame.empty() ? 0 : IdValue(frame), f);
         if (!inserted) {
-          throw IoError(JoinPath(dir, f), m[1].str(),
-                        "duplicate depth frame: " + f + " and " + it->second + " are the same frame");
+          throw IoError(JoinPath(dir, f), id, "duplicate depth frame: " + f + " and " + it->second + " are the same frame");
         }
+      } else {
+        matched = false;
       }
+      if (matched) read_names.insert(f);
     }
     for (const auto& [value, frames] : depth_files) {
       if (!vf.poses.Find(value)) {
@@ -502,7 +509,8 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
       s.base_from_flange = ReadVispPoseYaml(s.pose_source, s.id);
       s.base_from_flange.translation() *= robot_scale;
       if (const auto* c = vf.cpos.Find(value)) {
-        s.cam_from_target = ReadVispPoseYaml(JoinPath(dir, c->second), s.id);
+        s.target_pose_source = JoinPath(dir, c->second);
+        s.cam_from_target = ReadVispPoseYaml(s.target_pose_source, s.id);
       }
       if (const auto* pf = point_files.Find(value)) {
         s.points_path = JoinPath(dir, pf->second);
@@ -640,6 +648,7 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
                        " samples have depth images but dataset.yaml gives no depth.scale_m_per_unit: "
                        "the depth images cannot be read until it does");
   }
+  internal::AddLookAlikeNote(dir, files, read_names, expected_names, manifest, ds.camera_path, &ds.notes);
   std::stable_sort(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& a, const DatasetSample& b) {
     return IdValue(a.id) < IdValue(b.id);
   });

@@ -12,6 +12,7 @@
 #include <system_error>
 
 #include "handeye/io/error.h"
+#include "handeye/io/input_file.h"
 
 namespace handeye::io {
 namespace {
@@ -28,19 +29,7 @@ std::string ParentDir(const std::string& path) {
 }  // namespace
 
 std::string ReadFileToString(const std::string& path, const std::string& sample_id) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) {
-    const int err = errno;
-    if (err == ENOENT) throw IoError(path, sample_id, "file does not exist");
-    throw IoError(path, sample_id, "cannot access file: " + ErrnoText(err));
-  }
-  if (S_ISDIR(st.st_mode)) throw IoError(path, sample_id, "is a directory, expected a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path, sample_id, "cannot open file for reading: " + ErrnoText(errno));
-  std::ostringstream content;
-  content << in.rdbuf();
-  if (in.bad()) throw IoError(path, sample_id, "read error: " + ErrnoText(errno));
-  return content.str();
+  return ReadInputFile(path, InputKind::kOther, sample_id);
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {

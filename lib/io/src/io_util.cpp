@@ -5,22 +5,30 @@
 #include <sstream>
 
 #include "handeye/io/file_util.h"
+#include "handeye/io/yaml_checks.h"
 
 namespace handeye::io::internal {
 
+YAML::Node LoadYamlFile(const std::string& path, InputKind kind, const std::string& sample_id) {
+  return ParseYamlText(ReadInputFile(path, kind, sample_id), path, sample_id);
+}
+
 YAML::Node LoadYamlFile(const std::string& path, const std::string& sample_id) {
-  return ParseYamlText(ReadFileToString(path, sample_id), path, sample_id);
+  return LoadYamlFile(path, InputKind::kOther, sample_id);
 }
 
 YAML::Node ParseYamlText(const std::string& text, const std::string& path, const std::string& sample_id) {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     std::ostringstream os;
     os << "malformed YAML at line " << e.mark.line + 1 << ", column " << e.mark.column + 1 << ": "
        << e.msg;
     throw IoError(path, sample_id, os.str());
   }
+  CheckYamlText(text, path, sample_id);
+  return root;
 }
 
 bool ParseDouble(const std::string& text, double* value) {

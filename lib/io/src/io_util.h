@@ -9,12 +9,16 @@
 
 #include "handeye/geometry/pose.h"
 #include "handeye/io/error.h"
+#include "handeye/io/input_file.h"
 
 namespace handeye::io::internal {
 
-// Reads and parses a YAML file; syntax errors become IoError with line and column.
-YAML::Node LoadYamlFile(const std::string& path, const std::string& sample_id = "");
-// Parses YAML text read from `path` (for readers that adjust the text first); errors as above.
+// Reads a YAML file through the input gate (input_file.h: a regular file within the size limit
+// of `kind`) and parses it; syntax errors become IoError with line and column, and a duplicate
+// key or a second document is an IoError too (yaml_checks.h).
+YAML::Node LoadYamlFile(const std::string& path, InputKind kind, const std::string& sample_id = "");
+YAML::Node LoadYamlFile(const std::string& path, const std::string& sample_id = "");  // InputKind::kOther
+// Parses YAML text read from `path` (for readers that adjust the text first); checks as above.
 YAML::Node ParseYamlText(const std::string& text, const std::string& path, const std::string& sample_id = "");
 
 // Strict number parsing: the whole text must be a number. NaN/inf are parsed (so the caller can

@@ -26,7 +26,7 @@ int PositiveInt(const YAML::Node& n, const std::string& path, const std::string&
 }  // namespace
 
 Manifest ReadManifest(const std::string& path) {
-  const YAML::Node root = internal::LoadYamlFile(path);
+  const YAML::Node root = internal::LoadYamlFile(path, InputKind::kManifest);
   Manifest m;
   if (root.IsNull()) return m;  // an empty manifest states nothing
   internal::RejectUnknownKeys(root, {"name", "description", "target", "setup", "robot_poses", "points", "camera", "depth", "files"},

@@ -33,6 +33,37 @@ Median MedianOf(std::vector<std::pair<double, std::size_t>> v) {
   return {m.first, m.second};
 }
 
+// A sample's robot position against the bound and against the other samples (`median`, metres).
+void CheckFlangeSample(const DatasetSample& s, double median, const std::string& unit, const std::string& unit_source) {
+  const double d = s.base_from_flange.translation().stableNorm();
+  const std::string what = "robot flange position |t| = " + Fmt(d) + " m, read as " + unit + " (" + unit_source + ")";
+  if (d > kMaxFlangeDistanceErrorM)
+    throw IoError(FileOf(s.pose_source), s.id,
+                  what + ": a robot flange is 5 cm to 3 m from its base, and more than " + Fmt(kMaxFlangeDistanceErrorM) +
+                      " m is no robot arm; the median of the samples is " + Fmt(median) + " m. Is this sample in another unit?");
+  if (median >= kMinFlangeDistanceM && d > kMaxSampleOutlierRatio * median && d > kMaxFlangeDistanceM)
+    throw IoError(FileOf(s.pose_source), s.id,
+                  what + ": " + Fmt(d / median) + " times the median of the samples (" + Fmt(median) +
+                      " m). Is this sample in another unit?");
+  if (median >= kMinFlangeDistanceM && d < median / kMaxSampleOutlierRatio && d < kMinFlangeDistanceErrorM)
+    throw IoError(FileOf(s.pose_source), s.id,
+                  what + ": within " + Fmt(1000 * kMinFlangeDistanceErrorM) + " mm of the base while the median of the samples is " +
+                      Fmt(median) + " m. Is this sample in metres among millimetres?");
+}
+
+// A sample's target pose: in front of the camera, within the bound.
+void CheckTargetSample(const DatasetSample& s, const std::string& dir) {
+  const Pose& t = *s.cam_from_target;
+  const std::string file = s.target_pose_source.empty() ? dir + " (pose_cPo files)" : s.target_pose_source;
+  const double d = t.translation().stableNorm();
+  if (d > kMaxTargetDistanceErrorM)
+    throw IoError(file, s.id, "camera-to-target distance |t| = " + Fmt(d) + " m: a camera sees its target from 5 cm to a few metres, and more than " +
+                                  Fmt(kMaxTargetDistanceErrorM) + " m is no calibration view. Is this file in millimetres (pose_cPo files are metres)?");
+  if (!(t.translation().z() > 0.0))
+    throw IoError(file, s.id, "the target is behind the camera (z = " + Fmt(t.translation().z()) +
+                                  " m in cam_from_target): a camera sees only what is in front of it. Is the file target_from_cam, the inverse?");
+}
+
 }  // namespace
 
 void CheckUnitPlausibility(Dataset* ds, double robot_scale_to_m, const std::string& robot_unit_source) {
@@ -40,7 +71,7 @@ void CheckUnitPlausibility(Dataset* ds, double robot_scale_to_m, const std::stri
   if (!ds->samples.empty()) {
     std::vector<std::pair<double, std::size_t>> d;
     for (std::size_t i = 0; i < ds->samples.size(); ++i)
-      d.push_back({ds->samples[i].base_from_flange.translation().norm(), i});
+      d.push_back({ds->samples[i].base_from_flange.translation().stableNorm(), i});
     const Median m = MedianOf(d);
     const DatasetSample& s = ds->samples[m.index];
     const std::string file = FileOf(s.pose_source);
@@ -59,11 +90,13 @@ void CheckUnitPlausibility(Dataset* ds, double robot_scale_to_m, const std::stri
     if (m.value > kMaxFlangeDistanceM || m.value < kMinFlangeDistanceM) {
       ds->notes.push_back(file + ": " + what + ", outside the plausible 0.05-3 m of a robot arm: check the unit");
     }
+    // Every sample, not just the median: one sample in another unit names itself.
+    for (const DatasetSample& each : ds->samples) CheckFlangeSample(each, m.value, unit, robot_unit_source);
   }
 
   std::vector<std::pair<double, std::size_t>> targets;
   for (std::size_t i = 0; i < ds->samples.size(); ++i)
-    if (ds->samples[i].cam_from_target) targets.push_back({ds->samples[i].cam_from_target->translation().norm(), i});
+    if (ds->samples[i].cam_from_target) targets.push_back({ds->samples[i].cam_from_target->translation().stableNorm(), i});
   if (!targets.empty()) {
     const Median m = MedianOf(targets);
     const std::string what = "camera-to-target distances: median |t| = " + Fmt(m.value) + " m over " +
@@ -77,6 +110,8 @@ void CheckUnitPlausibility(Dataset* ds, double robot_scale_to_m, const std::stri
     if (m.value > kMaxTargetDistanceM || m.value < kMinTargetDistanceM) {
       ds->notes.push_back(file + ": " + what + ", outside the plausible 0.05-5 m: check the unit");
     }
+    for (const DatasetSample& each : ds->samples)
+      if (each.cam_from_target) CheckTargetSample(each, ds->dir);
   }
 
   if (ds->board && ds->board->square_m > 0.0) {

@@ -4,13 +4,14 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
+#include "handeye/io/input_file.h"
 #include "handeye/io/pose_yaml.h"
+#include "handeye/io/text_scan.h"
 #include "io_util.h"
 
 namespace handeye::io {
@@ -25,7 +26,7 @@ struct Line {
 
 // Non-empty lines of a text file, split into tokens. '#' starts a comment when `comments`.
 std::vector<Line> TokenLines(const std::string& path, const std::string& sample_id, bool comments) {
-  const std::string text = ReadFileToString(path, sample_id);
+  const std::string text = ReadInputFile(path, InputKind::kPointFile, sample_id);
   std::vector<Line> lines;
   std::istringstream in(text);
   int number = 0;
@@ -168,7 +169,7 @@ std::vector<PointRecord> ReadJin3dPointFile(const std::string& path, const std::
 
 std::vector<Pose> ReadEulerPoseRows(const std::string& path, const EulerConvention& convention,
                                     double translation_scale_to_m) {
-  const std::string text = ReadFileToString(path);
+  const std::string text = ReadInputFile(path, InputKind::kPoseTable);
   std::vector<std::string> rows;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) rows.push_back(line);
@@ -185,6 +186,12 @@ std::vector<Pose> ReadEulerPoseRows(const std::string& path, const EulerConventi
     }
     const std::vector<double> v =
         Numbers(line, 6, "x y z and three Euler angles, " + convention.Name(), path, row);
+    for (int k = 3; k < 6; ++k) {
+      // An Euler angle in radians lies within [-2 pi, 2 pi]; beyond, the row is in degrees.
+      if (std::abs(v[static_cast<std::size_t>(k)]) > 2.0 * M_PI + 1e-6)
+        throw IoError(path, row, "row " + row + ": angle " + std::to_string(k - 2) + " is " + Fmt(v[static_cast<std::size_t>(k)]) +
+                                     ", beyond 2 pi: the angles are read as radians; are they degrees?");
+    }
     const Eigen::Matrix3d r = EulerToRotation(convention, Eigen::Vector3d(v[3], v[4], v[5]));
     poses.push_back(MakePose(r, translation_scale_to_m * Eigen::Vector3d(v[0], v[1], v[2])));
   }
@@ -195,20 +202,20 @@ std::vector<FlangePose> ReadFlangePoses(const std::string& path) {
   std::error_code ec;
   std::vector<FlangePose> poses;
   if (fs::is_directory(path, ec)) {
-    static const std::regex pose_re(R"(^pose_fPe_(\d+)\.yaml$)");
     std::map<unsigned long long, std::string> by_id;
     for (const auto& entry : fs::directory_iterator(path, ec)) {
       const std::string name = entry.path().filename().string();
-      std::smatch m;
-      if (!std::regex_match(name, m, pose_re)) continue;
-      if (m[1].str().size() > 18) throw IoError(internal::JoinPath(path, name), m[1].str(), "id has too many digits");
-      const auto [it, inserted] = by_id.emplace(std::stoull(m[1].str()), name);
+      std::string id;
+      if (!MatchNumbered(name, "pose_fPe_", ".yaml", &id)) continue;
+      if (id.size() > 18) throw IoError(internal::JoinPath(path, name), id, "id has too many digits");
+      const auto [it, inserted] = by_id.emplace(std::stoull(id), name);
       if (!inserted) {
-        throw IoError(internal::JoinPath(path, name), m[1].str(),
+        throw IoError(internal::JoinPath(path, name), id,
                       "duplicate pose id: " + name + " and " + it->second);
       }
     }
     if (by_id.empty()) throw IoError(path, "", "no pose_fPe_<i>.yaml files in the folder");
+    RecordInputFolder(path);
     for (const auto& [value, name] : by_id) {
       FlangePose p;
       p.id = name.substr(9, name.size() - 9 - 5);
@@ -237,7 +244,7 @@ std::vector<FlangePose> ReadFlangePoses(const std::string& path) {
 }
 
 TcpFile ReadTcpYaml(const std::string& path) {
-  const YAML::Node root = internal::LoadYamlFile(path);
+  const YAML::Node root = internal::LoadYamlFile(path, InputKind::kSmallText);
   if (!root.IsMap()) throw IoError(path, "", "expected a map with p_in_flange_m and p_in_base_m (handeye tcp output)");
   TcpFile tcp;
   for (const char* key : {"p_in_flange_m", "p_in_base_m"}) {

@@ -1,5 +1,6 @@
 #include "handeye/io/pose_yaml.h"
 
+#include <cmath>
 #include <sstream>
 #include <vector>
 
@@ -10,7 +11,7 @@
 namespace handeye::io {
 
 Pose ReadVispPoseYaml(const std::string& path, const std::string& sample_id) {
-  const YAML::Node root = internal::LoadYamlFile(path, sample_id);
+  const YAML::Node root = internal::LoadYamlFile(path, InputKind::kPoseYaml, sample_id);
   if (!root.IsMap()) {
     throw IoError(path, sample_id, "expected a vpPoseVector map with 'rows', 'cols' and 'data'");
   }
@@ -47,6 +48,16 @@ Pose ReadVispPoseYaml(const std::string& path, const std::string& sample_id) {
   for (int i = 0; i < 6; ++i) {
     v[i] = internal::FiniteNumber(scalars[static_cast<std::size_t>(i)], path, sample_id,
                                   "'data' entry " + std::to_string(i + 1) + " (" + kNames[i] + ")");
+  }
+  // theta-u is the rotation axis times an angle of at most pi (ViSP writes it so): a longer
+  // vector is not a rotation vector in radians, most often one in degrees.
+  const double angle = v.tail<3>().norm();
+  if (angle > kMaxRotationVectorNormRad) {
+    std::ostringstream os;
+    os << "the rotation vector (tux, tuy, tuz) = (" << v[3] << ", " << v[4] << ", " << v[5] << ") has length " << angle
+       << ", more than pi: theta-u holds an angle of at most pi radians. If these are degrees, the angle is "
+       << angle * M_PI / 180.0 << " rad: write radians";
+    throw IoError(path, sample_id, os.str());
   }
   return MakePose(ExpSO3(v.tail<3>()), v.head<3>());
 }

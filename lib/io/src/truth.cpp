@@ -7,6 +7,7 @@
 
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
+#include "handeye/io/pose_yaml.h"
 #include "io_util.h"
 
 namespace handeye::io {
@@ -23,6 +24,9 @@ Pose ReadPose(const YAML::Node& root, const char* key, const std::string& path) 
   if (n["rotation_vector_rad"]) {
     const auto v = internal::FiniteNumbers(n["rotation_vector_rad"], 3, path, "",
                                            where + " rotation_vector_rad");
+    if (Eigen::Vector3d(v[0], v[1], v[2]).norm() > kMaxRotationVectorNormRad)
+      throw IoError(path, "", where + " rotation_vector_rad is longer than pi: a rotation vector in radians has an angle of at "
+                                      "most pi (degrees written as radians?)");
     r_vec = ExpSO3(Eigen::Vector3d(v[0], v[1], v[2]));
   }
   if (n["quaternion_xyzw"]) {
@@ -71,7 +75,7 @@ void WritePose(std::ostringstream& os, const char* key, const Pose& p) {
 }  // namespace
 
 Truth ReadTruthYaml(const std::string& path) {
-  const YAML::Node root = internal::LoadYamlFile(path);
+  const YAML::Node root = internal::LoadYamlFile(path, InputKind::kTruth);
   if (!root.IsMap()) throw IoError(path, "", "expected a map with 'setup' and poses");
   internal::RejectUnknownKeys(root, {"setup", "description", "flange_from_cam", "base_from_target",
                                      "base_from_cam", "flange_from_target", "points_in_base"},

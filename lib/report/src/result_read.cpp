@@ -5,6 +5,7 @@
 
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
+#include "handeye/io/input_file.h"
 
 namespace handeye::report {
 namespace {
@@ -82,7 +83,7 @@ ResultRecord ParseResultJson(const std::string& text, const std::string& file, S
 }
 
 ResultRecord ReadResultJson(const std::string& path, Setup setup, const std::string& fallback_method) {
-  return ParseResultJson(io::ReadFileToString(path), path, setup, fallback_method);
+  return ParseResultJson(io::ReadInputFile(path, io::InputKind::kResultJson), path, setup, fallback_method);
 }
 
 }  // namespace handeye::report

@@ -31,6 +31,7 @@ struct DatasetSample {
   std::string id;                        // "3" for pose_fPe_3.yaml, "01" for 01.png
   Pose base_from_flange;                 // robot pose, metres (translation_unit applied)
   std::optional<Pose> cam_from_target;   // pose_cPo_<id>.yaml when present
+  std::string target_pose_source;        // the file of cam_from_target ("…/pose_cPo_3.yaml")
   std::string image_path;                // empty when the sample has no image
   std::string pose_source;               // "…/pose_fPe_3.yaml" or "…/RobotPosesVec.txt row 10"
   std::vector<PointRecord> points;       // fixed points seen by the camera (metres); may be empty

@@ -5,7 +5,9 @@
 
 namespace handeye::io {
 
-// Reads a regular file completely. IoError when it is missing, a directory, or unreadable.
+// ReadInputFile(path, InputKind::kOther, sample_id) (input_file.h): a regular file of at most
+// 256 MiB, read completely and recorded in the input log. Readers of a known kind call
+// ReadInputFile with their kind, for its tighter limit.
 std::string ReadFileToString(const std::string& path, const std::string& sample_id = "");
 
 // Writes `content` to `path.tmp.<pid>` in the same folder, fsyncs it, renames it onto `path`, and

@@ -21,8 +21,17 @@ constexpr double kMaxFlangeDistanceM = 3.0;
 constexpr double kMaxFlangeDistanceErrorM = 20.0;
 constexpr double kMinFlangeDistanceErrorM = 0.002;
 
+// Every sample is checked too, so that one sample in another unit is named by its file and id:
+// a flange farther than kMaxFlangeDistanceErrorM is an error; so is one more than
+// kMaxSampleOutlierRatio times the median (and beyond kMaxFlangeDistanceM), or less than
+// 1/kMaxSampleOutlierRatio of it (and within kMinFlangeDistanceErrorM of the base), when the
+// median itself is plausible.
+constexpr double kMaxSampleOutlierRatio = 100.0;
+
 // Camera-to-target distances |t| of cam_from_target, metres: a chessboard is seen from 5 cm to a
-// few metres. Median outside [0.05, 5] m is a note; above 50 m an error (mm read as m).
+// few metres. Median outside [0.05, 5] m is a note; above 50 m an error (mm read as m), for the
+// median and for every sample. A target behind the camera (z <= 0 in cam_from_target: the file
+// holds target_from_cam, or a sign is wrong) is an error naming the sample.
 constexpr double kMinTargetDistanceM = 0.05;
 constexpr double kMaxTargetDistanceM = 5.0;
 constexpr double kMaxTargetDistanceErrorM = 50.0;

@@ -20,9 +20,14 @@
 
 namespace handeye::io {
 
+// Longest theta-u vector read: pi (ViSP writes the angle in [0, pi]), with room for the rounding
+// of a file written with few digits.
+constexpr double kMaxRotationVectorNormRad = 3.14159265358979323846 + 1e-6;
+
 // Accepts the block form above, a flow list `data: [tx, ty, tz, tux, tuy, tuz]`, and rows: 1 /
 // cols: 6. rows/cols are optional but, when present, must multiply to 6. Every number must be
-// finite. IoError (naming `path` and `sample_id`) otherwise.
+// finite, and |theta-u| at most kMaxRotationVectorNormRad (a longer one is most often degrees
+// written as radians). IoError (naming `path` and `sample_id`) otherwise.
 Pose ReadVispPoseYaml(const std::string& path, const std::string& sample_id = "");
 
 // The exact layout vpArray2D<double>::saveYAML writes for a vpPoseVector ("rows: 6\ncols: 1\ndata:
