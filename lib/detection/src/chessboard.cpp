@@ -276,6 +276,11 @@ double MinCornerSpacingPx(const std::vector<Eigen::Vector2d>& corners_px, const 
   return MinSpacingPx(c, board);
 }
 
+namespace {
+// DetectChessboard once the board and image are known to be usable.
+CornerDetection DetectChessboardChecked(const cv::Mat& image, const BoardSpec& board, const DetectorOptions& options);
+}  // namespace
+
 CornerDetection DetectChessboard(const cv::Mat& image, const BoardSpec& board,
                                  const DetectorOptions& options) {
   CornerDetection result;
@@ -288,6 +293,32 @@ CornerDetection DetectChessboard(const cv::Mat& image, const BoardSpec& board,
     result.reason = "empty image";
     return result;
   }
+  // OpenCV's detectors assert on boards of 2 corners a side and on images too small to hold the
+  // board: both are a sample without a board, not a failure of the run.
+  if (board.cols < 3 || board.rows < 3) {
+    result.reason = "OpenCV's chessboard detectors need at least 3x3 inner corners, the board has " +
+                    std::to_string(board.cols) + "x" + std::to_string(board.rows);
+    return result;
+  }
+  const int min_cols = std::max(kMinImageSidePx, 2 * (board.cols + 1)), min_rows = std::max(kMinImageSidePx, 2 * (board.rows + 1));
+  if (std::min(image.cols, image.rows) < std::min(min_cols, min_rows) || std::max(image.cols, image.rows) < std::max(min_cols, min_rows)) {
+    result.reason = "image of " + std::to_string(image.cols) + "x" + std::to_string(image.rows) + " px is too small to show a " +
+                    std::to_string(board.cols) + "x" + std::to_string(board.rows) + " chessboard (at least " +
+                    std::to_string(std::max(min_cols, min_rows)) + "x" + std::to_string(std::min(min_cols, min_rows)) + " px)";
+    return result;
+  }
+  try {
+    return DetectChessboardChecked(image, board, options);
+  } catch (const cv::Exception& e) {
+    result.reason = std::string("the chessboard detector failed: ") + e.what();
+    return result;
+  }
+}
+
+namespace {
+
+CornerDetection DetectChessboardChecked(const cv::Mat& image, const BoardSpec& board, const DetectorOptions& options) {
+  CornerDetection result;
   const cv::Mat gray = ToGray8(image);
   if (gray.empty()) {
     std::ostringstream os;
@@ -348,5 +379,7 @@ CornerDetection DetectChessboard(const cv::Mat& image, const BoardSpec& board,
   result.found = true;
   return result;
 }
+
+}  // namespace
 
 }  // namespace handeye::detection

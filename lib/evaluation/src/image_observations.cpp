@@ -14,8 +14,8 @@ namespace {
 cv::Mat ReadImageFile(const std::string& path, const std::string& id) {
   try {
     return detection::LoadImage(path);
-  } catch (const std::runtime_error& e) {
-    throw io::IoError(path, id, e.what());
+  } catch (const io::IoError& e) {
+    throw io::IoError(path, id, e.reason());
   }
 }
 

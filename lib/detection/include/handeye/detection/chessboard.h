@@ -69,8 +69,13 @@ struct CornerDetection {
   double grid_irregularity = 0;
 };
 
+// Smallest image side DetectChessboard looks at; a board also needs 2 px per square a side.
+constexpr int kMinImageSidePx = 16;
+
 // Detects the inner corners of `board` in `image` (1, 3 or 4 channels; 8 or 16 bit, or float).
-// Never throws for image content; an invalid board or empty image gives found = false.
+// Never throws: an invalid board, a board under 3x3 inner corners (OpenCV's detectors assert on
+// it), an empty image, an image too small for the board (kMinImageSidePx) and an OpenCV exception
+// all give found = false with the reason.
 CornerDetection DetectChessboard(const cv::Mat& image, const BoardSpec& board,
                                  const DetectorOptions& options = {});
 
