@@ -4,7 +4,7 @@ find_package(CLI11 REQUIRED)
 add_library(handeye_cli STATIC
   cli/src/cli.cpp cli/src/common.cpp cli/src/calibrate.cpp cli/src/simulate.cpp
   cli/src/methods.cpp cli/src/intrinsics.cpp cli/src/evaluate.cpp
-  cli/src/tcp.cpp cli/src/grid.cpp cli/src/detect.cpp)
+  cli/src/tcp.cpp cli/src/grid.cpp cli/src/detect.cpp cli/src/output.cpp cli/src/output_marker.cpp)
 add_library(handeye::cli ALIAS handeye_cli)
 target_sources(handeye_cli PRIVATE cli/src/compare.cpp)
 target_include_directories(handeye_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)

@@ -50,9 +50,32 @@ std::vector<std::string> ListFiles(const std::string& dir) {
   namespace fs = std::filesystem;
   std::vector<std::string> files;
   if (!fs::is_directory(dir)) return files;
-  for (const auto& e : fs::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) files.push_back(fs::relative(e.path(), dir).string());
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string rel = fs::relative(e.path(), dir).string();
+    if (e.is_regular_file() && rel != ".handeye-output") files.push_back(rel);
+  }
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::map<std::string, std::string> Snapshot(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::map<std::string, std::string> files;
+  std::error_code ec;
+  const fs::file_status top = fs::symlink_status(dir, ec);
+  if (fs::is_regular_file(top)) {
+    files[""] = ReadText(dir);
+    return files;
+  }
+  if (!fs::is_directory(top)) return files;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    const std::string rel = fs::relative(it->path(), dir, ec).string();
+    const fs::file_status s = it->symlink_status(ec);
+    if (fs::is_symlink(s)) files[rel] = "-> " + fs::read_symlink(it->path(), ec).string();
+    else if (fs::is_regular_file(s)) files[rel] = ReadText(it->path().string());
+    else if (fs::is_directory(s)) files[rel + "/"] = "";
+    else files[rel] = "(special)";
+  }
   return files;
 }
 
@@ -61,8 +84,11 @@ void RejectedRunTest::MakeFolders(const std::string& prefix) {
   root_ = ScratchDir(prefix + info->name());
   data_ = root_ + "/data";
   out_ = root_ + "/out";
-  std::filesystem::create_directories(out_);
-  WriteText(out_ + "/earlier.txt", "earlier result");
+  // An earlier result: a handeye output (replaceable), which a rejected run must leave as it is.
+  const CliRun earlier = RunCli({"simulate", "--out", out_, "--samples", "3", "--seed", "3"});
+  ASSERT_EQ(earlier.code, 0) << earlier.err;
+  earlier_ = Snapshot(out_);
+  ASSERT_GT(earlier_.size(), 3u);
 }
 
 void RejectedRunTest::ExpectRejected(const std::vector<std::string>& args,
@@ -71,8 +97,7 @@ void RejectedRunTest::ExpectRejected(const std::vector<std::string>& args,
   EXPECT_EQ(r.code, 2) << r.out << r.err;
   for (const std::string& n : needles)
     EXPECT_NE(r.err.find(n), std::string::npos) << "missing '" << n << "' in: " << r.err;
-  EXPECT_EQ(ListFiles(out_), std::vector<std::string>{"earlier.txt"});
-  EXPECT_EQ(ReadText(out_ + "/earlier.txt"), "earlier result");
+  EXPECT_EQ(Snapshot(out_), earlier_) << "the earlier result in " << out_ << " changed";
   for (const auto& e : std::filesystem::directory_iterator(root_))
     EXPECT_EQ(e.path().filename().string().find(".staged"), std::string::npos) << e.path();
 }

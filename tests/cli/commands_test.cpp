@@ -122,7 +122,7 @@ void CheckNoiseFreeRoundTrip(const std::string& setup) {
 TEST(Cli, NoiseFreeEyeInHandThroughFiles) { CheckNoiseFreeRoundTrip("eye-in-hand"); }
 TEST(Cli, NoiseFreeEyeToHandThroughFiles) { CheckNoiseFreeRoundTrip("eye-to-hand"); }
 
-TEST(Cli, SimulateIsReproducibleAndRefusesToOverwrite) {
+TEST(Cli, SimulateIsReproducibleAndReplacesOnlyItsOwnOutput) {
   const std::string dir = test::ScratchDir("cli_sim_repro");
   ASSERT_EQ(RunCli({"simulate", "--out", dir + "/a", "--seed", "5", "--noise-px", "0.3"}).code, 0);
   ASSERT_EQ(RunCli({"simulate", "--out", dir + "/b", "--seed", "5", "--noise-px", "0.3"}).code, 0);
@@ -132,11 +132,21 @@ TEST(Cli, SimulateIsReproducibleAndRefusesToOverwrite) {
   const io::Truth tb = io::ReadTruthYaml(dir + "/b/truth.yaml");
   EXPECT_EQ(ta.flange_from_cam.matrix(), tb.flange_from_cam.matrix());
   EXPECT_EQ(ta.base_from_target.matrix(), tb.base_from_target.matrix());
+  // An earlier handeye output is replaced whole, without --force.
   const std::string before = test::ReadText(dir + "/a/truth.yaml");
-  const test::CliRun again = RunCli({"simulate", "--out", dir + "/a", "--seed", "6"});
-  EXPECT_EQ(again.code, 2);
-  EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
-  EXPECT_EQ(test::ReadText(dir + "/a/truth.yaml"), before);
+  ASSERT_EQ(RunCli({"simulate", "--out", dir + "/a", "--seed", "6", "--samples", "5"}).code, 0);
+  EXPECT_NE(test::ReadText(dir + "/a/truth.yaml"), before);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/a/pose_fPe_6.yaml"));  // nothing of the earlier run is left
+  // A folder of someone else's files is not, unless --force.
+  std::filesystem::create_directories(dir + "/mine");
+  test::WriteText(dir + "/mine/notes.txt", "my notes");
+  const test::CliRun refused = RunCli({"simulate", "--out", dir + "/mine", "--seed", "6"});
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("not a handeye output"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("--force"), std::string::npos) << refused.err;
+  EXPECT_EQ(test::ReadText(dir + "/mine/notes.txt"), "my notes");
+  ASSERT_EQ(RunCli({"simulate", "--out", dir + "/mine", "--seed", "6", "--force"}).code, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/mine/notes.txt"));
 }
 
 TEST(Cli, SingleMethodAndListSelection) {

@@ -102,7 +102,7 @@ TEST_F(CompareRejects, MissingGnuplotIsAnInternalErrorThatSaysWhatToInstall) {
   const test::CliRun r = RunCli({"compare", "--dataset", test::BundledDatasetDir("sim-eye-in-hand"), "--out", out_});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("gnuplot-nox"), std::string::npos) << r.err;
-  EXPECT_EQ(test::ListFiles(out_), std::vector<std::string>{"earlier.txt"});
+  EXPECT_EQ(test::Snapshot(out_), earlier_);
 }
 
 // The four real recordings in one report (docs/RESULTS.md tells how each is calibrated): ViSP's

@@ -116,9 +116,15 @@ TEST_F(Reliability, RunKilledWhileWritingLeavesEarlierResultsIntact) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run was expected to be killed, exit status " << status;
   EXPECT_EQ(WTERMSIG(status), SIGXFSZ);
   EXPECT_EQ(Snapshot(result), before);
-  // The next run is not disturbed by what the killed one left, and replaces the results.
-  test::WriteText(result + "/opencv-park/marker.txt", "from before");
+  // The next run is not disturbed by what the killed one left, and replaces the results; a file
+  // added to them since makes it ask for --force first.
   ASSERT_EQ(RunCli({"calibrate", "--dataset", data_, "--out", result}).code, 0);
+  test::WriteText(result + "/opencv-park/marker.txt", "from before");
+  const test::CliRun refused = RunCli({"calibrate", "--dataset", data_, "--out", result});
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("opencv-park/marker.txt (not written by handeye)"), std::string::npos) << refused.err;
+  EXPECT_EQ(test::ReadText(result + "/opencv-park/marker.txt"), "from before");
+  ASSERT_EQ(RunCli({"calibrate", "--dataset", data_, "--out", result, "--force"}).code, 0);
   EXPECT_FALSE(fs::exists(result + "/opencv-park/marker.txt"));
   EXPECT_TRUE(fs::exists(result + "/opencv-park/result.json"));
 }

@@ -25,7 +25,7 @@ namespace {
 struct CalibrateArgs {
   DatasetFlags data;
   std::string method = "all";
-  std::string out;
+  OutputFlags output;
   std::string intrinsics;
   bool calibrate_intrinsics = false;
   bool from_images = false;
@@ -74,6 +74,10 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   const std::vector<const MethodInfo*> methods = SelectMethods(args.method);
   // Flags first: a bad value is reported before any file is read.
   const ReprojectionOptions reprojection_options = args.reprojection.Apply("--method " + args.method, methods);
+  RunInputs inputs_read;
+  inputs_read.AddFolder(args.data.dataset, "--dataset");
+  if (!args.intrinsics.empty()) inputs_read.AddFile(args.intrinsics, "--intrinsics");
+  CheckFolderOutput(args.output, inputs_read);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
   bool need_poses = false, need_points = false;
   for (const MethodInfo* m : methods) (m->input == MethodInput::kFixedPoints ? need_points : need_poses) = true;
@@ -172,7 +176,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   }
   for (const NotRun& n : not_run) table << "not run: " << n.method->name << ": " << n.reason << "\n";
 
-  StagedDir staged(args.out);
+  OutputFolder staged(args.output, inputs_read);
   namespace fs = std::filesystem;
   const char* pose_file = dataset.setup == Setup::kEyeInHand ? "eMc.yaml" : "rMc.yaml";
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -208,7 +212,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   staged.Commit();
 
   out << head.str() << table.str();
-  out << "results written to " << fs::absolute(args.out).lexically_normal().string() << "\n";
+  out << "results written to " << staged.target() << "\n";
   return kExitOk;
 }
 
@@ -218,7 +222,7 @@ Runner AddCalibrate(CLI::App& app) {
   auto args = std::make_shared<CalibrateArgs>();
   CLI::App* sub = app.add_subcommand("calibrate", "Estimate the hand-eye transform with one or all methods");
   sub->add_option("--dataset", args->data.dataset, "Dataset folder (ViSP, ViSP 2025, RWHE, point files or jin3d layout)")->required();
-  sub->add_option("--out", args->out, "Output folder: OUT/<method>/result.json and eMc.yaml")->required();
+  args->output.Register(sub, "calibrate", "Output folder: OUT/<method>/result.json and eMc.yaml");
   sub->add_option("--method", args->method, "Method name, comma-separated list, or 'all' (see 'handeye methods')");
   args->data.Register(sub);
   sub->add_option("--intrinsics", args->intrinsics, "Camera intrinsics file (camera.xml or OpenCV YAML)");

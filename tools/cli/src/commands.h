@@ -32,9 +32,10 @@ struct Jia2024Images {
                      const BoardSpec& board, const Pose& cam_from_target_true)> render;
   std::string flags;
 };
+struct OutputFlags;
 // handeye simulate --scenario jia2024 (tools/cli/src/grid.cpp); noise_px < 0 keeps the default.
-int RunSimulateJia2024(const std::string& out_dir, std::uint64_t seed, double noise_px, bool force,
-                       std::ostream& out, const Jia2024Images* images = nullptr);
+int RunSimulateJia2024(const OutputFlags& output, std::uint64_t seed, double noise_px, std::ostream& out,
+                       const Jia2024Images* images = nullptr);
 Runner AddDetect(CLI::App& app);
 
 const char* Version();

@@ -7,35 +7,46 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <regex>
-#include <unistd.h>
 
 #include "handeye/io/camera_files.h"
 #include "handeye/io/error.h"
+#include "handeye/io/text_scan.h"
 
 namespace handeye::cli {
 namespace fs = std::filesystem;
 
+namespace {
+
+// A flag's value for a message: at most 60 characters.
+std::string Shown(const std::string& text) {
+  return text.size() <= 60 ? text : text.substr(0, 60) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
+}  // namespace
+
 void ParseBoardFlag(const std::string& text, int* cols, int* rows) {
-  static const std::regex re(R"(^\s*(\d+)\s*[xX]\s*(\d+)\s*$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, re))
-    throw InputError("--board must be COLSxROWS inner corners, e.g. 9x6; got '" + text + "'");
-  *cols = std::stoi(m[1]);
-  *rows = std::stoi(m[2]);
-  if (*cols < 2 || *rows < 2)
-    throw InputError("--board needs at least 2x2 inner corners; got '" + text + "'");
+  long c = 0, r = 0;
+  if (!io::ScanBoardSize(text, &c, &r))
+    throw InputError("--board must be COLSxROWS inner corners, e.g. 9x6; got '" + Shown(text) + "'");
+  // OpenCV's chessboard detectors need more than 2 corners per side; more than kMaxBoardSide is
+  // no printed board.
+  if (c < 3 || r < 3 || c > kMaxBoardSide || r > kMaxBoardSide)
+    throw InputError("--board needs 3 to " + std::to_string(kMaxBoardSide) + " inner corners per side; got '" + Shown(text) + "'");
+  *cols = static_cast<int>(c);
+  *rows = static_cast<int>(r);
 }
 
 double ParseLengthFlag(const std::string& text, const std::string& flag) {
-  static const std::regex re(R"(^\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)\s*(m|mm)?\s*$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, re))
-    throw InputError(flag + " must be a length such as 0.0262 (metres) or 26.2mm; got '" + text + "'");
-  double value = std::stod(m[1]);
-  if (m[2] == "mm") value /= 1000.0;
+  double value = 0.0;
+  std::string unit;
+  // A length has no sign: "-3" is refused as a malformed length, as "3-" is.
+  const std::size_t first = text.find_first_not_of(" \t");
+  const bool signed_value = first != std::string::npos && (text[first] == '-' || text[first] == '+');
+  if (signed_value || !io::ScanLength(text, {"m", "mm"}, true, &value, &unit))
+    throw InputError(flag + " must be a length such as 0.0262 (metres) or 26.2mm; got '" + Shown(text) + "'");
+  if (unit == "mm") value /= 1000.0;
   if (!(std::isfinite(value) && value > 0.0))
-    throw InputError(flag + " must be positive; got '" + text + "'");
+    throw InputError(flag + " must be positive; got '" + Shown(text) + "'");
   return value;
 }
 
@@ -56,46 +67,6 @@ io::LoadOptions DatasetFlags::ToLoadOptions() const {
   if (!square.empty()) o.square_m = ParseLengthFlag(square, "--square");
   if (!setup.empty()) o.setup = ParseSetupFlag(setup);
   return o;
-}
-
-StagedDir::StagedDir(const std::string& final_dir) : final_(final_dir) {
-  fs::path f = fs::absolute(final_dir).lexically_normal();
-  if (f.filename().empty()) f = f.parent_path();
-  final_ = f.string();
-  if (fs::exists(f) && !fs::is_directory(f))
-    throw InputError("output " + final_ + " exists and is not a folder");
-  std::error_code ec;
-  fs::create_directories(f.parent_path(), ec);
-  if (ec) throw InputError("cannot create " + f.parent_path().string() + ": " + ec.message());
-  staged_ = (f.parent_path() / ("." + f.filename().string() + ".staged." + std::to_string(getpid())))
-                .string();
-  fs::remove_all(staged_, ec);
-  fs::create_directories(staged_, ec);
-  if (ec) throw InputError("cannot create " + staged_ + ": " + ec.message());
-}
-
-StagedDir::~StagedDir() {
-  if (!committed_) {
-    std::error_code ec;
-    fs::remove_all(staged_, ec);
-  }
-}
-
-void StagedDir::Commit() {
-  std::error_code ec;
-  const std::string old = staged_ + ".old";
-  if (fs::exists(final_)) {
-    fs::rename(final_, old, ec);
-    if (ec) throw InputError("cannot replace " + final_ + ": " + ec.message());
-  }
-  fs::rename(staged_, final_, ec);
-  if (ec) {
-    std::error_code ignore;
-    if (fs::exists(old)) fs::rename(old, final_, ignore);  // put the earlier results back
-    throw InputError("cannot write " + final_ + ": " + ec.message());
-  }
-  fs::remove_all(old, ec);
-  committed_ = true;
 }
 
 void DatasetFlags::Register(CLI::App* sub) {

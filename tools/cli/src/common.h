@@ -1,4 +1,4 @@
-// Helpers shared by the subcommands: facts from flags, staged output folders, input errors.
+// Helpers shared by the subcommands: facts from flags, input errors (outputs: output.h).
 #pragma once
 
 #include <optional>
@@ -11,6 +11,7 @@
 #include "handeye/geometry/setup.h"
 #include "handeye/io/dataset.h"
 #include "handeye/solvers/registry.h"
+#include "output.h"
 
 namespace CLI {
 class App;
@@ -26,7 +27,9 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// "9x6" -> (9, 6). Throws InputError.
+// Largest number of inner corners per side of a --board.
+constexpr int kMaxBoardSide = 500;
+// "9x6" -> (9, 6): 3 to kMaxBoardSide per side. Throws InputError.
 void ParseBoardFlag(const std::string& text, int* cols, int* rows);
 // "0.0262", "0.0262m", "26.2mm" -> metres. Throws InputError.
 double ParseLengthFlag(const std::string& text, const std::string& flag);
@@ -43,24 +46,6 @@ struct DatasetFlags {
   io::LoadOptions ToLoadOptions() const;
   // --setup, --board and --square (--dataset is each command's own: its help says what it reads).
   void Register(CLI::App* sub);
-};
-
-// Writes a whole output folder at once: files go into a hidden sibling folder, and Commit()
-// replaces `final_dir` with it by renames. If the command fails before Commit(), the staged folder
-// is removed and `final_dir` is untouched: no partial or overwritten output.
-class StagedDir {
- public:
-  explicit StagedDir(const std::string& final_dir);
-  ~StagedDir();
-  StagedDir(const StagedDir&) = delete;
-  StagedDir& operator=(const StagedDir&) = delete;
-  const std::string& path() const { return staged_; }
-  void Commit();
-
- private:
-  std::string final_;
-  std::string staged_;
-  bool committed_ = false;
 };
 
 // Noise model of the fixed-point methods (SolverOptions::fixed_point) from the command line;

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 struct CompareArgs {
   std::vector<std::string> datasets;
   std::string methods = "all";
-  std::string out;
+  OutputFlags output;
   std::string board, square, setup;
   bool from_images = false, calibrate_intrinsics = false;
   int folds = 5;
@@ -126,7 +126,7 @@ std::string CommandLine(const CompareArgs& a) {
   for (const std::string& d : a.datasets) c << " --dataset " << d;
   if (!a.scenario.empty())
     c << " --scenario " << a.scenario << " --trials " << a.trials << " --noise " << a.noise_levels << " --seed " << a.seed;
-  c << " --methods " << a.methods << a.reprojection.GivenText() << " --out " << a.out;
+  c << " --methods " << a.methods << a.reprojection.GivenText() << " --out " << a.output.out;
   return c.str();
 }
 
@@ -152,6 +152,9 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
   if (!options.crossval.IsValid(&why)) throw InputError("--folds: " + why);
   std::vector<DatasetSpec> specs;  // all parsed first: a bad option fails before any work
   for (const std::string& text : args.datasets) specs.push_back(ParseDatasetSpec(text, args));
+  RunInputs inputs;
+  for (const DatasetSpec& spec : specs) inputs.AddFolder(spec.dir, "--dataset");
+  CheckFolderOutput(args.output, inputs);
   for (const DatasetSpec& spec : specs) {
     DatasetFlags flags = spec.flags;
     flags.dataset = spec.dir;
@@ -203,7 +206,7 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
     out << "repeatability jia2024: " << ro.methods.size() << " methods x " << ro.runs << " runs\n";
   }
 
-  StagedDir staged(args.out);
+  OutputFolder staged(args.output, inputs);
   report::WriteCompareReport(rep, staged.path());
   staged.Commit();
 
@@ -222,7 +225,7 @@ int Run(const CompareArgs& args, std::ostream& out, std::ostream& err) {
     out << "monte carlo " << rep.monte_carlo->options.scenario << ": " << rep.monte_carlo->methods.size() << " methods x "
         << rep.monte_carlo->levels.size() << " noise levels x " << rep.monte_carlo->options.trials << " trials in "
         << std::fixed << std::setprecision(1) << rep.monte_carlo->elapsed_s << " s\n";
-  const fs::path index = fs::absolute(fs::path(args.out) / "index.html").lexically_normal();
+  const fs::path index = fs::path(staged.target()) / "index.html";
   out << "report: " << index.string() << "\n";
   return kExitOk;
 }
@@ -235,7 +238,7 @@ Runner AddCompare(CLI::App& app) {
   sub->add_option("--dataset", args->datasets,
                   "Dataset folder (repeatable); DIR,board=9x6,square=26.2mm,setup=...,calibrate-intrinsics,from-images,"
                   "skip=METHOD sets options for that dataset only");
-  sub->add_option("--out", args->out, "Report folder: index.html, report.md, summary.json, CSV, plots/")->required();
+  args->output.Register(sub, "compare", "Report folder: index.html, report.md, summary.json, CSV, plots/");
   sub->add_option("--methods,--method", args->methods, "Comma-separated method names or 'all' (default)");
   sub->add_option("--board", args->board, "Chessboard inner corners COLSxROWS for every dataset, e.g. 9x6");
   sub->add_option("--square", args->square, "Chessboard square size for every dataset, metres or with unit");

@@ -27,7 +27,7 @@ namespace {
 
 struct DetectArgs {
   DatasetFlags data;
-  std::string out;
+  OutputFlags output;
   std::string intrinsics;
   bool calibrate_intrinsics = false;
   std::string detector = "auto";
@@ -101,9 +101,10 @@ cv::Mat Annotate(const cv::Mat& image, const evaluation::SampleDetection& d, con
 
 int Run(const DetectArgs& args, std::ostream& out) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(args.out) && fs::equivalent(args.out, args.data.dataset, ec))
-    throw InputError("--out " + args.out + " is the dataset folder itself; write the observations elsewhere");
+  RunInputs inputs;
+  inputs.AddFolder(args.data.dataset, "--dataset");
+  if (!args.intrinsics.empty()) inputs.AddFile(args.intrinsics, "--intrinsics");
+  CheckFolderOutput(args.output, inputs);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
   evaluation::ImageDetectionOptions o;
   o.detector.detector = ParseDetectorFlag(args.detector);
@@ -170,7 +171,7 @@ int Run(const DetectArgs& args, std::ostream& out) {
                      std::to_string(usable) + (list.empty() ? "" : ":" + list));
   }
 
-  StagedDir staged(args.out);
+  OutputFolder staged(args.output, inputs);
   const fs::path dir(staged.path());
   std::map<std::string, const io::DatasetSample*> by_id;
   for (const io::DatasetSample& s : dataset.samples) by_id[s.id] = &s;
@@ -195,7 +196,7 @@ int Run(const DetectArgs& args, std::ostream& out) {
   const std::string command = "handeye detect --dataset " + args.data.dataset + " --points " + args.points +
                               (args.no_harris ? " --no-harris" : "") + " --detector " + args.detector;
   io::Manifest manifest;
-  manifest.name = fs::path(args.out).filename().string();
+  manifest.name = fs::path(staged.target()).filename().string();
   manifest.description = "observations made by: " + command;
   manifest.board = det.board;
   manifest.setup = dataset.setup;
@@ -215,8 +216,8 @@ int Run(const DetectArgs& args, std::ostream& out) {
       {"with_points", with_points}, {"samples", samples}, {"tool_version", Version()}};
   io::WriteFileAtomic((dir / "detections.json").string(), summary.dump(2) + "\n");
   staged.Commit();
-  out << report.str() << "observations written to " << fs::absolute(args.out).lexically_normal().string()
-      << " (calibrate with: handeye calibrate --dataset " << args.out << " --out RESULTS)\n";
+  out << report.str() << "observations written to " << staged.target()
+      << " (calibrate with: handeye calibrate --dataset " << args.output.out << " --out RESULTS)\n";
   return kExitOk;
 }
 
@@ -226,7 +227,7 @@ Runner AddDetect(CLI::App& app) {
   auto args = std::make_shared<DetectArgs>();
   CLI::App* sub = app.add_subcommand("detect", "Detect the chessboard (and read depth) in every image; write observations");
   sub->add_option("--dataset", args->data.dataset, "Dataset folder with images (and depth-<i>[_<k>].png depth images)")->required();
-  sub->add_option("--out", args->out, "Output folder: pose_fPe/pose_cPo/corners/points files, detections.json, camera, dataset.yaml")->required();
+  args->output.Register(sub, "detect", "Output folder: pose_fPe/pose_cPo/corners/points files, detections.json, camera, dataset.yaml");
   args->data.Register(sub);
   sub->add_option("--intrinsics", args->intrinsics, "Camera intrinsics file (camera.xml or OpenCV YAML)");
   sub->add_flag("--calibrate-intrinsics", args->calibrate_intrinsics, "Calibrate the intrinsics from the dataset's images first");

@@ -31,7 +31,7 @@ struct EvaluateArgs {
   std::string result;
   std::string tcp;
   int point_id = 0;
-  std::string out;
+  OutputFlags output;  // evaluation.json; default RESULT/evaluation.json
   int folds = 5;
   bool ground_truth_free = false;
   PointNoiseFlags noise;
@@ -75,7 +75,15 @@ std::vector<LoadedResult> ReadResults(const std::string& dir, Setup setup) {
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-int Run(const EvaluateArgs& args, std::ostream& out) {
+int Run(const EvaluateArgs& args_in, std::ostream& out) {
+  EvaluateArgs args = args_in;
+  if (args.output.out.empty() && !args.result.empty())
+    args.output.out = (fs::path(args.result) / "evaluation.json").string();
+  RunInputs inputs;
+  inputs.AddFolder(args.data.dataset, "--dataset");
+  inputs.AddResultFolder(args.result, "--result");
+  if (!args.tcp.empty()) inputs.AddFile(args.tcp, "--tcp");
+  CheckFileOutput(args.output, inputs);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
   evaluation::FixedPointObservations train;
   try {
@@ -214,12 +222,12 @@ int Run(const EvaluateArgs& args, std::ostream& out) {
            "truth.yaml; spread: mean distance of the calibration samples' predictions to their mean; cv: "
         << cv_options.folds << "-fold prediction error\n";
 
-  const nlohmann::json doc = {{"dataset", dataset.dir}, {"result", args.result},
+  const nlohmann::json doc = {{kOutputSignature, "handeye evaluate"}, {"dataset", dataset.dir}, {"result", args.result},
                               {"truth", truth_source}, {"tool_version", Version()},
                               {"folds", cv_options.folds}, {"methods", methods}};
-  const std::string out_file = args.out.empty() ? (fs::path(args.result) / "evaluation.json").string() : args.out;
-  io::WriteFileAtomic(out_file, doc.dump(2) + "\n");
-  out << table.str() << "written to " << out_file << "\n";
+  OutputFile out_file(args.output, inputs);
+  out_file.Write(doc.dump(2) + "\n");
+  out << table.str() << "written to " << args.output.out << "\n";
   return kExitOk;
 }
 
@@ -232,7 +240,7 @@ Runner AddEvaluate(CLI::App& app) {
   sub->add_option("--result", args->result, "Output folder of handeye calibrate (or one method's folder)")->required();
   sub->add_option("--tcp", args->tcp, "True point in the base frame: the tcp.yaml of handeye tcp");
   sub->add_option("--point-id", args->point_id, "Point id the true point belongs to (default 0, seed 000's P)");
-  sub->add_option("--out", args->out, "evaluation.json to write (default RESULT/evaluation.json)");
+  args->output.Register(sub, "evaluate", "evaluation.json to write (default RESULT/evaluation.json)", /*required=*/false);
   sub->add_option("--folds", args->folds, "Folds of the cross-validation (default 5)");
   sub->add_flag("--ground-truth-free", args->ground_truth_free, "Without a true point: spread and cross-validation only");
   args->data.Register(sub);

@@ -22,11 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void CheckOut(const std::string& out, bool force) {
-  if (fs::exists(out) && !fs::is_empty(out) && !force)
-    throw InputError("output " + out + " exists and is not empty; pass --force to replace it");
-}
-
 std::string PlanCsv(const sim::GridPlan& plan) {
   std::ostringstream os;
   os.precision(17);
@@ -51,20 +46,24 @@ void WritePlan(const fs::path& dir, const sim::GridPlan& plan) {
 
 struct PlanArgs {
   std::string method = "grid";
-  std::string start, out, estimate, mount, start_target, intrinsics, board, square;
+  std::string start, estimate, mount, start_target, intrinsics, board, square;
+  OutputFlags output;
   std::string step = "20mm", step_x, step_y, step_z;
   int grid_half = 1;
   double beta_deg = 10.0;
   int rotation_steps = 1;
   double gamma_deg = 5.0;
   double border_px = 10.0;
-  bool force = false;
 };
 
 int RunPlan(const PlanArgs& a, std::ostream& out) {
   if (a.method != "grid")
     throw InputError("--method must be grid (the only method with a motion plan); got '" + a.method + "'");
-  CheckOut(a.out, a.force);
+  RunInputs inputs;
+  for (const auto& [file, flag] : {std::pair{a.start, "--start"}, {a.estimate, "--estimate"}, {a.mount, "--mount"},
+                                   {a.start_target, "--start-target"}, {a.intrinsics, "--intrinsics"}})
+    if (!file.empty()) inputs.AddFile(file, flag);
+  CheckFolderOutput(a.output, inputs);
   sim::GridPlanOptions o;
   o.base_from_flange_start = io::ReadVispPoseYaml(a.start, "start");
   const double step = ParseLengthFlag(a.step, "--step");
@@ -99,10 +98,10 @@ int RunPlan(const PlanArgs& a, std::ostream& out) {
   } catch (const std::runtime_error& e) {
     throw InputError(e.what());
   }
-  StagedDir staged(a.out);
+  OutputFolder staged(a.output, inputs);
   WritePlan(staged.path(), plan);
   staged.Commit();
-  out << "wrote " << plan.poses.size() << " planned poses (pose_fPe_<id>.yaml, plan.csv) to " << a.out << "\n";
+  out << "wrote " << plan.poses.size() << " planned poses (pose_fPe_<id>.yaml, plan.csv) to " << a.output.out << "\n";
   if (o.view) {
     out << plan.FlaggedCount() << " pose(s) would leave the board out of view";
     for (const auto& p : plan.poses)
@@ -117,16 +116,17 @@ int RunPlan(const PlanArgs& a, std::ostream& out) {
 // ---- repeatability --------------------------------------------------------------------------
 
 struct RepeatabilityArgs {
-  std::string scenario = "jia2024", methods = "grid,opencv-tsai,opencv-park", out;
+  std::string scenario = "jia2024", methods = "grid,opencv-tsai,opencv-park";
+  OutputFlags output;
   int runs = 200;
   std::uint64_t seed = 1;
   double noise_px = -1.0;
-  bool force = false;
 };
 
 int RunRepeatabilityCommand(const RepeatabilityArgs& a, std::ostream& out) {
   if (a.scenario != "jia2024") throw InputError("--scenario must be jia2024; got '" + a.scenario + "'");
-  CheckOut(a.out, a.force);
+  const RunInputs inputs;  // a simulation: no input files
+  CheckFolderOutput(a.output, inputs);
   evaluation::RepeatabilityOptions o;
   o.runs = a.runs;
   o.seed = a.seed;
@@ -138,7 +138,7 @@ int RunRepeatabilityCommand(const RepeatabilityArgs& a, std::ostream& out) {
   std::string why;
   if (!o.IsValid(&why)) throw InputError(why);
   const evaluation::RepeatabilityResult r = evaluation::RunRepeatability(o);
-  StagedDir staged(a.out);
+  OutputFolder staged(a.output, inputs);
   const fs::path dir(staged.path());
   std::ostringstream cmd;
   cmd << "handeye repeatability --scenario jia2024 --runs " << a.runs << " --seed " << a.seed
@@ -157,9 +157,11 @@ int RunRepeatabilityCommand(const RepeatabilityArgs& a, std::ostream& out) {
 
 }  // namespace
 
-int RunSimulateJia2024(const std::string& out_dir, std::uint64_t seed, double noise_px, bool force,
-                       std::ostream& out, const Jia2024Images* images) {
-  CheckOut(out_dir, force);
+int RunSimulateJia2024(const OutputFlags& output, std::uint64_t seed, double noise_px, std::ostream& out,
+                       const Jia2024Images* images) {
+  const std::string& out_dir = output.out;
+  const RunInputs inputs;  // a simulation: no input files
+  CheckFolderOutput(output, inputs);
   sim::Jia2024Options o;
   if (noise_px >= 0.0) o.pixel_sigma_px = noise_px;
   if (images) o.camera = images->scale_camera(o.camera);
@@ -173,7 +175,7 @@ int RunSimulateJia2024(const std::string& out_dir, std::uint64_t seed, double no
   std::ostringstream cmd;
   cmd << "handeye simulate --scenario jia2024 --out " << fs::path(out_dir).filename().string()
       << " --seed " << seed << " --noise-px " << o.pixel_sigma_px << (images ? images->flags : std::string());
-  StagedDir staged(out_dir);
+  OutputFolder staged(output, inputs);
   const fs::path dir(staged.path());
   auto write_set = [&](const fs::path& d, const std::vector<sim::Jia2024Sample>& samples,
                        const std::string& what) {
@@ -214,7 +216,7 @@ Runner AddPlan(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("plan", "Poses to record for a method with a motion plan (seed 002 grid)");
   sub->add_option("--method", args->method, "grid (the only planned method)");
   sub->add_option("--start", args->start, "Start flange pose near the view centre (pose_fPe YAML)")->required();
-  sub->add_option("--out", args->out, "Output folder: pose_fPe_<id>.yaml + plan.csv")->required();
+  args->output.Register(sub, "plan", "Output folder: pose_fPe_<id>.yaml + plan.csv");
   sub->add_option("--step", args->step, "Grid step along every flange axis (default 20mm)");
   sub->add_option("--step-x", args->step_x, "Grid step along flange X (default --step)");
   sub->add_option("--step-y", args->step_y, "Grid step along flange Y (default --step)");
@@ -230,7 +232,6 @@ Runner AddPlan(CLI::App& app) {
   sub->add_option("--board", args->board, "Inner corners, e.g. 9x6, for the view check");
   sub->add_option("--square", args->square, "Square size, e.g. 25mm, for the view check");
   sub->add_option("--border-px", args->border_px, "Corners must stay this far inside the image (default 10)");
-  sub->add_flag("--force", args->force, "Replace a non-empty output folder");
   return [args](std::ostream& out, std::ostream&) { return RunPlan(*args, out); };
 }
 
@@ -242,8 +243,7 @@ Runner AddRepeatability(CLI::App& app) {
   sub->add_option("--methods", args->methods, "Comma-separated registry names (default grid,opencv-tsai,opencv-park)");
   sub->add_option("--seed", args->seed, "Run k uses seed + k (default 1)");
   sub->add_option("--noise-px", args->noise_px, "Corner pixel noise sigma [px] (default 0.1)");
-  sub->add_option("--out", args->out, "Output folder: runs.csv, touch.csv, summary.csv, summary.md")->required();
-  sub->add_flag("--force", args->force, "Replace a non-empty output folder");
+  args->output.Register(sub, "repeatability", "Output folder: runs.csv, touch.csv, summary.csv, summary.md");
   return [args](std::ostream& out, std::ostream&) { return RunRepeatabilityCommand(*args, out); };
 }
 

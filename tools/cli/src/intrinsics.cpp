@@ -13,17 +13,28 @@ namespace {
 
 struct IntrinsicsArgs {
   DatasetFlags data;
-  std::string out;
+  OutputFlags output;
   bool fix_k3 = false;
   bool zero_tangential = false;
 };
 
+// The camera file with a comment line after its first line (the XML declaration, OpenCV's
+// %YAML:1.0) saying handeye wrote it, so that a later run may replace it (output.h).
+std::string WithSignature(const std::string& text, const std::string& open, const std::string& close) {
+  const std::size_t eol = text.find('\n');
+  const std::string comment = open + kOutputSignature + ": written by handeye intrinsics" + close + "\n";
+  return eol == std::string::npos ? comment + text : text.substr(0, eol + 1) + comment + text.substr(eol + 1);
+}
+
 int Run(const IntrinsicsArgs& args, std::ostream& out) {
   namespace fs = std::filesystem;
-  const std::string ext = fs::path(args.out).extension().string();
+  const std::string ext = fs::path(args.output.out).extension().string();
   const bool xml = ext == ".xml";
   if (!xml && ext != ".yaml" && ext != ".yml")
-    throw InputError("--out must end in .xml (ViSP camera.xml) or .yaml/.yml (OpenCV); got '" + args.out + "'");
+    throw InputError("--out must end in .xml (ViSP camera.xml) or .yaml/.yml (OpenCV); got '" + args.output.out + "'");
+  RunInputs inputs;
+  inputs.AddFolder(args.data.dataset, "--dataset");
+  CheckFileOutput(args.output, inputs);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
   std::string why;
   if (!dataset.board || !dataset.board->IsValid(&why))
@@ -42,13 +53,13 @@ int Run(const IntrinsicsArgs& args, std::ostream& out) {
   if (xml && (c.distortion[1] != 0 || c.distortion[2] != 0 || c.distortion[3] != 0 || c.distortion[4] != 0))
     throw InputError("the calibrated model has k2, p1, p2 or k3, which camera.xml cannot hold; write "
                      "OpenCV YAML instead (--out intrinsics.yaml)");
-  if (xml) io::WriteVispCameraXml(args.out, c);
-  else io::WriteOpenCvCameraYaml(args.out, c);
+  OutputFile file(args.output, inputs);
+  file.Write(xml ? WithSignature(io::FormatVispCameraXml(c), "<!-- ", " -->") : WithSignature(io::FormatOpenCvCameraYaml(c), "# ", ""));
   out << "calibrated " << c.width_px << "x" << c.height_px << " camera from " << r.used_ids.size()
       << " images: RMS " << r.rms_px << " px, fx " << c.fx_px << ", fy " << c.fy_px << ", cx "
       << c.cx_px << ", cy " << c.cy_px << ", distortion (k1 k2 p1 p2 k3) " << c.distortion[0] << " "
       << c.distortion[1] << " " << c.distortion[2] << " " << c.distortion[3] << " " << c.distortion[4]
-      << "\nwrote " << args.out << "\n";
+      << "\nwrote " << args.output.out << "\n";
   return kExitOk;
 }
 
@@ -58,7 +69,7 @@ Runner AddIntrinsics(CLI::App& app) {
   auto args = std::make_shared<IntrinsicsArgs>();
   CLI::App* sub = app.add_subcommand("intrinsics", "Calibrate camera intrinsics from a dataset's chessboard images");
   sub->add_option("--dataset", args->data.dataset, "Dataset folder")->required();
-  sub->add_option("--out", args->out, "Output: camera.xml (ViSP, k1 only) or .yaml (OpenCV, full model)")->required();
+  args->output.Register(sub, "intrinsics", "Output: camera.xml (ViSP, k1 only) or .yaml (OpenCV, full model)");
   sub->add_option("--board", args->data.board, "Chessboard inner corners COLSxROWS, e.g. 28x17");
   sub->add_option("--square", args->data.square, "Square size, metres or with unit (20mm)");
   sub->add_flag("--fix-k3", args->fix_k3, "Fix k3 = 0 (narrow lenses, few views)");

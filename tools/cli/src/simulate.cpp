@@ -26,7 +26,7 @@ namespace handeye::cli {
 namespace {
 
 struct SimulateArgs {
-  std::string out;
+  OutputFlags output;
   std::uint64_t seed = 1;
   int samples = 20;
   std::string setup = "eye-in-hand";
@@ -36,7 +36,6 @@ struct SimulateArgs {
   double target_noise_deg = 0.0;
   double target_noise_mm = 0.0;
   int outliers = 0;
-  bool force = false;
   // --scenario yang2025 (seed 000's fixed-point experiment) and its own options.
   std::string scenario;
   int test_samples = 20;
@@ -128,7 +127,7 @@ CameraIntrinsics ScaledCamera(const CameraIntrinsics& camera, const SimulateArgs
 // The canonical command that reproduces this dataset (recorded in dataset.yaml and truth.yaml).
 std::string CommandLine(const SimulateArgs& a) {
   std::ostringstream os;
-  os << "handeye simulate --out " << std::filesystem::path(a.out).filename().string() << " --seed "
+  os << "handeye simulate --out " << std::filesystem::path(a.output.out).filename().string() << " --seed "
      << a.seed << " --samples " << a.samples << " --setup " << a.setup;
   if (a.noise_px > 0) os << " --noise-px " << a.noise_px;
   if (a.robot_noise_deg > 0) os << " --robot-noise-deg " << a.robot_noise_deg;
@@ -192,13 +191,13 @@ int RunYang2025(const SimulateArgs& args, std::ostream& out) {
     throw InputError(e.what());
   }
   std::ostringstream cmd;
-  cmd << "handeye simulate --scenario yang2025 --out " << fs::path(args.out).filename().string() << " --seed "
+  cmd << "handeye simulate --scenario yang2025 --out " << fs::path(args.output.out).filename().string() << " --seed "
       << args.seed << " --samples " << o.train_samples << " --test-samples " << o.test_samples << " --points "
       << args.points << " --noise-px " << o.pixel_sigma_px << " --depth-noise " << o.depth_noise_fraction
       << " --outliers " << o.outlier_count;
   if (plan) cmd << RenderFlags(args, *plan);
   io::Manifest manifest;
-  manifest.name = fs::path(args.out).filename().string();
+  manifest.name = fs::path(args.output.out).filename().string();
   manifest.description = "made by: " + cmd.str();
   manifest.board = o.board;
   manifest.setup = Setup::kEyeInHand;
@@ -215,7 +214,7 @@ int RunYang2025(const SimulateArgs& args, std::ostream& out) {
   truth.description = manifest.description;
   for (const auto& [id, p] : scene.points_in_base) truth.points_in_base.push_back({id, p});
 
-  StagedDir staged(args.out);
+  OutputFolder staged(args.output, RunInputs{});
   const fs::path dir(staged.path());
   std::mt19937_64 render_rng = RenderRng(args.seed);
   const RenderPlan* p = plan ? &*plan : nullptr;
@@ -233,19 +232,18 @@ int RunYang2025(const SimulateArgs& args, std::ostream& out) {
   staged.Commit();
   out << "wrote " << scene.train.size() << " training samples and " << scene.test.size()
       << " test samples (yang2025, " << o.point_ids.size() << " points each, seed " << args.seed << ") to "
-      << args.out << "\n";
+      << args.output.out << "\n";
   if (!outliers.empty()) out << "outlier samples: " << outliers << "\n";
   return kExitOk;
 }
 
 int Run(const SimulateArgs& args, std::ostream& out) {
   namespace fs = std::filesystem;
-  if (fs::exists(args.out) && !fs::is_empty(args.out) && !args.force)
-    throw InputError("output " + args.out + " exists and is not empty; pass --force to replace it");
+  CheckFolderOutput(args.output, RunInputs{});  // a simulation: no input files
   if (args.scenario == "yang2025") return RunYang2025(args, out);
   if (args.scenario == "jia2024") {
     if (!args.images)
-      return RunSimulateJia2024(args.out, args.seed, args.noise_px_given ? args.noise_px : -1.0, args.force, out);
+      return RunSimulateJia2024(args.output, args.seed, args.noise_px_given ? args.noise_px : -1.0, out);
     // Seed 002's industrial camera has no depth stream; the corner noise comes from the images.
     if (args.depth_frames > 0) throw InputError("--scenario jia2024 has no depth camera; drop --depth-frames");
     if (args.noise_px_given) throw InputError("--images renders the true views: the corner noise comes from the images; drop --noise-px");
@@ -261,7 +259,7 @@ int Run(const SimulateArgs& args, std::ostream& out) {
       RenderSample(dir, id, camera, board, cam_from_target, plan, render_rng);
     };
     images.flags = RenderFlags(args, plan, /*depth=*/false);
-    return RunSimulateJia2024(args.out, args.seed, -1.0, args.force, out, &images);
+    return RunSimulateJia2024(args.output, args.seed, -1.0, out, &images);
   }
   if (!args.scenario.empty())
     throw InputError("--scenario must be yang2025 or jia2024 (or absent for the chessboard scene); got '" + args.scenario + "'");
@@ -300,7 +298,7 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   }
   sim::AddNoise(noise, rng, &scene);
 
-  StagedDir staged(args.out);
+  OutputFolder staged(args.output, RunInputs{});
   const fs::path dir(staged.path());
   std::mt19937_64 render_rng = RenderRng(args.seed);
   for (const sim::SimSample& s : scene.samples) {
@@ -323,7 +321,7 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   }
   io::WriteVispCameraXml((dir / "camera.xml").string(), scene.options.camera);
   io::Manifest manifest;
-  manifest.name = fs::path(args.out).filename().string();
+  manifest.name = fs::path(args.output.out).filename().string();
   manifest.description = "made by: " + CommandLine(args) + (plan ? RenderFlags(args, *plan) : std::string());
   manifest.board = scene.options.board;
   manifest.setup = scene.options.setup;
@@ -340,7 +338,7 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   io::WriteTruthYaml((dir / "truth.yaml").string(), truth);
   staged.Commit();
   out << "wrote " << scene.samples.size() << " samples (" << ToString(scene.options.setup)
-      << ", seed " << args.seed << ") to " << args.out << "\n";
+      << ", seed " << args.seed << ") to " << args.output.out << "\n";
   return kExitOk;
 }
 
@@ -349,7 +347,7 @@ int Run(const SimulateArgs& args, std::ostream& out) {
 Runner AddSimulate(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* sub = app.add_subcommand("simulate", "Write a synthetic dataset with ground truth (truth.yaml)");
-  sub->add_option("--out", args->out, "Output folder (ViSP layout + dataset.yaml + truth.yaml)")->required();
+  args->output.Register(sub, "simulate", "Output folder (ViSP layout + dataset.yaml + truth.yaml)");
   sub->add_option("--seed", args->seed, "Random seed (same seed, same dataset)");
   sub->add_option("--samples", args->samples, "Number of robot stations")->check(CLI::Range(3, 100000));
   sub->add_option("--setup", args->setup, "eye-in-hand | eye-to-hand");
@@ -359,7 +357,6 @@ Runner AddSimulate(CLI::App& app) {
   sub->add_option("--target-noise-deg", args->target_noise_deg, "Pose-level target rotation noise sigma [deg]");
   sub->add_option("--target-noise-mm", args->target_noise_mm, "Pose-level target translation noise sigma [mm]");
   sub->add_option("--outliers", args->outliers, "Number of samples with a gross target-pose error");
-  sub->add_flag("--force", args->force, "Replace a non-empty output folder");
   sub->add_option("--scenario", args->scenario, "yang2025: seed 000's fixed-point experiment (point files + test/ folder); jia2024: seed 002's grid plan (+ spread/ session)");
   sub->add_option("--test-samples", args->test_samples, "yang2025: test samples written to OUT/test (default 20)")->check(CLI::Range(0, 100000));
   sub->add_option("--points", args->points, "yang2025: 'all' inner corners (default) or 'single' (corner 0)");

@@ -18,7 +18,7 @@ namespace {
 
 struct TcpArgs {
   std::string poses;
-  std::string out;
+  OutputFlags output;
 };
 
 // A YAML double-quoted scalar.
@@ -36,8 +36,11 @@ std::string List(const Eigen::Vector3d& v) {
 }
 
 int Run(const TcpArgs& args, std::ostream& out) {
-  namespace fs = std::filesystem;
-  if (fs::is_directory(args.out)) throw InputError("--out " + args.out + " is a folder; give the tcp.yaml file to write");
+  RunInputs inputs;
+  std::error_code ec;
+  if (std::filesystem::is_directory(args.poses, ec)) inputs.AddFolder(args.poses, "--poses");
+  else inputs.AddFile(args.poses, "--poses");
+  CheckFileOutput(args.output, inputs);
   const std::vector<io::FlangePose> poses = io::ReadFlangePoses(args.poses);
   const TcpOptions options;
   if (static_cast<int>(poses.size()) < options.min_poses) {
@@ -50,7 +53,7 @@ int Run(const TcpArgs& args, std::ostream& out) {
   if (!r.usable()) throw InputError(args.poses + ": " + ToString(r.status) + ": " + r.message);
 
   std::ostringstream yaml;
-  yaml << "# handeye tcp: four-point TCP calibration (docs/CLI_FIXED_POINT.md). Metres.\n"
+  yaml << "# " << kOutputSignature << ": handeye tcp, four-point TCP calibration (docs/CLI_FIXED_POINT.md). Metres.\n"
        << "poses: " << Quote(args.poses) << "\n"
        << "p_in_flange_m: " << List(r.p_in_flange) << "\n"
        << "p_in_base_m: " << List(r.p_in_base) << "\n"
@@ -60,7 +63,8 @@ int Run(const TcpArgs& args, std::ostream& out) {
        << "residuals:\n";
   for (std::size_t i = 0; i < poses.size(); ++i)
     yaml << "  - {id: \"" << poses[i].id << "\", residual_m: " << io::FormatDouble(r.residuals_m[i]) << "}\n";
-  io::WriteFileAtomic(args.out, yaml.str());
+  OutputFile file(args.output, inputs);
+  file.Write(yaml.str());
 
   out << std::fixed << std::setprecision(3);
   out << "TCP from " << poses.size() << " flange poses (" << args.poses << ")\n"
@@ -73,7 +77,7 @@ int Run(const TcpArgs& args, std::ostream& out) {
   out << "spread " << 1000.0 * r.spread_m << " mm (largest distance between two tip positions), rms "
       << 1000.0 * r.rms_m << " mm, rotation spread " << std::setprecision(1) << r.rotation_spread_deg
       << " deg\n"
-      << "written to " << args.out << "\n";
+      << "written to " << args.output.out << "\n";
   return kExitOk;
 }
 
@@ -85,7 +89,7 @@ Runner AddTcp(CLI::App& app) {
   sub->add_option("--poses", args->poses,
                   "Flange poses touching one point: a folder of pose_fPe_<i>.yaml, or a text file of lines 'x y z qx qy qz qw' (m)")
       ->required();
-  sub->add_option("--out", args->out, "tcp.yaml to write (p_in_flange_m, p_in_base_m, residuals, spread)")->required();
+  args->output.Register(sub, "tcp", "tcp.yaml to write (p_in_flange_m, p_in_base_m, residuals, spread)");
   return [args](std::ostream& out, std::ostream&) { return Run(*args, out); };
 }
 

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <ostream>
+#include <string>
+#include <vector>
 
 namespace handeye::cli {
 
@@ -12,5 +14,9 @@ constexpr int kExitInternal = 1;
 constexpr int kExitBadInput = 2;
 
 int RunMain(int argc, char** argv, std::ostream& out, std::ostream& err);
+
+// The subcommands that take --out: each writes only through the output guard
+// (tools/cli/src/output.h), and the output-safety test runs each of them against it.
+std::vector<std::string> CommandsWithOut();
 
 }  // namespace handeye::cli
