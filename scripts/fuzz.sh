@@ -6,7 +6,8 @@
 # bundled datasets (copies live in build-fuzz/corpus, never in the repository).
 #   bash scripts/fuzz.sh                 # every target
 #   bash scripts/fuzz.sh pose_yaml truth # some targets
-# Env: FUZZ_RUNS (default 1000000), FUZZ_SECONDS (default 600), CXX (default clang++-14),
+# Env: FUZZ_RUNS (default 1000000), FUZZ_SECONDS (default 600), FUZZ_MAX_LEN (largest input,
+# bytes; default 1048576), CXX (default clang++-14),
 # FUZZ_SKIP_BUILD=1 (run the targets already built in build-fuzz/, e.g. while another target of
 # the same build dir is still compiling: two ninja runs in one build dir would collide).
 # Exit code: non-zero when any target found a crash, leak or timeout (artifacts in
@@ -16,6 +17,9 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 runs=${FUZZ_RUNS:-1000000}
 seconds=${FUZZ_SECONDS:-600}
+# Inputs up to 1 MiB: long lines, huge numbers and deep nesting are within reach (the limits of the
+# readers themselves are 64 KiB to 256 MiB, input_file.h).
+max_len=${FUZZ_MAX_LEN:-1048576}
 cxx=${CXX:-clang++-14}
 shared="$root/../shared/datasets"
 
@@ -32,14 +36,15 @@ if [ "${FUZZ_SKIP_BUILD:-0}" != 1 ]; then
     -DHANDEYE_FUZZ=ON -DHANDEYE_BUILD_TESTS=OFF -DHANDEYE_BUILD_TOOLS=OFF "${launcher[@]}" >/dev/null
 fi
 
-all=(pose_yaml camera_xml camera_yaml manifest truth rwhe_poses board_txt jin3d points result_json)
+all=(pose_yaml camera_xml camera_yaml manifest truth rwhe_poses board_txt jin3d points result_json yaml_checks text_scan image_header)
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then targets=("${all[@]}"); fi
 if [ "${FUZZ_SKIP_BUILD:-0}" != 1 ]; then
   cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
 fi
 
-# copy_seeds TARGET FILE...: copies the files that exist and are at most 64 KiB.
+# copy_seeds TARGET FILE...: copies the files that exist and are at most 64 KiB (the inputs the
+# fuzzer makes from them grow up to FUZZ_MAX_LEN).
 copy_seeds() {
   local t=$1; shift
   local f
@@ -72,6 +77,9 @@ make_corpus() {
     points)      ;;  # hand-written seeds only
     result_json) copy_seeds "$t" datasets/sim-eye-in-hand/expected/{visp,closed-loop}.json \
                    datasets/sim-eye-to-hand/expected/visp.json ;;
+    yaml_checks) copy_seeds "$t" datasets/*/dataset.yaml datasets/*/truth.yaml datasets/sim-eye-in-hand/pose_cPo_[1-3].yaml ;;
+    text_scan)   copy_seeds "$t" "$shared"/rwhe-kuka1/squaresize.txt "$shared"/visp-franka-d435-2025/chessboard-data.txt ;;
+    image_header) copy_seeds "$t" "$shared"/visp-panda-d435-2022/image-1.png "$shared"/rwhe-kuka1/01.png ;;
   esac
   shopt -u nullglob
 }
@@ -87,7 +95,7 @@ for t in "${targets[@]}"; do
   echo "fuzz: $t (seeds: $(ls "build-fuzz/corpus/$t" | wc -l), at most $runs runs or $seconds s)"
   start=$(date +%s)
   if TMPDIR="$tmp" "build-fuzz/tests/fuzz/fuzz_$t" -runs="$runs" -max_total_time="$seconds" \
-      -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+      -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" -print_final_stats=1 \
       -artifact_prefix="build-fuzz/artifacts/$t/" "build-fuzz/corpus/$t" \
       > "build-fuzz/fuzz_$t.log" 2>&1; then
     status=ok

@@ -1,4 +1,4 @@
-# libFuzzer targets, one per file parser (docs/reliability.md). Configured only with
+# libFuzzer targets, one per file parser and per scanner (docs/reliability.md). Configured only with
 # -DHANDEYE_FUZZ=ON and clang (scripts/fuzz.sh); the normal gcc build never sees them.
 # To add a parser: write fuzz_<name>.cpp (see fuzz_support.h), add <name> below, and add its seed
 # files to scripts/fuzz.sh.
@@ -16,7 +16,10 @@ set(HANDEYE_FUZZ_TARGETS
   board_txt=io
   jin3d=io
   points=io
-  result_json=io)
+  result_json=io
+  yaml_checks=io
+  text_scan=io
+  image_header=io)
 
 foreach(entry ${HANDEYE_FUZZ_TARGETS})
   string(REPLACE "=" ";" parts ${entry})
