@@ -107,8 +107,8 @@ TEST_F(BadFiles, ATargetBehindTheCameraNamesItsFileAndSample) {
 
 TEST_F(BadFiles, RotationVectorsInDegreesAreRefused) {
   WritePose("pose_fPe_4.yaml", {"0.4", "0.1", "0.5", "12", "-80", "95"});
-  ExpectRejected({"pose_fPe_4.yaml (sample 4): the rotation vector (tux, tuy, tuz) = (12, -80, 95) has length",
-                  "more than pi", "write radians"});
+  ExpectRejected({"pose_fPe_4.yaml (sample 4): robot pose: rotation vector (12, -80, 95) has length 124.776 rad, more than a half turn",
+                  "If these are degrees, the angle is 2.17775 rad"});
 }
 
 TEST_F(BadFiles, DuplicateYamlKeysAreErrorsWithTheirLines) {

@@ -79,6 +79,7 @@ std::map<std::string, CommandCase> Cases(const std::string& data, const std::str
   c["compare"] = {[=](const std::string& o) {
     return std::vector<std::string>{"compare", "--dataset", data, "--methods", "opencv-park", "--no-progress", "--out", o};
   }};
+  c["check"] = {[=](const std::string& o) { return std::vector<std::string>{"check", "--dataset", data, "--out", o}; }};
   c["detect"] = {[=](const std::string& o) { return std::vector<std::string>{"detect", "--dataset", data, "--out", o}; }};
   c["evaluate"] = {[=](const std::string& o) {
     return std::vector<std::string>{"evaluate", "--dataset", data, "--result", results, "--ground-truth-free", "--out", o};
@@ -100,7 +101,7 @@ std::map<std::string, CommandCase> Cases(const std::string& data, const std::str
 TEST_F(OutputSafety, EveryCommandWithOutLeavesItsInputsAndOtherFoldersUntouched) {
   const auto cases = Cases(data_, results_);
   const std::vector<std::string> commands = cli::CommandsWithOut();
-  ASSERT_GE(commands.size(), 9u);
+  ASSERT_GE(commands.size(), 10u);
   // The dataset under other names, and every folder above it up to the root.
   std::vector<std::string> dataset_spellings = {data_, data_ + "/", data_ + "/.", parent_ + "/../parent/data",
                                                 root_ + "/link", root_ + "/link/"};

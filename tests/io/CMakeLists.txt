@@ -8,3 +8,4 @@ handeye_add_test(NAME io/depth_files SOURCES depth_files_test.cpp DEPS handeye::
 handeye_add_test(NAME io/plausibility SOURCES plausibility_test.cpp DEPS handeye::io)
 handeye_add_test(NAME io/fuzz_regressions SOURCES fuzz_regressions_test.cpp DEPS handeye::io)
 handeye_add_test(NAME io/input_checks SOURCES input_checks_test.cpp DEPS handeye::io)
+handeye_add_test(NAME io/pose_source SOURCES pose_source_test.cpp DEPS handeye::io)

@@ -1,6 +1,7 @@
 #include "handeye/io/plausibility.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <vector>
 
@@ -54,7 +55,7 @@ void CheckFlangeSample(const DatasetSample& s, double median, const std::string&
 // A sample's target pose: in front of the camera, within the bound.
 void CheckTargetSample(const DatasetSample& s, const std::string& dir) {
   const Pose& t = *s.cam_from_target;
-  const std::string file = s.target_pose_source.empty() ? dir + " (pose_cPo files)" : s.target_pose_source;
+  const std::string file = s.target_source.empty() ? dir + " (pose_cPo files)" : s.target_source;
   const double d = t.translation().stableNorm();
   if (d > kMaxTargetDistanceErrorM)
     throw IoError(file, s.id, "camera-to-target distance |t| = " + Fmt(d) + " m: a camera sees its target from 5 cm to a few metres, and more than " +
@@ -64,10 +65,43 @@ void CheckTargetSample(const DatasetSample& s, const std::string& dir) {
                                   " m in cam_from_target): a camera sees only what is in front of it. Is the file target_from_cam, the inverse?");
 }
 
+// The rotation values of one sample under `reading`: a rotation vector longer than a half turn
+// or an Euler angle beyond a full turn is not in the unit the reading says (degrees read as radians).
+void CheckAngles(const PoseReading& reading, const std::vector<double>& v, const std::string& file, const std::string& id,
+                 const std::string& what) {
+  if (v.size() != reading.ValueCount()) return;
+  const std::size_t r = reading.value_order == ValueOrder::kTranslationFirst ? 3 : 0;
+  const double half_turn = reading.angles_deg ? 180.0 : M_PI;
+  const char* unit = reading.angles_deg ? " deg" : " rad";
+  std::ostringstream os;
+  if (reading.format == RotationFormat::kRotationVector) {
+    const double angle = Eigen::Vector3d(v[r], v[r + 1], v[r + 2]).stableNorm();
+    if (angle <= half_turn * (1 + 1e-6)) return;
+    os << what << " rotation vector (" << v[r] << ", " << v[r + 1] << ", " << v[r + 2] << ") has length " << angle << unit
+       << ", more than a half turn (" << half_turn << unit << "): a rotation vector's angle is at most that";
+    if (!reading.angles_deg) os << ". If these are degrees, the angle is " << angle * M_PI / 180.0 << " rad: write radians or declare degrees in dataset.yaml";
+  } else if (reading.format == RotationFormat::kEuler) {
+    for (std::size_t k = r; k < r + 3; ++k) {
+      if (std::abs(v[k]) <= 2 * half_turn * (1 + 1e-6)) continue;
+      os << what << " Euler angle " << v[k] << unit << " is beyond a full turn";
+      if (!reading.angles_deg) os << ": are the angles degrees? Declare them in dataset.yaml";
+      break;
+    }
+    if (os.str().empty()) return;
+  } else {
+    return;
+  }
+  throw IoError(file, id, os.str() + " (read as " + reading.Describe() + ")");
+}
+
 }  // namespace
 
 void CheckUnitPlausibility(Dataset* ds, double robot_scale_to_m, const std::string& robot_unit_source) {
   const std::string unit = robot_scale_to_m == 1.0 ? "m" : "mm";
+  for (const DatasetSample& s : ds->samples) {
+    CheckAngles(ds->robot_reading, s.robot_values, FileOf(s.pose_source), s.id, "robot pose:");
+    if (s.cam_from_target) CheckAngles(ds->target_reading, s.target_values, s.target_source, s.id, "target pose:");
+  }
   if (!ds->samples.empty()) {
     std::vector<std::pair<double, std::size_t>> d;
     for (std::size_t i = 0; i < ds->samples.size(); ++i)

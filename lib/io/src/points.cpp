@@ -168,7 +168,7 @@ std::vector<PointRecord> ReadJin3dPointFile(const std::string& path, const std::
 }
 
 std::vector<Pose> ReadEulerPoseRows(const std::string& path, const EulerConvention& convention,
-                                    double translation_scale_to_m) {
+                                    double translation_scale_to_m, std::vector<std::vector<double>>* out_rows) {
   const std::string text = ReadInputFile(path, InputKind::kPoseTable);
   std::vector<std::string> rows;
   std::istringstream in(text);
@@ -186,14 +186,9 @@ std::vector<Pose> ReadEulerPoseRows(const std::string& path, const EulerConventi
     }
     const std::vector<double> v =
         Numbers(line, 6, "x y z and three Euler angles, " + convention.Name(), path, row);
-    for (int k = 3; k < 6; ++k) {
-      // An Euler angle in radians lies within [-2 pi, 2 pi]; beyond, the row is in degrees.
-      if (std::abs(v[static_cast<std::size_t>(k)]) > 2.0 * M_PI + 1e-6)
-        throw IoError(path, row, "row " + row + ": angle " + std::to_string(k - 2) + " is " + Fmt(v[static_cast<std::size_t>(k)]) +
-                                     ", beyond 2 pi: the angles are read as radians; are they degrees?");
-    }
     const Eigen::Matrix3d r = EulerToRotation(convention, Eigen::Vector3d(v[3], v[4], v[5]));
     poses.push_back(MakePose(r, translation_scale_to_m * Eigen::Vector3d(v[0], v[1], v[2])));
+    if (out_rows) out_rows->push_back(v);
   }
   return poses;
 }

@@ -10,7 +10,20 @@
 
 namespace handeye::io {
 
-Pose ReadVispPoseYaml(const std::string& path, const std::string& sample_id) {
+void CheckThetaU(double x, double y, double z, const std::string& path, const std::string& sample_id) {
+  // theta-u is the rotation axis times an angle of at most pi (ViSP writes it so): a longer
+  // vector is not a rotation vector in radians, most often one in degrees.
+  const double angle = Eigen::Vector3d(x, y, z).stableNorm();
+  if (angle > kMaxRotationVectorNormRad) {
+    std::ostringstream os;
+    os << "the rotation vector (tux, tuy, tuz) = (" << x << ", " << y << ", " << z << ") has length " << angle
+       << ", more than pi: theta-u holds an angle of at most pi radians. If these are degrees, the angle is "
+       << angle * M_PI / 180.0 << " rad: write radians";
+    throw IoError(path, sample_id, os.str());
+  }
+}
+
+std::vector<double> ReadVispPoseValues(const std::string& path, const std::string& sample_id) {
   const YAML::Node root = internal::LoadYamlFile(path, InputKind::kPoseYaml, sample_id);
   if (!root.IsMap()) {
     throw IoError(path, sample_id, "expected a vpPoseVector map with 'rows', 'cols' and 'data'");
@@ -44,22 +57,17 @@ Pose ReadVispPoseYaml(const std::string& path, const std::string& sample_id) {
     }
   }
   static const char* kNames[6] = {"tx", "ty", "tz", "tux", "tuy", "tuz"};
-  Eigen::Matrix<double, 6, 1> v;
-  for (int i = 0; i < 6; ++i) {
-    v[i] = internal::FiniteNumber(scalars[static_cast<std::size_t>(i)], path, sample_id,
-                                  "'data' entry " + std::to_string(i + 1) + " (" + kNames[i] + ")");
+  std::vector<double> v(6);
+  for (std::size_t i = 0; i < 6; ++i) {
+    v[i] = internal::FiniteNumber(scalars[i], path, sample_id, "'data' entry " + std::to_string(i + 1) + " (" + kNames[i] + ")");
   }
-  // theta-u is the rotation axis times an angle of at most pi (ViSP writes it so): a longer
-  // vector is not a rotation vector in radians, most often one in degrees.
-  const double angle = v.tail<3>().norm();
-  if (angle > kMaxRotationVectorNormRad) {
-    std::ostringstream os;
-    os << "the rotation vector (tux, tuy, tuz) = (" << v[3] << ", " << v[4] << ", " << v[5] << ") has length " << angle
-       << ", more than pi: theta-u holds an angle of at most pi radians. If these are degrees, the angle is "
-       << angle * M_PI / 180.0 << " rad: write radians";
-    throw IoError(path, sample_id, os.str());
-  }
-  return MakePose(ExpSO3(v.tail<3>()), v.head<3>());
+  return v;
+}
+
+Pose ReadVispPoseYaml(const std::string& path, const std::string& sample_id) {
+  const std::vector<double> v = ReadVispPoseValues(path, sample_id);
+  CheckThetaU(v[3], v[4], v[5], path, sample_id);
+  return MakePose(ExpSO3(Eigen::Vector3d(v[3], v[4], v[5])), Eigen::Vector3d(v[0], v[1], v[2]));
 }
 
 std::string FormatVispPoseYaml(const Pose& pose) {

@@ -30,6 +30,7 @@ void AddCommands(CLI::App& app, Runners* runners) {
   add(&AddPlan);
   add(&AddRepeatability);
   add(&AddDetect);
+  add(&AddCheck);
 }
 
 // The position of the first byte of `text` that breaks UTF-8, or npos.

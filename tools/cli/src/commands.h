@@ -37,6 +37,7 @@ struct OutputFlags;
 int RunSimulateJia2024(const OutputFlags& output, std::uint64_t seed, double noise_px, std::ostream& out,
                        const Jia2024Images* images = nullptr);
 Runner AddDetect(CLI::App& app);
+Runner AddCheck(CLI::App& app);
 
 const char* Version();
 

@@ -77,8 +77,7 @@ nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 int Run(const EvaluateArgs& args_in, std::ostream& out) {
   EvaluateArgs args = args_in;
-  if (args.output.out.empty() && !args.result.empty())
-    args.output.out = (fs::path(args.result) / "evaluation.json").string();
+  if (!args.output.given()) args.output.out = (fs::path(args.result) / "evaluation.json").string();
   RunInputs inputs;
   inputs.AddFolder(args.data.dataset, "--dataset");
   inputs.AddResultFolder(args.result, "--result");

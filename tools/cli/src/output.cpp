@@ -234,11 +234,13 @@ void MakeParent(const fs::path& target) {
 
 void OutputFlags::Register(CLI::App* sub, const std::string& command_name, const std::string& help, bool required) {
   command = command_name;
-  CLI::Option* o = sub->add_option("--out", out, help);
-  if (required) o->required();
+  option = sub->add_option("--out", out, help);
+  if (required) option->required();
   sub->add_flag("--force", force,
                 "Replace --out even when it is not an earlier handeye output (its content is deleted); never an input");
 }
+
+bool OutputFlags::given() const { return option != nullptr && option->count() > 0; }
 
 void RunInputs::AddFolder(const std::string& path, const std::string& what) { entries_.push_back({path, what, true, false}); }
 void RunInputs::AddFile(const std::string& path, const std::string& what) { entries_.push_back({path, what, false, false}); }

@@ -45,9 +45,13 @@ constexpr const char* kOutputMarkerFile = ".handeye-output";
 struct OutputFlags {
   std::string out;
   bool force = false;
-  std::string command;  // "calibrate": for the marker and messages
+  std::string command;             // "calibrate": for the marker and messages
+  CLI::Option* option = nullptr;   // --out, once registered
   // --out (required unless `required` is false) and --force.
   void Register(CLI::App* sub, const std::string& command_name, const std::string& help, bool required = true);
+  // Whether --out was on the command line (for a command whose --out is optional); `--out ""`
+  // counts, and the guard then refuses the empty name.
+  bool given() const;
 };
 
 // The inputs a command names on its command line, in addition to the input log.
