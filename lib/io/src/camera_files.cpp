@@ -117,6 +117,13 @@ class XmlReader {
     }
   }
   std::unique_ptr<XmlNode> ParseElement() {
+    // One call per level of nesting: bounded, so that a file of 100 000 nested elements is an
+    // error rather than a stack overflow (a camera.xml is 4 levels deep).
+    if (++depth_ > kMaxDepth) Fail("elements nested more than " + std::to_string(kMaxDepth) + " deep");
+    struct Leave {
+      int* d;
+      ~Leave() { --*d; }
+    } leave{&depth_};
     auto node = std::make_unique<XmlNode>();
     node->line = Line();
     ++pos_;  // '<'
@@ -172,9 +179,11 @@ class XmlReader {
     }
   }
 
+  static constexpr int kMaxDepth = 64;
   const std::string& s_;
   const std::string& file_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 double XmlNumber(const XmlNode& parent, const char* key, const std::string& file,

@@ -148,6 +148,10 @@ void CheckUnitPlausibility(Dataset* ds, double robot_scale_to_m, const std::stri
       if (each.cam_from_target) CheckTargetSample(each, ds->dir);
   }
 
+  if (ds->board && (ds->board->cols > kMaxBoardSide || ds->board->rows > kMaxBoardSide))
+    throw IoError(ds->dir, "", "a board of " + std::to_string(ds->board->cols) + "x" + std::to_string(ds->board->rows) +
+                                   " inner corners (from " + ds->board_source + "): more than " + std::to_string(kMaxBoardSide) +
+                                   " a side is no printed board");
   if (ds->board && ds->board->square_m > 0.0) {
     const double q = ds->board->square_m;
     const std::string what = "board square size " + Fmt(q) + " m (from " + ds->board_source + ")";

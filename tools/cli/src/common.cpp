@@ -10,6 +10,7 @@
 
 #include "handeye/io/camera_files.h"
 #include "handeye/io/error.h"
+#include "handeye/io/plausibility.h"
 #include "handeye/io/text_scan.h"
 
 namespace handeye::cli {
@@ -28,10 +29,10 @@ void ParseBoardFlag(const std::string& text, int* cols, int* rows) {
   long c = 0, r = 0;
   if (!io::ScanBoardSize(text, &c, &r))
     throw InputError("--board must be COLSxROWS inner corners, e.g. 9x6; got '" + Shown(text) + "'");
-  // OpenCV's chessboard detectors need more than 2 corners per side; more than kMaxBoardSide is
+  // OpenCV's chessboard detectors need more than 2 corners per side; more than io::kMaxBoardSide is
   // no printed board.
-  if (c < 3 || r < 3 || c > kMaxBoardSide || r > kMaxBoardSide)
-    throw InputError("--board needs 3 to " + std::to_string(kMaxBoardSide) + " inner corners per side; got '" + Shown(text) + "'");
+  if (c < 3 || r < 3 || c > io::kMaxBoardSide || r > io::kMaxBoardSide)
+    throw InputError("--board needs 3 to " + std::to_string(io::kMaxBoardSide) + " inner corners per side; got '" + Shown(text) + "'");
   *cols = static_cast<int>(c);
   *rows = static_cast<int>(r);
 }

@@ -27,9 +27,7 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Largest number of inner corners per side of a --board.
-constexpr int kMaxBoardSide = 500;
-// "9x6" -> (9, 6): 3 to kMaxBoardSide per side. Throws InputError.
+// "9x6" -> (9, 6): 3 to io::kMaxBoardSide per side. Throws InputError.
 void ParseBoardFlag(const std::string& text, int* cols, int* rows);
 // "0.0262", "0.0262m", "26.2mm" -> metres. Throws InputError.
 double ParseLengthFlag(const std::string& text, const std::string& flag);

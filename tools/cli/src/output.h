@@ -33,6 +33,7 @@
 
 namespace CLI {
 class App;
+class Option;
 }
 
 namespace handeye::cli {

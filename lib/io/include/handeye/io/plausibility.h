@@ -36,6 +36,10 @@ constexpr double kMinTargetDistanceM = 0.05;
 constexpr double kMaxTargetDistanceM = 5.0;
 constexpr double kMaxTargetDistanceErrorM = 50.0;
 
+// Chessboard inner corners per side: more than kMaxBoardSide is an error (no printed board has
+// them, and the corner arrays of cols x rows would not fit in memory).
+constexpr int kMaxBoardSide = 500;
+
 // Chessboard squares: printed boards have squares of 2 mm to 20 cm. Above 0.5 m ("26.2" given for
 // 26.2 mm) or below 0.5 mm ("0.0262" given in mm) is an error.
 constexpr double kMaxSquareErrorM = 0.5;
