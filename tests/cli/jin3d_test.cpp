@@ -17,6 +17,9 @@
 #include <filesystem>
 
 #include "cli_helpers.h"
+#include "handeye/solvers/fixed_point_options.h"
+#include "handeye/solvers/motion_pairs.h"
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/evaluation/compare.h"
 #include "handeye/evaluation/crossval.h"
 #include "handeye/io/dataset.h"
@@ -119,7 +122,7 @@ TEST(Jin3d, PointMethodsMatchTheReferenceRotationAndReportTheirSpread) {
   ASSERT_TRUE(in.points.has_value()) << in.no_points;
   SolverOptions options;
   options.setup = dataset.setup;
-  options.fixed_point.focal_px = dataset.camera ? dataset.camera->fx_px : options.fixed_point.focal_px;
+  options.fixed_point->focal_px = dataset.camera ? dataset.camera->fx_px : options.fixed_point->focal_px;
   const evaluation::CrossValidationResult cv_cl =
       evaluation::CrossValidate(in.points->samples, FindMethod("closed-loop")->solve_points, options);
   const evaluation::CrossValidationResult cv_yang =

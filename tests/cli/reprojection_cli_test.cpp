@@ -6,6 +6,9 @@
 #include <filesystem>
 
 #include "cli_helpers.h"
+#include "handeye/solvers/fixed_point_options.h"
+#include "handeye/solvers/motion_pairs.h"
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/evaluation/compare.h"
 #include "handeye/evaluation/monte_carlo.h"
 #include "handeye/io/dataset.h"
@@ -79,7 +82,7 @@ void ExpectFlagsAsTheLibrary(std::vector<std::string> args, const FlagCase& k, c
   const Pose cli = test::PoseFromJson(j.at("flange_from_cam"));
 
   *options = defaults;
-  k.set(&options->reprojection);
+  k.set(&options->reprojection.mutable_get());
   *lib = evaluation::RunMethod(*FindMethod("reprojection"), inputs, *options);
   ASSERT_TRUE(lib->usable()) << lib->message;
   EXPECT_LT((cli.matrix() - lib->flange_from_cam.matrix()).cwiseAbs().maxCoeff(), 1e-12);
@@ -176,7 +179,7 @@ TEST(ReprojectionCli, RobotNoiseFlagsChangeTheResultAsTheLibraryOptionsDo) {
     EXPECT_NEAR(j.at("uncertainty").at("translation_sigma_mm").get<double>(),
                 1000.0 * lib.uncertainty.translation_sigma_m, 1e-9);
     const nlohmann::json& robot = j.at("reprojection_options").at("robot_noise");
-    EXPECT_NEAR(robot.at("settle_fraction").get<double>(), options.reprojection.settle_fraction, 1e-15);
+    EXPECT_NEAR(robot.at("settle_fraction").get<double>(), options.reprojection->settle_fraction, 1e-15);
     EXPECT_EQ(robot.at("rotation_sigma"), k.rotation_sigma_deg > 0 ? "known (per axis)" : "estimated");
     EXPECT_EQ(j.at("reprojection_options").at("loss"), "none");
   }
@@ -229,7 +232,7 @@ TEST(ReprojectionCli, CompareFlagsReachTheLibraryOptions) {
     ASSERT_NO_FATAL_FAILURE(ExpectFlagsAsTheLibrary(
         {"compare", "--dataset", data, "--methods", "reprojection", "--folds", "2", "--out", out}, k,
         out + "/rendered/reprojection/result.json", inputs, defaults, reference, 0.02, &j, &options, &lib));
-    EXPECT_EQ(j.at("reprojection_options"), report::ReprojectionOptionsToJson(options.reprojection));
+    EXPECT_EQ(j.at("reprojection_options"), report::ReprojectionOptionsToJson(*options.reprojection));
     const nlohmann::json s = test::ReadJson(out + "/summary.json");
     EXPECT_EQ(s.at("datasets").at(0).at("methods").at(0), j);  // one record, two places
     EXPECT_NE(s.at("command").get<std::string>().find("--methods reprojection" + typed), std::string::npos) << s.at("command");

@@ -39,9 +39,9 @@ TEST(FixedPointCrb, ScalesWithNoiseAndSampleCount) {
   EXPECT_GT(base.translation_rms_m, 0.0003);
   EXPECT_LT(base.translation_rms_m, 0.001);
   SolverOptions twice = o;
-  twice.fixed_point.depth_sigma_at_1m_m *= 2;
-  twice.fixed_point.pixel_sigma_px *= 2;
-  twice.fixed_point.sigma_floor_m *= 2;
+  twice.fixed_point->depth_sigma_at_1m_m *= 2;
+  twice.fixed_point->pixel_sigma_px *= 2;
+  twice.fixed_point->sigma_floor_m *= 2;
   const FixedPointCrb doubled = FixedPointCramerRao(scene.train_true, scene.flange_from_cam, twice);
   EXPECT_NEAR(doubled.rotation_rms_deg / base.rotation_rms_deg, 2.0, 1e-6);
   EXPECT_NEAR(doubled.translation_rms_m / base.translation_rms_m, 2.0, 1e-6);

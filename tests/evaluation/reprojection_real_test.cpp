@@ -13,6 +13,7 @@
 #include <iostream>
 #include <map>
 
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/evaluation/crossval.h"
 #include "handeye/evaluation/observations.h"
 #include "handeye/io/dataset.h"
@@ -73,13 +74,13 @@ void CheckDataset(const std::string& dir, const Case& c, double margin) {
       // refined intrinsics, and a Huber loss. Nothing is asserted on them, so the instrumented
       // build (test/budget.h), where each costs minutes, leaves them out.
       SolverOptions variant = options;
-      variant.reprojection.robot_noise = false;
+      variant.reprojection->robot_noise = false;
       cv["reprojection-exact-robot"] = evaluation::CrossValidate(fp.samples, solve, variant);
       variant = options;
-      variant.reprojection.refine_intrinsics = true;
+      variant.reprojection->refine_intrinsics = true;
       cv["reprojection+intrinsics"] = evaluation::CrossValidate(fp.samples, solve, variant);
       variant = options;
-      variant.reprojection.loss = RobustLoss::kHuber;
+      variant.reprojection->loss = RobustLoss::kHuber;
       cv["reprojection+huber"] = evaluation::CrossValidate(fp.samples, solve, variant);
     }
   }

@@ -186,8 +186,8 @@ TEST(Yang2025Errata, TwoEqualOutliersSurviveZScoresButNotClosedLoop) {
   ASSERT_EQ(s.size(), 20u);
   const HandEyeResult paper = SolveYang2025(s);
   ASSERT_TRUE(paper.usable()) << paper.message;
-  ASSERT_FALSE(paper.screening.empty());
-  for (const ScreeningIteration& it : paper.screening)
+  ASSERT_FALSE(paper.fixed_point->screening.empty());
+  for (const ScreeningIteration& it : paper.fixed_point->screening)
     for (const ScreeningSample& ss : it.samples)
       if (ss.id == "8" || ss.id == "7-again") {
         EXPECT_LE(ss.statistic, 3.0 + 1e-9) << ss.id;
@@ -216,10 +216,10 @@ TEST(Yang2025Screening, RecordsEveryIteration) {
   const sim::Yang2025Scene scene = NoisyScene(rng, 2);
   const HandEyeResult r = SolveYang2025(scene.train);
   ASSERT_TRUE(r.usable()) << r.message;
-  ASSERT_FALSE(r.screening.empty());
+  ASSERT_FALSE(r.fixed_point->screening.empty());
   std::size_t removed = 0;
-  for (const ScreeningIteration& it : r.screening) {
-    EXPECT_EQ(it.rule, "z-score");
+  for (const ScreeningIteration& it : r.fixed_point->screening) {
+    EXPECT_EQ(it.rule, ScreeningRule::kZScore);
     EXPECT_GT(it.z_range_m, 0.0);
     for (const ScreeningSample& ss : it.samples) {
       EXPECT_TRUE(ss.p_in_base.allFinite());
@@ -235,9 +235,9 @@ TEST(Yang2025Screening, RecordsEveryIteration) {
 
   const HandEyeResult cl = SolveClosedLoop(scene.train);
   ASSERT_TRUE(cl.usable()) << cl.message;
-  ASSERT_FALSE(cl.screening.empty());
-  for (const ScreeningIteration& it : cl.screening) {
-    EXPECT_EQ(it.rule, "chi-square");
+  ASSERT_FALSE(cl.fixed_point->screening.empty());
+  for (const ScreeningIteration& it : cl.fixed_point->screening) {
+    EXPECT_EQ(it.rule, ScreeningRule::kChiSquare);
     EXPECT_EQ(it.samples.size(), scene.train.size());
     for (const ScreeningSample& ss : it.samples) {
       EXPECT_EQ(ss.dof, 3);
@@ -264,8 +264,8 @@ TEST(ClosedLoop, ErrorScalesWithNoise) {
       o.pixel_sigma_px *= (1 + level);
       const sim::Yang2025Scene scene = sim::SynthesizeYang2025(o, rng);
       SolverOptions so;
-      so.fixed_point.depth_sigma_at_1m_m *= (1 + level);
-      so.fixed_point.pixel_sigma_px *= (1 + level);
+      so.fixed_point->depth_sigma_at_1m_m *= (1 + level);
+      so.fixed_point->pixel_sigma_px *= (1 + level);
       const HandEyeResult r = SolveClosedLoop(scene.train, so);
       ASSERT_TRUE(r.usable()) << r.message;
       err[level][0] += RotationDistanceRad(r.flange_from_cam, scene.flange_from_cam);

@@ -16,6 +16,9 @@
 #include <set>
 #include <string>
 
+#include "handeye/solvers/fixed_point_options.h"
+#include "handeye/solvers/motion_pairs.h"
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/evaluation/crb.h"
 #include "handeye/sim/yang2025.h"
 #include "handeye/solvers/registry.h"
@@ -40,9 +43,9 @@ sim::Yang2025Options Scenario() {
 // 2 * depth_noise_fraction; the pixel sigma at the simulated camera's focal length).
 SolverOptions AsSimulated(const sim::Yang2025Options& o) {
   SolverOptions s;
-  s.fixed_point.depth_sigma_at_1m_m = 2.0 * o.depth_noise_fraction;
-  s.fixed_point.pixel_sigma_px = o.pixel_sigma_px;
-  s.fixed_point.focal_px = o.camera.fx_px;
+  s.fixed_point->depth_sigma_at_1m_m = 2.0 * o.depth_noise_fraction;
+  s.fixed_point->pixel_sigma_px = o.pixel_sigma_px;
+  s.fixed_point->focal_px = o.camera.fx_px;
   return s;
 }
 
@@ -66,12 +69,12 @@ TEST(ClosedLoopNoiseModel, FitsTheLevelsWhenTheConfiguredProportionsAreWrong) {
   const sim::Yang2025Options o = Scenario();
   const SolverOptions truth = AsSimulated(o);
   SolverOptions wrong = truth;
-  wrong.fixed_point.depth_sigma_at_1m_m *= 5.0;
-  wrong.fixed_point.pixel_sigma_px /= 10.0;
+  wrong.fixed_point->depth_sigma_at_1m_m *= 5.0;
+  wrong.fixed_point->pixel_sigma_px /= 10.0;
   // The same, choosing equal weights whenever their 5-fold error is lower at all (printed and
   // recorded only: why the default asks for 2 standard errors, docs/METHOD_YANG2025.md section 11).
   SolverOptions wrong_any = wrong;
-  wrong_any.fixed_point.noise_weighting_z = 0.0;
+  wrong_any.fixed_point->noise_weighting_z = 0.0;
   double rot_any = 0.0, trans_any = 0.0;
   int equal_any = 0;
   const int trials = test::Trials(50, 8);
@@ -98,30 +101,30 @@ TEST(ClosedLoopNoiseModel, FitsTheLevelsWhenTheConfiguredProportionsAreWrong) {
       const double trans = TranslationDistanceM(r.flange_from_cam, scene.flange_from_cam);
       rot_any += rot * rot;
       trans_any += trans * trans;
-      equal_any += r.noise_model.weighting == "isotropic";
+      equal_any += r.fixed_point->weighting.weighting == NoiseWeighting::kIsotropic;
     }
     for (const bool configured_right : {true, false}) {
       const HandEyeResult r =
           FindMethod("closed-loop")->solve_points(scene.train, configured_right ? truth : wrong);
       ASSERT_TRUE(r.usable()) << r.message;
-      ASSERT_TRUE(r.noise_model.tested) << r.noise_model.message;
+      ASSERT_TRUE(r.fixed_point->noise_levels.tested) << r.fixed_point->noise_levels.message;
       const double rot = RotationDistanceRad(r.flange_from_cam, scene.flange_from_cam) * kRadToDeg;
       const double trans = TranslationDistanceM(r.flange_from_cam, scene.flange_from_cam);
       if (configured_right) {
-        rejected_true += r.noise_model.estimated;
+        rejected_true += r.fixed_point->noise_levels.estimated;
         rot_true += rot * rot;
         trans_true += trans * trans;
       } else {
-        rejected_wrong += r.noise_model.estimated;
+        rejected_wrong += r.fixed_point->noise_levels.estimated;
         rot_wrong += rot * rot;
         trans_wrong += trans * trans;
-        shared_wrong += r.noise_model.shared_error_tested;
-        detected_wrong += r.noise_model.shared_error_detected;
-        if (r.noise_model.shared_error_tested)
-          shared_ratio.Add(r.noise_model.shared_error_statistic / r.noise_model.shared_error_dof);
-        if (r.noise_model.estimated && !r.noise_model.candidates.empty()) {
-          depth.Add(r.noise_model.depth_sigma_at_1m_m / truth.fixed_point.depth_sigma_at_1m_m);
-          pixel.Add(r.noise_model.pixel_sigma_px / truth.fixed_point.pixel_sigma_px);
+        shared_wrong += r.fixed_point->shared_error.tested;
+        detected_wrong += r.fixed_point->shared_error.detected;
+        if (r.fixed_point->shared_error.tested)
+          shared_ratio.Add(r.fixed_point->shared_error.statistic / r.fixed_point->shared_error.dof);
+        if (r.fixed_point->noise_levels.estimated && !r.fixed_point->weighting.candidates.empty()) {
+          depth.Add(r.fixed_point->noise_levels.depth_sigma_at_1m_m / truth.fixed_point->depth_sigma_at_1m_m);
+          pixel.Add(r.fixed_point->noise_levels.pixel_sigma_px / truth.fixed_point->pixel_sigma_px);
         }
       }
     }

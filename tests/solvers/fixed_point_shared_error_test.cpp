@@ -16,6 +16,9 @@
 #include <random>
 #include <string>
 
+#include "handeye/solvers/fixed_point_options.h"
+#include "handeye/solvers/motion_pairs.h"
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/sim/random.h"
 #include "handeye/sim/yang2025.h"
 #include "handeye/solvers/registry.h"
@@ -40,7 +43,7 @@ constexpr double kZ = 3.0;
 struct Ratios {
   std::map<std::string, test::RmsRatio> point, rotation, translation;
   // closed-loop's noise-model check (shared-error runs): trials, configured proportions rejected,
-  // and an error shared by a sample's points detected (PointNoiseModelCheck).
+  // and an error shared by a sample's points detected (SharedErrorTest).
   int trials = 0, rejected = 0, shared_detected = 0;
 };
 
@@ -74,20 +77,20 @@ void RunTrials(int trials, double offset_sigma_m, std::mt19937_64& rng, Ratios* 
       for (bool model : {true, false}) {
         SCOPED_TRACE("method=" + name + " trial=" + std::to_string(trial));
         SolverOptions options;
-        options.fixed_point.shared_sample_error = model;
+        options.fixed_point->shared_sample_error = model;
         const HandEyeResult r = FindMethod(name)->solve_points(scene.train, options);
         ASSERT_TRUE(r.usable()) << r.message;
         ASSERT_TRUE(r.uncertainty.available) << r.uncertainty.message;
         EXPECT_EQ(r.uncertainty.message.find("errors shared within a sample") == 0, model)
             << r.uncertainty.message;
-        ASSERT_EQ(r.point_uncertainty.size(), o.point_ids.size());
-        const PointUncertainty& p = r.point_uncertainty.front();
+        ASSERT_EQ(r.fixed_point->point_uncertainty.size(), o.point_ids.size());
+        const PointUncertainty& p = r.fixed_point->point_uncertainty.front();
         ASSERT_EQ(p.point_id, 0);
         Ratios* out = model ? shared : iid;
         if (model && name == "closed-loop") {
           ++out->trials;
-          out->rejected += r.noise_model.estimated;
-          out->shared_detected += r.noise_model.shared_error_detected;
+          out->rejected += r.fixed_point->noise_levels.estimated;
+          out->shared_detected += r.fixed_point->shared_error.detected;
         }
         out->point[name].Add((p.p_in_world_m - truth).norm(), p.sigma_m);
         out->rotation[name].Add(

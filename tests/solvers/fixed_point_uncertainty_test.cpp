@@ -12,6 +12,9 @@
 #include <string>
 #include <random>
 
+#include "handeye/solvers/fixed_point_options.h"
+#include "handeye/solvers/motion_pairs.h"
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/sim/yang2025.h"
 #include "handeye/solvers/registry.h"
 #include "handeye/test/rms_ratio.h"
@@ -46,8 +49,8 @@ TEST(FixedPointUncertainty, ReportedSigmaMatchesTheEmpiricalSpread) {
       const HandEyeResult r = FindMethod(name)->solve_points(scene.train, {});
       ASSERT_TRUE(r.usable()) << r.message;
       ASSERT_TRUE(r.uncertainty.available) << r.uncertainty.message;
-      ASSERT_EQ(r.point_uncertainty.size(), 1u);
-      const PointUncertainty& p = r.point_uncertainty.front();
+      ASSERT_EQ(r.fixed_point->point_uncertainty.size(), 1u);
+      const PointUncertainty& p = r.fixed_point->point_uncertainty.front();
       ASSERT_EQ(p.point_id, 0);
       ASSERT_TRUE(std::isfinite(p.sigma_m) && p.sigma_m > 0.0);
       point[name].Add((p.p_in_world_m - truth).norm(), p.sigma_m);

@@ -58,9 +58,9 @@ TEST(LinearTsaiPark, AgreesWithOpenCvOnTheSamePairs) {
   const std::vector<PoseSample> samples = test::MeasuredSamples(scene);
   SolverOptions options;
   options.opencv_condition_rotation = false;
-  options.motion_pairs.pairs = MotionPairs::kAll;
-  options.motion_pairs.min_pair_rotation_deg = 0.0;
-  options.motion_pairs.max_pair_rotation_margin_deg = 0.0;
+  options.motion_pairs->pairs = MotionPairs::kAll;
+  options.motion_pairs->min_pair_rotation_deg = 0.0;
+  options.motion_pairs->max_pair_rotation_margin_deg = 0.0;
   const struct {
     HandEyeResult ours, theirs;
   } cases[] = {{SolveTsai(samples, options), SolveOpenCv(samples, OpenCvMethod::kTsai, options)},
@@ -105,13 +105,13 @@ TEST(LinearTsaiPark, SmallRotationFilterAndBadOptions) {
   SolverOptions options;
   // Tsai keeps pairs rotating by [min, 180 - margin] = [89.9, 90.1] deg: of the 19 consecutive
   // pairs of random views (10-180 deg apart), fewer than two fall in that window.
-  options.motion_pairs.pairs = MotionPairs::kConsecutive;
-  options.motion_pairs.min_pair_rotation_deg = 89.9;
-  options.motion_pairs.max_pair_rotation_margin_deg = 89.9;
+  options.motion_pairs->pairs = MotionPairs::kConsecutive;
+  options.motion_pairs->min_pair_rotation_deg = 89.9;
+  options.motion_pairs->max_pair_rotation_margin_deg = 89.9;
   const HandEyeResult tsai = SolveTsai(test::MeasuredSamples(scene), options);
   EXPECT_EQ(tsai.status, SolveStatus::kDegenerate) << tsai.message;
   EXPECT_NE(tsai.message.find("motion pairs"), std::string::npos) << tsai.message;
-  options.motion_pairs.min_pair_rotation_deg = -1.0;
+  options.motion_pairs->min_pair_rotation_deg = -1.0;
   EXPECT_EQ(SolvePark(test::MeasuredSamples(scene), options).status, SolveStatus::kInvalidInput);
 }
 

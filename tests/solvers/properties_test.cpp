@@ -21,6 +21,9 @@
 #include <map>
 #include <random>
 
+#include "handeye/solvers/fixed_point_options.h"
+#include "handeye/solvers/motion_pairs.h"
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/sim/corners.h"
 #include "handeye/sim/jia2024.h"
 #include "handeye/sim/scene.h"
@@ -275,7 +278,7 @@ TEST_P(FixedPointMethodProperties, MillimetresInsteadOfMetres) {
   // Every length x1000, and every length option with it: depth sigma = k z^2 becomes
   // (k / 1000) z_mm^2 in mm, the floor and the 2 mm z-range criterion x1000.
   SolverOptions mm_options;
-  FixedPointOptions& f = mm_options.fixed_point;
+  FixedPointOptions& f = *mm_options.fixed_point;
   f.depth_sigma_at_1m_m /= 1000.0;
   f.sigma_floor_m *= 1000.0;
   f.z_range_m *= 1000.0;
@@ -322,7 +325,7 @@ TEST_F(FixedPointScene, OneGrossOutlierMovesARobustAnswerLessThanTheNoise) {
     if (m.input != MethodInput::kFixedPoints) continue;
     const HandEyeResult clean = m.solve_points(noisy_, {});
     ASSERT_TRUE(clean.usable()) << m.name << ": " << clean.message;
-    if (clean.screening.empty()) continue;
+    if (clean.fixed_point->screening.empty()) continue;
     SCOPED_TRACE(m.name);
     ++robust;
     // One sample's points moved by 5 cm (20 sigma of a point) in the camera frame: a gross error
@@ -550,7 +553,7 @@ TEST_P(CornerMethodProperties, EyeInHandEyeToHandDuality) {
 // size in the image.
 TEST_P(CornerMethodProperties, OneGrossOutlierMovesTheRobustAnswerLessThanTheNoise) {
   SolverOptions robust;
-  robust.reprojection.loss = RobustLoss::kCauchy;
+  robust.reprojection->loss = RobustLoss::kCauchy;
   const std::size_t k = noisy_.samples.size() / 2;
   CornerDataset spoiled = noisy_, without = noisy_;
   std::reverse(spoiled.samples[k].corners_px.begin(), spoiled.samples[k].corners_px.end());

@@ -76,7 +76,7 @@ TEST(ReprojectionMonteCarlo, ReachesTheFullBoardBoundAndReportsItsSpread) {
     // The same with the robot poses taken as exact (no robot pose noise in the model), which is
     // the exact likelihood of this simulation.
     SolverOptions exact;
-    exact.reprojection.robot_noise = false;
+    exact.reprojection->robot_noise = false;
     const HandEyeResult re = SolveReprojection(data, exact);
     ASSERT_TRUE(re.usable()) << "trial " << trial << ": " << re.message;
     ASSERT_TRUE(re.uncertainty.available) << re.uncertainty.message;

@@ -96,7 +96,7 @@ TEST_P(BothSetups, RecoversNoiseFreeMountsToMachinePrecision) {
                                  GetParam() == Setup::kEyeInHand ? s.options.base_from_target
                                                                  : s.options.flange_from_target,
                                  1e-9, 1e-9));
-    EXPECT_LE(r.reprojection_rms_px, 1e-8);
+    EXPECT_LE(r.reprojection->rms_px, 1e-8);
   }
 }
 
@@ -109,17 +109,17 @@ TEST_P(BothSetups, RefinedIntrinsicsRecoverTheTruthFromAWrongStart) {
   data.camera.distortion[0] += 0.02;
   SolverOptions options;
   options.setup = GetParam();
-  options.reprojection.refine_intrinsics = true;
+  options.reprojection->refine_intrinsics = true;
   const HandEyeResult r = SolveReprojection(data, options);
   ASSERT_TRUE(r.usable()) << r.message;
   // Noise-free: the wrong intrinsics are fully corrected, so the mount is exact again.
   EXPECT_TRUE(test::IsNearPose(r.camera_mount(), test::TrueCameraMount(scene), 1e-8, 1e-9));
-  EXPECT_LE(r.reprojection_rms_px, 1e-7);
+  EXPECT_LE(r.reprojection->rms_px, 1e-7);
   // Without refinement the same wrong intrinsics leave a visible residual.
-  options.reprojection.refine_intrinsics = false;
+  options.reprojection->refine_intrinsics = false;
   const HandEyeResult fixed = SolveReprojection(data, options);
   ASSERT_TRUE(fixed.usable()) << fixed.message;
-  EXPECT_GT(fixed.reprojection_rms_px, 0.1);
+  EXPECT_GT(fixed.reprojection->rms_px, 0.1);
 }
 
 INSTANTIATE_TEST_SUITE_P(Reprojection, BothSetups,
@@ -171,7 +171,7 @@ TEST(Reprojection, RobotPoseNoiseIsEstimatedAndCoveredByTheReportedSigma) {
     Pose truth;
     const CornerDataset data = NoisyRobot(rng, &truth);
     SolverOptions exact;
-    exact.reprojection.robot_noise = false;
+    exact.reprojection->robot_noise = false;
     const HandEyeResult d = SolveReprojection(data, {});
     const HandEyeResult e = SolveReprojection(data, exact);
     ASSERT_TRUE(d.usable() && d.uncertainty.available) << d.message << d.uncertainty.message;
@@ -216,10 +216,10 @@ TEST_P(RobotNoiseModels, EstimateTheRobotNoiseAndCoverTheError) {
   const double slack = test::ExtraSlack(kTrials, kRobotNoiseTrials, 3, 4.0);
   double sq = 0.0, sq_exact = 0.0, sigma = 0.0;
   SolverOptions options;
-  options.reprojection.robot_noise_model = GetParam().model;
-  options.reprojection.robot_noise_frame = GetParam().frame;
+  options.reprojection->robot_noise_model = GetParam().model;
+  options.reprojection->robot_noise_frame = GetParam().frame;
   SolverOptions exact;
-  exact.reprojection.robot_noise = false;
+  exact.reprojection->robot_noise = false;
   for (int trial = 0; trial < kTrials; ++trial) {
     Pose truth;
     const CornerDataset data = NoisyRobot(rng, &truth);
@@ -259,12 +259,12 @@ TEST_P(RobotNoiseModels, RecoverNoiseFreeMountsInBothSetups) {
     const sim::Scene scene = NoiseFree(setup, rng, /*distortion=*/true);
     SolverOptions options;
     options.setup = setup;
-    options.reprojection.robot_noise_model = GetParam().model;
-    options.reprojection.robot_noise_frame = GetParam().frame;
+    options.reprojection->robot_noise_model = GetParam().model;
+    options.reprojection->robot_noise_frame = GetParam().frame;
     const HandEyeResult r = SolveReprojection(sim::SceneCorners(scene), options);
     ASSERT_TRUE(r.usable()) << r.message;
     EXPECT_TRUE(test::IsNearPose(r.camera_mount(), test::TrueCameraMount(scene), 1e-9, 1e-9));
-    EXPECT_LE(r.reprojection_rms_px, 1e-8);
+    EXPECT_LE(r.reprojection->rms_px, 1e-8);
   }
 }
 
@@ -289,9 +289,9 @@ TEST(Reprojection, KnownRobotNoiseLevelsReplaceTheEstimate) {
   const sim::Scene scene = NoisyPixels(0.3, rng);
   const CornerDataset data = sim::SceneCorners(scene);
   SolverOptions known, exact;
-  known.reprojection.robot_rotation_sigma_rad = 1e-9;
-  known.reprojection.robot_translation_sigma_m = 1e-9;
-  exact.reprojection.robot_noise = false;
+  known.reprojection->robot_rotation_sigma_rad = 1e-9;
+  known.reprojection->robot_translation_sigma_m = 1e-9;
+  exact.reprojection->robot_noise = false;
   const HandEyeResult k = SolveReprojection(data, known);
   const HandEyeResult e = SolveReprojection(data, exact);
   ASSERT_TRUE(k.usable() && e.usable()) << k.message << e.message;
@@ -302,11 +302,11 @@ TEST(Reprojection, KnownRobotNoiseLevelsReplaceTheEstimate) {
             1e-6 * e.uncertainty.translation_sigma_m + 1e-12);
   // Invalid: a negative level, and a known level with the full covariance model.
   SolverOptions bad;
-  bad.reprojection.robot_translation_sigma_m = -1e-3;
+  bad.reprojection->robot_translation_sigma_m = -1e-3;
   EXPECT_EQ(SolveReprojection(data, bad).status, SolveStatus::kInvalidInput);
   bad = {};
-  bad.reprojection.robot_noise_model = RobotNoiseModel::kFullCovariance;
-  bad.reprojection.robot_rotation_sigma_rad = 1e-4;
+  bad.reprojection->robot_noise_model = RobotNoiseModel::kFullCovariance;
+  bad.reprojection->robot_rotation_sigma_rad = 1e-4;
   const HandEyeResult r = SolveReprojection(data, bad);
   EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
   EXPECT_NE(r.message.find("full-covariance"), std::string::npos) << r.message;
@@ -331,7 +331,7 @@ TEST(Reprojection, RobustLossesResistGrossCornerErrors) {
   ASSERT_TRUE(plain.usable()) << plain.message;
   for (RobustLoss loss : {RobustLoss::kHuber, RobustLoss::kCauchy}) {
     SCOPED_TRACE(ToString(loss));
-    options.reprojection.loss = loss;
+    options.reprojection->loss = loss;
     const HandEyeResult r = SolveReprojection(data, options);
     ASSERT_TRUE(r.usable()) << r.message;
     const double err = TranslationDistanceM(r.flange_from_cam, truth);
@@ -339,7 +339,7 @@ TEST(Reprojection, RobustLossesResistGrossCornerErrors) {
     // 0.3 px; a robust fit stays near the 0.3 px error, so at least 3x better.
     EXPECT_LT(3.0 * err, TranslationDistanceM(plain.flange_from_cam, truth));
   }
-  options.reprojection.loss = RobustLoss::kCauchy;
+  options.reprojection->loss = RobustLoss::kCauchy;
   const HandEyeResult cauchy = SolveReprojection(data, options);
   // Cauchy ignores 20 px errors (weight 1/401 at s = 1 px): the answer is as good as with 0.3 px
   // noise alone, a few hundredths of a mm at 20 views (the 1-sigma of this scene at 0.3 px is
@@ -371,7 +371,7 @@ TEST(Reprojection, BadInputNamesTheSample) {
   }
   {
     SolverOptions options;
-    options.reprojection.loss_scale_px = -1.0;
+    options.reprojection->loss_scale_px = -1.0;
     EXPECT_EQ(SolveReprojection(sim::SceneCorners(scene), options).status,
               SolveStatus::kInvalidInput);
   }

@@ -78,7 +78,7 @@ void Study(const std::string& dir, const Recording& rec) {
       if (std::string(name) == "closed-loop" && !shared) continue;  // no such switch
       SolverOptions options;
       options.setup = dataset.setup;
-      options.fixed_point.shared_sample_error = shared;
+      options.fixed_point->shared_sample_error = shared;
       const HandEyeResult r = m->solve_points(samples, options);
       if (!r.usable()) {
         std::printf("  %-12s not usable: %s\n", name, r.message.c_str());

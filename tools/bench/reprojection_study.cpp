@@ -175,31 +175,31 @@ int Study(const std::string& root, const Recording& rec, bool extras) {
   };
   SolverOptions o = options;
   run("reprojection (default: isotropic, hand)", o);
-  o.reprojection.robot_noise = false;
+  o.reprojection->robot_noise = false;
   run("--exact-robot-poses", o);
   o = options;
-  o.reprojection.settle_fraction = 0.0;
+  o.reprojection->settle_fraction = 0.0;
   run("settle_fraction 0 (refit to convergence)", o);
   for (RobotNoiseFrame frame : {RobotNoiseFrame::kHand, RobotNoiseFrame::kWorld}) {
     for (RobotNoiseModel model : {RobotNoiseModel::kIsotropic, RobotNoiseModel::kPerAxis, RobotNoiseModel::kFullCovariance}) {
       if (frame == RobotNoiseFrame::kHand && model == RobotNoiseModel::kIsotropic) continue;  // the default
       o = options;
-      o.reprojection.robot_noise_model = model;
-      o.reprojection.robot_noise_frame = frame;
+      o.reprojection->robot_noise_model = model;
+      o.reprojection->robot_noise_frame = frame;
       run(std::string(ToString(model)) + ", " + ToString(frame), o);
     }
   }
   o = options;
-  o.reprojection.refine_intrinsics = true;
+  o.reprojection->refine_intrinsics = true;
   run("refined intrinsics", o);
   o = options;
-  o.reprojection.loss = RobustLoss::kHuber;
+  o.reprojection->loss = RobustLoss::kHuber;
   run("huber", o);
   for (double sr_deg : {0.01, 0.02, 0.05, 0.1}) {
     for (double st_mm : {0.2, 0.5, 2.0, 20.0}) {
       o = options;
-      o.reprojection.robot_rotation_sigma_rad = sr_deg / kDeg;
-      o.reprojection.robot_translation_sigma_m = st_mm * 1e-3;
+      o.reprojection->robot_rotation_sigma_rad = sr_deg / kDeg;
+      o.reprojection->robot_translation_sigma_m = st_mm * 1e-3;
       std::ostringstream label;
       label << "known robot level " << std::setprecision(2) << sr_deg << " deg, " << st_mm << " mm";
       run(label.str(), o);

@@ -192,7 +192,7 @@ DatasetComparison CompareOnDataset(const io::Dataset& dataset,
       run.dropped_before_solving = m->input == MethodInput::kTargetPoses ? in.poses->dropped
                                    : m->input == MethodInput::kCorners   ? in.corners->dropped
                                                                          : in.points->dropped;
-      if (m->input == MethodInput::kCorners) run.reprojection_options = solver_options.reprojection;
+      if (m->input == MethodInput::kCorners) run.reprojection_options = *solver_options.reprojection;
       const HandEyeResult& r = run.result;
       if (r.usable()) {
         if (dataset.truth) run.truth_error = CompareToTruth(r, *dataset.truth);

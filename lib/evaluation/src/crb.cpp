@@ -33,7 +33,7 @@ FixedPointCrb FixedPointCramerRao(const std::vector<FixedPointSample>& samples,
     for (const PointObservation& p : s.points) {
       const auto it = slot.find(p.point_id);
       if (it == slot.end()) continue;
-      const Eigen::Matrix3d info = PointCovarianceInCam(p.p_in_cam, options.fixed_point).inverse();
+      const Eigen::Matrix3d info = PointCovarianceInCam(p.p_in_cam, *options.fixed_point).inverse();
       // d p_pred / d w = [p]x (R <- R Exp(w)), d / d t = -R^T, d / d P = R^T R_i^T.
       const Eigen::Vector3d& q = p.p_in_cam;
       Eigen::Matrix<double, 3, 6> jx;

@@ -99,9 +99,9 @@ MonteCarloResult RunMonteCarlo(const std::vector<const MethodInfo*>& methods,
     SolverOptions solver_options;
     solver_options.reprojection = options.reprojection;
     // FixedPointOptions: depth_sigma_at_1m = fraction / 0.5 m * 1 m^2 (sim/yang2025.h).
-    solver_options.fixed_point.depth_sigma_at_1m_m = 2.0 * scene_options.depth_noise_fraction;
-    solver_options.fixed_point.pixel_sigma_px = scene_options.pixel_sigma_px;
-    solver_options.fixed_point.focal_px = scene_options.camera.fx_px;
+    solver_options.fixed_point->depth_sigma_at_1m_m = 2.0 * scene_options.depth_noise_fraction;
+    solver_options.fixed_point->pixel_sigma_px = scene_options.pixel_sigma_px;
+    solver_options.fixed_point->focal_px = scene_options.camera.fx_px;
 
     MonteCarloLevel lv;
     lv.noise_level = level;

@@ -82,7 +82,7 @@ Plot TimingPlot(const evaluation::DatasetComparison& d, const std::string& stem)
 
 // Seed 000 Fig. 6: every screening iteration's test statistic per sample, with its threshold.
 Plot ScreeningPlot(const evaluation::DatasetComparison& d, const evaluation::MethodRun& run, const std::string& stem) {
-  const std::vector<ScreeningIteration>& its = run.result.screening;
+  const std::vector<ScreeningIteration>& its = run.result.fixed_point->screening;
   std::ostringstream data;
   double threshold = 0.0, top = 0.0, bottom = 1e300;
   std::size_t max_samples = 0;
@@ -97,7 +97,7 @@ Plot ScreeningPlot(const evaluation::DatasetComparison& d, const evaluation::Met
     }
     max_samples = std::max(max_samples, its[k].samples.size());
   }
-  const bool z = !its.empty() && its.front().rule == "z-score";
+  const bool z = !its.empty() && its.front().rule == ScreeningRule::kZScore;
   Plot p;
   p.name = stem + "-fig6-" + run.method;
   p.title = d.name + ", " + run.method + ": seed 000 Fig. 6, " + (z ? "max |Z| of P_B" : "chi-square statistic") +
@@ -319,7 +319,8 @@ std::vector<Plot> ReportPlots(const CompareReport& report) {
     if (any_usable) plots.push_back(OverviewPlot(d, stem));
     if (any_ran) plots.push_back(TimingPlot(d, stem));
     for (const evaluation::MethodRun& run : d.runs)
-      if (run.ran && !run.result.screening.empty() && !run.result.screening.front().samples.empty())
+      if (run.ran && !run.result.fixed_point->screening.empty() &&
+          !run.result.fixed_point->screening.front().samples.empty())
         plots.push_back(ScreeningPlot(d, run, stem));
     if (any_point) {
       plots.push_back(FluctuationPlot(d, stem, truth));

@@ -85,7 +85,7 @@ std::string PointUncertaintyCsv(const CompareReport& report) {
   out << "dataset,method,point_id,x_mm,y_mm,z_mm,sigma_mm,sigma_x_mm,sigma_y_mm,sigma_z_mm\n";
   for (const evaluation::DatasetComparison& d : report.datasets)
     for (const evaluation::MethodRun& run : d.runs)
-      for (const PointUncertainty& p : run.result.point_uncertainty)
+      for (const PointUncertainty& p : run.result.fixed_point->point_uncertainty)
         out << Csv(d.name) << "," << run.method << "," << p.point_id << "," << Num(1000.0 * p.p_in_world_m.x(), 6) << ","
             << Num(1000.0 * p.p_in_world_m.y(), 6) << "," << Num(1000.0 * p.p_in_world_m.z(), 6) << ","
             << Num(1000.0 * p.sigma_m, 6) << "," << Num(1000.0 * p.axis_sigma_m.x(), 6) << ","
@@ -187,7 +187,7 @@ std::string MarkdownReport(const CompareReport& report, const std::vector<Plot>&
     const std::vector<MethodRow> rows = internal::MethodRows(d);
     for (std::size_t k = 0; k < d.runs.size(); ++k) {
       if (!rows[k].fixed_points || !rows[k].usable) continue;
-      const std::vector<PointUncertainty>& points = d.runs[k].result.point_uncertainty;
+      const std::vector<PointUncertainty>& points = d.runs[k].result.fixed_point->point_uncertainty;
       md << "1-sigma of P_B (" << rows[k].method << ") [mm]: ";
       if (points.empty()) {
         md << MdCell(internal::NoUncertaintyNote(d.runs[k].result)) << "\n\n";

@@ -76,7 +76,7 @@ void PointUncertaintySection(std::ostringstream& h, const evaluation::DatasetCom
   for (std::size_t k = 0; k < d.runs.size(); ++k) {
     const MethodRow& r = rows[k];
     if (!r.fixed_points || !r.usable) continue;
-    const std::vector<PointUncertainty>& points = d.runs[k].result.point_uncertainty;
+    const std::vector<PointUncertainty>& points = d.runs[k].result.fixed_point->point_uncertainty;
     if (points.empty()) {
       h << "<p class=\"note na\">P_B 1-sigma (" << Esc(r.method) << "): "
         << Esc(internal::NoUncertaintyNote(d.runs[k].result)) << "</p>\n";

@@ -79,7 +79,7 @@ nlohmann::json ScreeningToJson(const std::vector<ScreeningIteration>& iterations
     nlohmann::json removed = nlohmann::json::array();
     for (const RejectedSample& r : it.removed) removed.push_back({{"id", r.id}, {"reason", r.reason}});
     out.push_back({{"iteration", k + 1},
-                   {"rule", it.rule},
+                   {"rule", ToString(it.rule)},
                    {"z_range_m", it.z_range_m},
                    {"samples", samples},
                    {"removed", removed},
@@ -153,14 +153,16 @@ nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
     rejected.push_back({{"id", s.id}, {"stage", "solver"}, {"reason", s.reason}});
   j["rejected"] = rejected;
   j["warnings"] = r.warnings;
-  j["screening"] = ScreeningToJson(r.screening);
+  const FixedPointDiagnostics& fp = *r.fixed_point;
+  j["screening"] = ScreeningToJson(fp.screening);
   j["iterations"] = r.iterations;
   j["uncertainty"] = UncertaintyToJson(r.uncertainty);
-  if (r.noise_model.tested) {
-    const PointNoiseModelCheck& c = r.noise_model;
+  if (fp.noise_levels.tested) {
+    const NoiseLevelTest& c = fp.noise_levels;
+    const WeightingChoice& w = fp.weighting;
     nlohmann::json candidates = nlohmann::json::array();
-    for (const auto& [kind, error_m] : c.candidates)
-      candidates.push_back({{"weighting", kind}, {"cv5_mean_m", error_m}});
+    for (const auto& [kind, error_m] : w.candidates)
+      candidates.push_back({{"weighting", ToString(kind)}, {"cv5_mean_m", error_m}});
     j["noise_model"] = {{"message", c.message},
                         {"likelihood_ratio", c.lr_statistic},
                         {"threshold", c.threshold},
@@ -170,18 +172,19 @@ nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
                         {"fitted_pixel_sigma_px", c.pixel_sigma_px},
                         {"fitted_isotropic_sigma_m", c.isotropic_sigma_m},
                         {"residuals", c.residuals},
-                        {"weighting", c.weighting},
-                        {"weighting_z", c.weighting_z},
-                        {"weighting_threshold", c.weighting_threshold},
+                        {"weighting", ToString(w.weighting)},
+                        {"weighting_z", w.z},
+                        {"weighting_threshold", w.threshold},
                         {"candidates", candidates}};
-    if (c.shared_error_tested)
-      j["noise_model"]["shared_error"] = {{"detected", c.shared_error_detected},
-                                          {"statistic", c.shared_error_statistic},
-                                          {"dof", c.shared_error_dof},
-                                          {"threshold", c.shared_error_threshold}};
+    const SharedErrorTest& s = fp.shared_error;
+    if (s.tested)
+      j["noise_model"]["shared_error"] = {{"detected", s.detected},
+                                          {"statistic", s.statistic},
+                                          {"dof", s.dof},
+                                          {"threshold", s.threshold}};
   }
-  if (!r.point_uncertainty.empty()) j["point_uncertainty"] = PointUncertaintyToJson(r.point_uncertainty);
-  if (r.reprojection_rms_px > 0.0) j["reprojection_rms_px"] = r.reprojection_rms_px;
+  if (!fp.point_uncertainty.empty()) j["point_uncertainty"] = PointUncertaintyToJson(fp.point_uncertainty);
+  if (r.reprojection->rms_px > 0.0) j["reprojection_rms_px"] = r.reprojection->rms_px;
   j["elapsed_s"] = r.elapsed_s;
   return j;
 }

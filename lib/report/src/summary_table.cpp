@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "handeye/evaluation/metrics.h"
+#include "handeye/solvers/fixed_point_options.h"
 
 namespace handeye::report {
 namespace {
@@ -66,20 +67,20 @@ std::string FormatSummaryTable(const std::vector<HandEyeResult>& results,
                   r.uncertainty.translation_sigma_m * 1000.0, r.uncertainty.noise_sigma,
                   r.uncertainty.noise_unit.c_str(), r.uncertainty.dof);
     os << buf;
-    if (r.point_uncertainty.empty()) continue;
+    if (r.fixed_point->point_uncertainty.empty()) continue;
     // P_B per point id (fixed-point methods); a board of hundreds of corners lists the first 24.
     constexpr std::size_t kListed = 24;
     os << "1-sigma of P_B (" << r.method << ") [mm]:";
     double largest = 0.0;
-    for (std::size_t k = 0; k < r.point_uncertainty.size(); ++k) {
-      const PointUncertainty& p = r.point_uncertainty[k];
+    for (std::size_t k = 0; k < r.fixed_point->point_uncertainty.size(); ++k) {
+      const PointUncertainty& p = r.fixed_point->point_uncertainty[k];
       largest = std::max(largest, p.sigma_m);
       if (k >= kListed) continue;
       std::snprintf(buf, sizeof(buf), " %d: %.3f", p.point_id, p.sigma_m * 1000.0);
       os << buf;
     }
-    if (r.point_uncertainty.size() > kListed) {
-      std::snprintf(buf, sizeof(buf), " ... (%zu ids, largest %.3f)", r.point_uncertainty.size(),
+    if (r.fixed_point->point_uncertainty.size() > kListed) {
+      std::snprintf(buf, sizeof(buf), " ... (%zu ids, largest %.3f)", r.fixed_point->point_uncertainty.size(),
                     largest * 1000.0);
       os << buf;
     }

@@ -6,9 +6,11 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include "closed_loop_diagnostics.h"
 #include "handeye/solvers/fixed_point.h"
+#include "handeye/solvers/fixed_point_options.h"
 #include "handeye/solvers/statistics.h"
 #include "handeye/solvers/validate.h"
 #include "point_noise_model.h"
@@ -21,19 +23,6 @@ namespace {
 
 using point_problem::FitResult;
 using point_problem::Problem;
-
-// The weightings closed-loop can end with (PointNoiseModelCheck::weighting): the configured
-// levels, the three levels fitted to the residuals, or equal weights with one level.
-enum class NoiseWeighting { kConfigured, kFitted, kIsotropic };
-
-const char* WeightingName(NoiseWeighting w) {
-  switch (w) {
-    case NoiseWeighting::kConfigured: return "configured";
-    case NoiseWeighting::kFitted: return "fitted";
-    case NoiseWeighting::kIsotropic: return "isotropic";
-  }
-  return "unknown";
-}
 
 // The screening never leaves fewer samples than one point needs for the linear solve.
 constexpr std::size_t kMinAccepted = 5;
@@ -57,23 +46,25 @@ struct SampleStatistics {
   }
 };
 
-// PointNoiseModelCheck::message after the configured proportions were rejected.
-std::string RejectionMessage(const PointNoiseModelCheck& nm, const char* best,
-                             const Eigen::Vector3d& theta) {
+// NoiseLevelTest::message after the configured proportions were rejected.
+std::string RejectionMessage(const FixedPointDiagnostics& d, const Eigen::Vector3d& theta) {
+  const NoiseLevelTest& levels = d.noise_levels;
+  const SharedErrorTest& shared = d.shared_error;
+  const WeightingChoice& choice = d.weighting;
   std::ostringstream os;
   os.precision(3);
   os << "the configured noise proportions do not fit the residuals (likelihood ratio "
-     << nm.lr_statistic << " > " << nm.threshold << ", 2 dof); 5-fold prediction error:";
-  for (const auto& [kind, e] : nm.candidates) os << " " << kind << " " << 1e3 * e << " mm";
-  os << " (fitted worse by " << nm.weighting_z << " standard errors, paired; equal weights above "
-     << nm.weighting_threshold;
-  if (nm.shared_error_tested)
-    os << (nm.shared_error_detected ? ": " : ", ") << "an error shared by a sample's points "
-       << (nm.shared_error_detected ? "detected" : "not detected") << ", "
-       << nm.shared_error_statistic << (nm.shared_error_detected ? " > " : " <= ")
-       << nm.shared_error_threshold << ", " << nm.shared_error_dof << " dof";
+     << levels.lr_statistic << " > " << levels.threshold << ", 2 dof); 5-fold prediction error:";
+  for (const auto& [kind, e] : choice.candidates)
+    os << " " << ToString(kind) << " " << 1e3 * e << " mm";
+  os << " (fitted worse by " << choice.z << " standard errors, paired; equal weights above "
+     << choice.threshold;
+  if (shared.tested)
+    os << (shared.detected ? ": " : ", ") << "an error shared by a sample's points "
+       << (shared.detected ? "detected" : "not detected") << ", " << shared.statistic
+       << (shared.detected ? " > " : " <= ") << shared.threshold << ", " << shared.dof << " dof";
   os << ")";
-  os << "; " << best << ", levels " << point_problem::DescribeLevels(theta);
+  os << "; " << ToString(choice.weighting) << ", levels " << point_problem::DescribeLevels(theta);
   return os.str();
 }
 
@@ -83,11 +74,12 @@ class ClosedLoop {
       : start_(std::chrono::steady_clock::now()),
         samples_(samples),
         options_(options),
-        fp_(options.fixed_point),
+        fp_(*options.fixed_point),
         model_(options),
         in_(samples.size(), true) {
     result_.method = "closed-loop";
     result_.setup = options.setup;
+    result_.fixed_point.mutable_get();
   }
 
   HandEyeResult Solve();
@@ -116,6 +108,7 @@ class ClosedLoop {
   // re-admits under it and refits. False on a degenerate refit (result_ says why).
   bool ReplaceNoiseModel(const Eigen::Vector3d& theta_fitted, std::string* model_note);
   HandEyeResult Finish(const std::string& model_note);
+  FixedPointDiagnostics& diagnostics() { return *result_.fixed_point; }
 
   const std::chrono::steady_clock::time_point start_;
   const std::vector<FixedPointSample>& samples_;
@@ -133,7 +126,7 @@ class ClosedLoop {
 HandEyeResult ClosedLoop::Fail(SolveStatus status, const std::string& message) {
   result_.status = status;
   result_.message = message;
-  return result_;
+  return std::move(result_);
 }
 
 std::vector<std::size_t> ClosedLoop::Accepted() const {
@@ -189,7 +182,7 @@ bool ClosedLoop::ScreeningStep(bool allow_removal, std::map<int, double>* thresh
   const std::size_t accepted = Accepted().size();
   const SampleStatistics s = Measure(threshold_cache);
   ScreeningIteration record;
-  record.rule = "chi-square";
+  record.rule = ScreeningRule::kChiSquare;
   double worst_excess = 0.0;
   std::size_t worst = n;
   std::vector<std::size_t> readmit;
@@ -217,7 +210,7 @@ bool ClosedLoop::ScreeningStep(bool allow_removal, std::map<int, double>* thresh
   }
   if (worst < n) {
     std::ostringstream why;
-    why << "chi-square screening iteration " << result_.screening.size() + 1
+    why << "chi-square screening iteration " << diagnostics().screening.size() + 1
         << ": leave-one-out chi2 = " << s.stat[worst] << " > " << s.threshold[worst] << " ("
         << s.dof[worst] << " dof, false-alarm rate " << fp_.outlier_false_alarm << ")";
     if (fp_.sample_robust_z > 0.0)
@@ -229,7 +222,7 @@ bool ClosedLoop::ScreeningStep(bool allow_removal, std::map<int, double>* thresh
     record.readmitted.push_back(samples_[i].id);
     in_[i] = true;
   }
-  result_.screening.push_back(record);
+  diagnostics().screening.push_back(record);
   return !record.removed.empty() || !record.readmitted.empty();
 }
 
@@ -243,13 +236,13 @@ bool ClosedLoop::Screen(bool allow_removal) {
 }
 
 void ClosedLoop::UseLevels(const Eigen::Vector3d& theta) {
-  model_.fixed_point.depth_sigma_at_1m_m = std::sqrt(theta(0));
-  model_.fixed_point.pixel_sigma_px = std::sqrt(theta(1));
-  model_.fixed_point.sigma_floor_m = std::sqrt(theta(2));
+  model_.fixed_point->depth_sigma_at_1m_m = std::sqrt(theta(0));
+  model_.fixed_point->pixel_sigma_px = std::sqrt(theta(1));
+  model_.fixed_point->sigma_floor_m = std::sqrt(theta(2));
 }
 
 bool ClosedLoop::FittedLevels(Eigen::Vector3d* t) {
-  PointNoiseModelCheck& nm = result_.noise_model;
+  NoiseLevelTest& levels = diagnostics().noise_levels;
   *t = point_problem::RefitNoiseLevels(problem_, fit_, fp_, *t);
   for (int r = 0; r < 10; ++r) {
     UseLevels(*t);
@@ -259,13 +252,14 @@ bool ClosedLoop::FittedLevels(Eigen::Vector3d* t) {
     *t = fitted;
     if (change < 1e-3) break;
   }
-  nm.depth_sigma_at_1m_m = std::sqrt((*t)(0));
-  nm.pixel_sigma_px = std::sqrt((*t)(1));
-  nm.isotropic_sigma_m = std::sqrt((*t)(2));
-  nm.residuals = 3 * static_cast<int>(problem_.obs.size());
+  levels.depth_sigma_at_1m_m = std::sqrt((*t)(0));
+  levels.pixel_sigma_px = std::sqrt((*t)(1));
+  levels.isotropic_sigma_m = std::sqrt((*t)(2));
+  levels.residuals = 3 * static_cast<int>(problem_.obs.size());
   // At the candidates' fit only: it decides the weighting (ReplaceNoiseModel).
-  if (!nm.shared_error_tested)
-    point_problem::TestSharedError(problem_, fit_, fp_.noise_model_false_alarm, &nm);
+  if (!diagnostics().shared_error.tested)
+    point_problem::TestSharedError(problem_, fit_, fp_.noise_model_false_alarm,
+                                   &diagnostics().shared_error);
   return true;
 }
 
@@ -286,8 +280,9 @@ bool ClosedLoop::Levels(NoiseWeighting weighting, Eigen::Vector3d* theta) {
 }
 
 bool ClosedLoop::ReplaceNoiseModel(const Eigen::Vector3d& theta_fitted, std::string* model_note) {
-  PointNoiseModelCheck& nm = result_.noise_model;
-  nm.estimated = true;
+  FixedPointDiagnostics& d = diagnostics();
+  WeightingChoice& choice = d.weighting;
+  d.noise_levels.estimated = true;
   // The fitted levels unless equal weights predict held-out samples better by more than the
   // samples resolve: a paired 5-fold comparison, equal weights chosen when the fitted weighting's
   // per-sample squared prediction error is higher by more than noise_weighting_z standard errors
@@ -310,22 +305,21 @@ bool ClosedLoop::ReplaceNoiseModel(const Eigen::Vector3d& theta_fitted, std::str
     UseLevels(t);
     const double e = point_problem::InnerPredictionError(samples_, Accepted(), x_start, model_,
                                                          &per_sample[kind]);
-    nm.candidates.emplace_back(WeightingName(kind), e);
+    choice.candidates.emplace_back(kind, e);
     kinds.push_back(kind);
   }
-  if (nm.candidates.empty()) {
+  if (choice.candidates.empty()) {
     Fail(SolveStatus::kDegenerate, fit_.message);
     return false;
   }
   NoiseWeighting best = kinds.front();
-  nm.weighting_threshold = nm.shared_error_detected ? 0.0 : fp_.noise_weighting_z;
-  if (nm.candidates.size() == 2) {
-    nm.weighting_z =
-        PairedZ(per_sample[NoiseWeighting::kIsotropic], per_sample[NoiseWeighting::kFitted]);
-    if (!std::isfinite(nm.candidates[0].second) || nm.weighting_z > nm.weighting_threshold)
+  choice.threshold = d.shared_error.detected ? 0.0 : fp_.noise_weighting_z;
+  if (choice.candidates.size() == 2) {
+    choice.z = PairedZ(per_sample[NoiseWeighting::kIsotropic], per_sample[NoiseWeighting::kFitted]);
+    if (!std::isfinite(choice.candidates[0].second) || choice.z > choice.threshold)
       best = kinds[1];
   }
-  nm.weighting = WeightingName(best);
+  choice.weighting = best;
   // Re-admit, under the chosen weighting, samples the rejected proportions removed; remove none:
   // the per-point levels fitted here leave out any error shared by a sample's points (one depth
   // frame, one PnP pose), and a screening under them removed good samples of the bundled
@@ -334,11 +328,11 @@ bool ClosedLoop::ReplaceNoiseModel(const Eigen::Vector3d& theta_fitted, std::str
   Eigen::Vector3d theta = theta_of[best];
   UseLevels(theta);
   x_ = x_start;
-  const std::size_t rounds_before = result_.screening.size();
+  const std::size_t rounds_before = d.screening.size();
   bool ok = Refit() && Screen(false);
   bool readmitted = false;
-  for (std::size_t r = rounds_before; r < result_.screening.size(); ++r)
-    readmitted = readmitted || !result_.screening[r].readmitted.empty();
+  for (std::size_t r = rounds_before; r < d.screening.size(); ++r)
+    readmitted = readmitted || !d.screening[r].readmitted.empty();
   if (ok && readmitted) {
     ok = Levels(best, &theta);
     if (ok) {
@@ -350,8 +344,8 @@ bool ClosedLoop::ReplaceNoiseModel(const Eigen::Vector3d& theta_fitted, std::str
     Fail(fit_.status, fit_.message);
     return false;
   }
-  nm.message = RejectionMessage(nm, WeightingName(best), theta);
-  *model_note = std::string(", ") + WeightingName(best) + " noise weighting (" +
+  d.noise_levels.message = RejectionMessage(d, theta);
+  *model_note = std::string(", ") + ToString(best) + " noise weighting (" +
                 point_problem::DescribeLevels(theta) + ")";
   return true;
 }
@@ -361,7 +355,7 @@ HandEyeResult ClosedLoop::Finish(const std::string& model_note) {
   for (std::size_t i = 0; i < samples_.size(); ++i) {
     if (in_[i]) continue;
     std::string reason = "chi-square screening";
-    for (const ScreeningIteration& r : result_.screening)
+    for (const ScreeningIteration& r : diagnostics().screening)
       for (const RejectedSample& rej : r.removed)
         if (rej.id == samples_[i].id) reason = rej.reason;
     result_.rejected.push_back({samples_[i].id, reason});
@@ -377,7 +371,7 @@ HandEyeResult ClosedLoop::Finish(const std::string& model_note) {
   if (result_.usable())
     point_problem::FillUncertainty(problem_, fit_, "x the noise model", 1.0, &result_,
                                    fp_.shared_sample_error);
-  return result_;
+  return std::move(result_);
 }
 
 HandEyeResult ClosedLoop::Solve() {
@@ -391,17 +385,17 @@ HandEyeResult ClosedLoop::Solve() {
   std::string model_note;
   if (fp_.estimate_noise_model) {
     Eigen::Vector3d theta;
-    result_.noise_model = point_problem::CheckNoiseModel(problem_, fit_, fp_, &theta);
-    PointNoiseModelCheck& nm = result_.noise_model;
-    if (nm.tested && nm.lr_statistic > nm.threshold) {
-      if (!ReplaceNoiseModel(theta, &model_note)) return result_;
-    } else if (nm.tested) {
+    NoiseLevelTest& levels = diagnostics().noise_levels;
+    levels = point_problem::CheckNoiseModel(problem_, fit_, fp_, &theta);
+    if (levels.tested && levels.lr_statistic > levels.threshold) {
+      if (!ReplaceNoiseModel(theta, &model_note)) return std::move(result_);
+    } else if (levels.tested) {
       std::ostringstream os;
       os.precision(3);
       os << "the configured noise proportions fit the residuals (likelihood ratio "
-         << nm.lr_statistic << " <= " << nm.threshold << ", 2 dof; common scale "
-         << nm.configured_scale << ")";
-      nm.message = os.str();
+         << levels.lr_statistic << " <= " << levels.threshold << ", 2 dof; common scale "
+         << levels.configured_scale << ")";
+      levels.message = os.str();
     }
   }
   return Finish(model_note);

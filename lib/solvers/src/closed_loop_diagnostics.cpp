@@ -86,7 +86,7 @@ double InnerPredictionError(const std::vector<FixedPointSample>& samples,
       (j % kFolds == fold ? held_out : train).push_back(indices[j]);
     if (held_out.empty()) continue;
     const Problem problem = BuildProblem(samples, train, model);
-    const FitResult fit = Fit(problem, InitialState(problem, start), model.fixed_point);
+    const FitResult fit = Fit(problem, InitialState(problem, start), *model.fixed_point);
     if (fit.status == SolveStatus::kDegenerate) return std::numeric_limits<double>::infinity();
     const Pose x = HandFromCam(fit.state);
     const State mean = InitialState(problem, x);  // mean training prediction per point id

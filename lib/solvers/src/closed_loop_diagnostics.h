@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "handeye/geometry/fixed_point_types.h"
+#include "handeye/solvers/fixed_point_options.h"
 #include "handeye/solvers/types.h"
 #include "point_problem.h"
 

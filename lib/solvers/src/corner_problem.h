@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "handeye/geometry/corner_types.h"
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye::corner_problem {

@@ -114,7 +114,7 @@ LinearFixedPointEstimate SolveJointLinear(const std::vector<FixedPointSample>& s
       if (it == slots.end()) continue;
       // Scaled by 1 / RMS sigma of the point.
       const double wt =
-          1.0 / std::sqrt(PointCovarianceInCam(p.p_in_cam, options.fixed_point).trace() / 3.0);
+          1.0 / std::sqrt(PointCovarianceInCam(p.p_in_cam, *options.fixed_point).trace() / 3.0);
       for (int c = 0; c < 3; ++c) a.block<3, 3>(row, 3 * c) = wt * w.linear() * p.p_in_cam(c);
       a.block<3, 3>(row, 9) = wt * w.linear();
       b.segment<3>(row) = -wt * w.translation();

@@ -29,7 +29,7 @@ enum class Kind { kTsai, kPark };
 // Solves `kind` over the pairs; returns false with `why` when too few pairs survive the filters.
 bool SolveMotions(const std::vector<PoseSample>& samples, Kind kind, const SolverOptions& options,
                   Pose* x, std::size_t* used_pairs, std::string* why) {
-  const MotionPairOptions& mp = options.motion_pairs;
+  const MotionPairOptions& mp = *options.motion_pairs;
   const double min_angle = mp.min_pair_rotation_deg * kRadPerDeg;
   const double max_angle = kPi - mp.max_pair_rotation_margin_deg * kRadPerDeg;
   std::vector<Pose> hand(samples.size()), cam_inv(samples.size());
@@ -118,7 +118,7 @@ HandEyeResult Solve(const std::vector<PoseSample>& samples, Kind kind, const Sol
   const char* name = kind == Kind::kTsai ? "tsai" : "park";
   InputCheck check = CheckSamples(samples, options);
   std::string why;
-  if (check.ok() && !options.motion_pairs.IsValid(&why)) {
+  if (check.ok() && !options.motion_pairs->IsValid(&why)) {
     check.status = SolveStatus::kInvalidInput;
     check.message = "invalid motion-pair options: " + why;
   }
@@ -132,7 +132,7 @@ HandEyeResult Solve(const std::vector<PoseSample>& samples, Kind kind, const Sol
   }
   std::ostringstream msg;
   msg << "closed-form solution over " << used << " motion pairs ("
-      << ToString(ResolveMotionPairs(samples.size(), options.motion_pairs)) << ")";
+      << ToString(ResolveMotionPairs(samples.size(), *options.motion_pairs)) << ")";
   FinishResult(samples, x, SolveStatus::kConverged, msg.str(), options, &result);
   result.elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

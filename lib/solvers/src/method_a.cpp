@@ -105,8 +105,8 @@ HandEyeResult SolveMethodA(const std::vector<FixedPointSample>& samples,
   h << 0, 0, 0, t;
   Eigen::NumericalDiff<AxxbFunctor> numeric(f);
   Eigen::LevenbergMarquardt<Eigen::NumericalDiff<AxxbFunctor>> lm(numeric);
-  lm.parameters.maxfev = 200 * options.fixed_point.max_lm_iterations;
-  lm.parameters.xtol = options.fixed_point.lm_step_tolerance;
+  lm.parameters.maxfev = 200 * options.fixed_point->max_lm_iterations;
+  lm.parameters.xtol = options.fixed_point->lm_step_tolerance;
   lm.parameters.ftol = 1e-16;
   const auto status = lm.minimize(h);
   const Pose x = MakePose(r * ExpSO3(h.head<3>()), h.tail<3>());

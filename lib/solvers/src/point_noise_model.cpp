@@ -189,9 +189,9 @@ Eigen::Vector3d ConfiguredTheta(const FixedPointOptions& fp) {
 }
 
 // Fits the levels at the fit's residuals and tests the configured proportions against them.
-PointNoiseModelCheck CheckNoiseModel(const Problem& problem, const FitResult& fit,
+NoiseLevelTest CheckNoiseModel(const Problem& problem, const FitResult& fit,
                                      const FixedPointOptions& fp, Eigen::Vector3d* theta_fitted) {
-  PointNoiseModelCheck c;
+  NoiseLevelTest c;
   const int n = static_cast<int>(problem.obs.size());
   const int params = 6 + 3 * problem.num_slots();
   c.residuals = 3 * n;

@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "handeye/solvers/types.h"
+#include "handeye/solvers/fixed_point_options.h"
 #include "point_problem.h"
 
 namespace handeye::point_problem {
@@ -17,7 +17,7 @@ Eigen::Vector3d ConfiguredTheta(const FixedPointOptions& fp);
 
 // Fits the levels at the fit's residuals and tests the configured proportions against them;
 // `theta_fitted` gets the leverage-corrected fitted levels squared (when tested).
-PointNoiseModelCheck CheckNoiseModel(const Problem& problem, const FitResult& fit,
+NoiseLevelTest CheckNoiseModel(const Problem& problem, const FitResult& fit,
                                      const FixedPointOptions& fp, Eigen::Vector3d* theta_fitted);
 
 // The leverage-corrected levels alone at the fit's residuals, from `start` (the levels of the last

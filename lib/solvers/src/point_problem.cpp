@@ -120,24 +120,6 @@ std::map<int, int> SharedPointSlots(const std::vector<FixedPointSample>& samples
   return slots;
 }
 
-Observation MakeObservation(const FixedPointSample& s, std::size_t sample, int slot,
-                            const Eigen::Vector3d& p_in_cam, const SolverOptions& options,
-                            Weighting weighting) {
-  Observation o;
-  o.sample = sample;
-  o.slot = slot;
-  o.p_in_cam = p_in_cam;
-  if (weighting == Weighting::kNoiseModel) {
-    const Eigen::Matrix3d sigma = PointCovarianceInCam(p_in_cam, options.fixed_point);
-    const Eigen::LLT<Eigen::Matrix3d> llt(sigma);
-    o.whiten = llt.matrixL().solve(Eigen::Matrix3d::Identity());
-  }
-  const Pose w = WorldFromHand(s, options.setup);
-  o.world_from_hand_rotation = w.linear();
-  o.world_from_hand_translation = w.translation();
-  return o;
-}
-
 Problem BuildProblem(const std::vector<FixedPointSample>& samples,
                      const std::vector<std::size_t>& indices, const SolverOptions& options,
                      Weighting weighting) {

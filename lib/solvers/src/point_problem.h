@@ -4,6 +4,7 @@
 // the Schur complement (block-arrow normal equations). docs/METHOD_YANG2025.md.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cstddef>
 #include <map>
@@ -11,7 +12,10 @@
 #include <vector>
 
 #include "handeye/geometry/fixed_point_types.h"
+#include "handeye/solvers/fixed_point.h"
+#include "handeye/solvers/fixed_point_options.h"
 #include "handeye/solvers/types.h"
+#include "handeye/solvers/validate.h"
 
 namespace handeye::point_problem {
 
@@ -47,9 +51,23 @@ struct State {
 // method-b).
 enum class Weighting { kNoiseModel, kUnweighted };
 
-Observation MakeObservation(const FixedPointSample& s, std::size_t sample, int slot,
-                            const Eigen::Vector3d& p_in_cam, const SolverOptions& options,
-                            Weighting weighting = Weighting::kNoiseModel);
+inline Observation MakeObservation(const FixedPointSample& s, std::size_t sample, int slot,
+                                   const Eigen::Vector3d& p_in_cam, const SolverOptions& options,
+                                   Weighting weighting = Weighting::kNoiseModel) {
+  Observation o;
+  o.sample = sample;
+  o.slot = slot;
+  o.p_in_cam = p_in_cam;
+  if (weighting == Weighting::kNoiseModel) {
+    const Eigen::Matrix3d sigma = PointCovarianceInCam(p_in_cam, *options.fixed_point);
+    const Eigen::LLT<Eigen::Matrix3d> llt(sigma);
+    o.whiten = llt.matrixL().solve(Eigen::Matrix3d::Identity());
+  }
+  const Pose w = WorldFromHand(s, options.setup);
+  o.world_from_hand_rotation = w.linear();
+  o.world_from_hand_translation = w.translation();
+  return o;
+}
 
 // Predicted point in the camera frame (the whitened residual is L^-1 (pred - p)).
 inline Eigen::Vector3d Predict(const Observation& o, const State& x) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "handeye/solvers/fixed_point_options.h"
 #include "shared_error.h"
 
 namespace handeye::point_problem {
@@ -78,7 +79,7 @@ void FillUncertainty(const Problem& problem, const FitResult& fit, const std::st
                      double unit_scale, HandEyeResult* result, bool shared_sample_error) {
   MountUncertainty& u = result->uncertainty;
   u = MountUncertainty{};
-  result->point_uncertainty.clear();
+  result->fixed_point->point_uncertainty.clear();
   u.dof = 3 * static_cast<int>(problem.obs.size()) - 6 - 3 * problem.num_slots();
   if (u.dof <= 0) {
     u.message = "too few measurements for a noise estimate (" + std::to_string(u.dof) + " dof)";
@@ -127,7 +128,7 @@ void FillUncertainty(const Problem& problem, const FitResult& fit, const std::st
     if (!terms.point.empty()) pu.covariance += terms.point[k];
     pu.sigma_m = std::sqrt(pu.covariance.trace());
     pu.axis_sigma_m = pu.covariance.diagonal().cwiseSqrt();
-    result->point_uncertainty.push_back(pu);
+    result->fixed_point->point_uncertainty.push_back(pu);
   }
 }
 

@@ -14,7 +14,7 @@ namespace handeye::point_problem {
 // covariance under a per-point noise plus an offset shared by a sample's points (both estimated).
 // `unit_scale` turns sigma into `unit` (1e3 and "mm" for the unweighted problem in metres; 1 for
 // the ratio of the residuals to the noise model). Fills result->uncertainty and
-// result->point_uncertainty.
+// result->fixed_point->point_uncertainty.
 void FillUncertainty(const Problem& problem, const FitResult& fit, const std::string& unit,
                      double unit_scale, HandEyeResult* result, bool shared_sample_error = false);
 

@@ -25,7 +25,7 @@ InputCheck CheckCorners(const CornerDataset& data, const std::vector<PoseSample>
                         const SolverOptions& options) {
   InputCheck check;
   std::string why;
-  if (!options.reprojection.IsValid(&why)) {
+  if (!options.reprojection->IsValid(&why)) {
     check.status = SolveStatus::kInvalidInput;
     check.message = "invalid reprojection options: " + why;
     return check;
@@ -87,7 +87,7 @@ bool Initialise(const CornerDataset& data, const std::vector<PoseSample>& poses,
     }
     State candidate{init.camera_mount(), init.target_mount(), data.camera, {}};
     const Evaluation ev =
-        corner_problem::Evaluate(data, world_from_hand, candidate, options.reprojection, {}, false);
+        corner_problem::Evaluate(data, world_from_hand, candidate, *options.reprojection, {}, false);
     if (ev.ok && ev.cost < best_cost) {
       best_cost = ev.cost;
       *state = candidate;
@@ -256,7 +256,7 @@ Eigen::Matrix<double, 12, 12> ReprojectionNormalMatrix(const CornerDataset& data
 
 HandEyeResult SolveReprojection(const CornerDataset& data, const SolverOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const ReprojectionOptions& o = options.reprojection;
+  const ReprojectionOptions& o = *options.reprojection;
   HandEyeResult result;
   std::vector<PoseSample> poses;
   poses.reserve(data.samples.size());
@@ -289,7 +289,17 @@ HandEyeResult SolveReprojection(const CornerDataset& data, const SolverOptions& 
   else
     result.flange_from_target = state.w;
   result.iterations = iteration;
-  result.reprojection_rms_px = std::sqrt(ev.sum_sq / static_cast<double>(ev.corners));
+  ReprojectionDiagnostics& d = *result.reprojection;
+  d.rms_px = std::sqrt(ev.sum_sq / static_cast<double>(ev.corners));
+  d.corners = static_cast<int>(ev.corners);
+  d.robot_noise = o.robot_noise;
+  d.pixel_sigma_px = std::sqrt(noise.pixel_variance);
+  if (o.robot_noise) {
+    d.robot_rotation_sigma_rad = std::sqrt(noise.sigma.topLeftCorner<3, 3>().trace() / 3.0);
+    d.robot_translation_sigma_m = std::sqrt(noise.sigma.bottomRightCorner<3, 3>().trace() / 3.0);
+    d.noise_refits = noise.refits;
+    d.noise_converged = noise.converged;
+  }
   FillUncertainty(o, ev, noise, &result.uncertainty);
   result.elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -120,7 +120,7 @@ SharedError SharedSampleError(const Problem& problem, const FitResult& fit) {
 // shared error leaves alone). E[Q] = 3 G without a shared error; the test takes chi-square with
 // 3 G dof (the samples' means are correlated through X by O(1 / G), which the test neglects).
 void TestSharedError(const Problem& problem, const FitResult& fit, double false_alarm,
-                     PointNoiseModelCheck* c) {
+                     SharedErrorTest* c) {
   const SharedError shared = SharedSampleError(problem, fit);
   if (!shared.identifiable || !(shared.sigma_w2 > 0.0)) return;
   const std::vector<Eigen::Matrix<double, 6, 3>> bk = LeverageBlocks(fit);
@@ -135,11 +135,11 @@ void TestSharedError(const Problem& problem, const FitResult& fit, double false_
     dof += 3;
   }
   if (dof == 0) return;
-  c->shared_error_tested = true;
-  c->shared_error_statistic = q;
-  c->shared_error_dof = dof;
-  c->shared_error_threshold = ChiSquareQuantile(dof, false_alarm);
-  c->shared_error_detected = q > c->shared_error_threshold;
+  c->tested = true;
+  c->statistic = q;
+  c->dof = dof;
+  c->threshold = ChiSquareQuantile(dof, false_alarm);
+  c->detected = q > c->threshold;
 }
 
 }  // namespace handeye::point_problem

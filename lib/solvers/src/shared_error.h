@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "handeye/solvers/fixed_point_options.h"
 #include "point_problem.h"
 
 namespace handeye::point_problem {
@@ -41,8 +42,8 @@ std::vector<Eigen::Matrix<double, 6, 3>> LeverageBlocks(const FitResult& fit);
 
 // Whether the residuals' sample means hold an error shared by a sample's points beyond the
 // per-point noise model of the fit: the statistic, its dof and its chi-square threshold at
-// `false_alarm` (PointNoiseModelCheck's shared_error_* fields; untouched when not testable).
+// `false_alarm` (untouched when not testable).
 void TestSharedError(const Problem& problem, const FitResult& fit, double false_alarm,
-                     PointNoiseModelCheck* c);
+                     SharedErrorTest* c);
 
 }  // namespace handeye::point_problem

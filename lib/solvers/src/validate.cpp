@@ -1,5 +1,7 @@
 #include "handeye/solvers/validate.h"
 
+#include "handeye/solvers/fixed_point_options.h"
+
 #include <cmath>
 #include <map>
 #include <set>
@@ -225,7 +227,7 @@ InputCheck CheckPointSamples(const std::vector<FixedPointSample>& samples,
                              const SolverOptions& options) {
   InputCheck check;
   std::string why;
-  if (!options.IsValid(&why) || !options.fixed_point.IsValid(&why)) {
+  if (!options.IsValid(&why) || !options.fixed_point->IsValid(&why)) {
     check.status = SolveStatus::kInvalidInput;
     check.message = "invalid solver options: " + why;
     return check;

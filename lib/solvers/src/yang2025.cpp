@@ -9,6 +9,7 @@
 #include <unsupported/Eigen/NumericalDiff>
 
 #include "handeye/solvers/fixed_point.h"
+#include "handeye/solvers/fixed_point_options.h"
 #include "handeye/solvers/validate.h"
 #include "point_problem.h"
 #include "point_uncertainty.h"
@@ -146,8 +147,8 @@ QuaternionLmResult RefineQuaternionLm(const std::vector<FixedPointSample>& sampl
   h << q0.w(), q0.x(), q0.y(), q0.z(), initial.translation();
   Eigen::NumericalDiff<QuaternionFunctor> numeric(f);
   Eigen::LevenbergMarquardt<Eigen::NumericalDiff<QuaternionFunctor>> lm(numeric);
-  lm.parameters.maxfev = 200 * options.fixed_point.max_lm_iterations;
-  lm.parameters.xtol = options.fixed_point.lm_step_tolerance;
+  lm.parameters.maxfev = 200 * options.fixed_point->max_lm_iterations;
+  lm.parameters.xtol = options.fixed_point->lm_step_tolerance;
   lm.parameters.ftol = 1e-16;
   const Eigen::LevenbergMarquardtSpace::Status status = lm.minimize(h);
   QuaternionLmResult r;
@@ -253,11 +254,11 @@ ZScores MeasureZScores(const std::vector<FixedPointSample>& samples,
 // Updates `accepted` and `x0`; false when a re-solve fails (result says why).
 bool ZScoreScreening(const std::vector<FixedPointSample>& samples, const SolverOptions& options,
                      std::vector<std::size_t>* accepted, Pose* x0, HandEyeResult* result) {
-  const FixedPointOptions& fp = options.fixed_point;
+  const FixedPointOptions& fp = *options.fixed_point;
   for (int it = 0; it <= fp.max_screening_iterations; ++it) {
     const ZScores zs = MeasureZScores(samples, *accepted, *x0, options.setup);
     ScreeningIteration record;
-    record.rule = "z-score";
+    record.rule = ScreeningRule::kZScore;
     record.z_range_m = zs.z_range;
     for (std::size_t a = 0; a < accepted->size(); ++a) {
       ScreeningSample ss;
@@ -288,7 +289,7 @@ bool ZScoreScreening(const std::vector<FixedPointSample>& samples, const SolverO
         record.removed.clear();
       }
     }
-    result->screening.push_back(record);
+    result->fixed_point->screening.push_back(record);
     if (record.removed.empty()) {
       // The range is only tested after a re-solve (it > 0); at the first pass a set that is
       // already within range with no |Z| above 3 is not worth a warning.
@@ -314,6 +315,7 @@ HandEyeResult SolvePaper(const std::vector<FixedPointSample>& samples, const Sol
   HandEyeResult result;
   result.method = name;
   result.setup = options.setup;
+  result.fixed_point.mutable_get();
   const InputCheck check = CheckPointSamples(samples, options);
   if (!check.ok()) {
     result.status = check.status;
@@ -337,7 +339,7 @@ HandEyeResult SolvePaper(const std::vector<FixedPointSample>& samples, const Sol
     const point_problem::Problem problem = point_problem::BuildProblem(
         samples, accepted, options, point_problem::Weighting::kUnweighted);
     point_problem::FillUncertainty(problem, point_problem::AtEstimate(problem, lm.hand_from_cam),
-                                   "mm", 1e3, &result, options.fixed_point.shared_sample_error);
+                                   "mm", 1e3, &result, options.fixed_point->shared_sample_error);
   }
   return result;
 }

@@ -99,7 +99,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
 
   SolverOptions solver_options;
   solver_options.setup = dataset.setup;
-  if (!ParseMotionPairs(args.pairs, &solver_options.motion_pairs.pairs))
+  if (!ParseMotionPairs(args.pairs, &solver_options.motion_pairs->pairs))
     throw InputError("--pairs " + args.pairs + ": expected auto, consecutive, star, star+consecutive or all");
   solver_options.reprojection = reprojection_options;
   args.noise.Apply(obs && obs->camera ? obs->camera : dataset.camera, &solver_options);
@@ -188,7 +188,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
                                                             : "fixed points";
     if (spreads[i]) j["point_spread"] = PointSpreadJson(*spreads[i]);
     if (ran[i]->input == MethodInput::kCorners)
-      j["reprojection_options"] = report::ReprojectionOptionsToJson(solver_options.reprojection);
+      j["reprojection_options"] = report::ReprojectionOptionsToJson(*solver_options.reprojection);
     io::WriteFileAtomic((dir / "result.json").string(), j.dump(2) + "\n");
     if (r.usable()) io::WriteFileAtomic((dir / pose_file).string(), io::FormatVispPoseYaml(r.camera_mount()));
   }

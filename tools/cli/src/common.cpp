@@ -124,11 +124,11 @@ void PointNoiseFlags::Apply(const std::optional<CameraIntrinsics>& camera, Solve
   check(pixel_sigma_px, "--pixel-sigma");
   check(focal_px, "--focal-px");
   if (focal_px == 0.0) throw InputError("--focal-px must be positive");
-  if (depth_sigma_at_1m_m >= 0.0) options->fixed_point.depth_sigma_at_1m_m = depth_sigma_at_1m_m;
-  if (pixel_sigma_px >= 0.0) options->fixed_point.pixel_sigma_px = pixel_sigma_px;
-  if (focal_px > 0.0) options->fixed_point.focal_px = focal_px;
-  else if (camera && camera->fx_px > 0.0) options->fixed_point.focal_px = camera->fx_px;
-  if (fixed_noise_levels) options->fixed_point.estimate_noise_model = false;
+  if (depth_sigma_at_1m_m >= 0.0) options->fixed_point->depth_sigma_at_1m_m = depth_sigma_at_1m_m;
+  if (pixel_sigma_px >= 0.0) options->fixed_point->pixel_sigma_px = pixel_sigma_px;
+  if (focal_px > 0.0) options->fixed_point->focal_px = focal_px;
+  else if (camera && camera->fx_px > 0.0) options->fixed_point->focal_px = camera->fx_px;
+  if (fixed_noise_levels) options->fixed_point->estimate_noise_model = false;
 }
 
 void ReprojectionFlags::Register(CLI::App* sub) {

@@ -10,7 +10,10 @@
 #include "handeye/geometry/camera.h"
 #include "handeye/geometry/setup.h"
 #include "handeye/io/dataset.h"
+#include "handeye/solvers/fixed_point_options.h"
+#include "handeye/solvers/motion_pairs.h"
 #include "handeye/solvers/registry.h"
+#include "handeye/solvers/reprojection_options.h"
 
 namespace CLI {
 class App;

@@ -20,7 +20,9 @@
 #include "handeye/evaluation/observations.h"
 #include "handeye/evaluation/point_accuracy.h"
 #include "handeye/io/dataset.h"
+#include "handeye/solvers/fixed_point_options.h"
 #include "handeye/solvers/registry.h"
+#include "handeye/solvers/reprojection_options.h"
 
 namespace handeye::evaluation {
 

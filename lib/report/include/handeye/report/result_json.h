@@ -7,6 +7,8 @@
 #include <string>
 
 #include "handeye/evaluation/metrics.h"
+#include "handeye/solvers/fixed_point_options.h"
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye::report {

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "handeye/solvers/motion_pairs.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "handeye/geometry/fixed_point_types.h"
+#include "handeye/solvers/fixed_point_options.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye {

@@ -19,7 +19,9 @@
 #include <Eigen/Core>
 
 #include "handeye/geometry/corner_types.h"
-#include "handeye/solvers/types.h"
+#include "handeye/solvers/options.h"
+#include "handeye/solvers/reprojection_options.h"
+#include "handeye/solvers/result.h"
 
 namespace handeye {
 
