@@ -79,9 +79,9 @@ TEST(ReprojectionMonteCarlo, OneSceneIsWithinItsReportedCovarianceAndItsCovarian
   ASSERT_GT(crb.rotation_rms_deg, 0.0);
   ASSERT_GT(crb.translation_rms_m, 0.0);
   SolverOptions exact;
-  exact.reprojection.robot_noise = false;
+  exact.reprojection->robot_noise = false;
   for (const SolverOptions& options : {SolverOptions{}, exact}) {
-    SCOPED_TRACE(options.reprojection.robot_noise ? "robot noise estimated" : "robot poses exact");
+    SCOPED_TRACE(options.reprojection->robot_noise ? "robot noise estimated" : "robot poses exact");
     const HandEyeResult r = SolveReprojection(data, options);
     ASSERT_TRUE(r.usable()) << r.message;
     ASSERT_TRUE(r.uncertainty.available) << r.uncertainty.message;

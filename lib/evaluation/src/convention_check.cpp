@@ -375,7 +375,7 @@ ConventionCheckResult CheckConventions(const ConventionCheckInput& in, const Con
     }
     SolverOptions so;
     so.setup = in.setup;
-    so.motion_pairs.pairs = MotionPairs::kAll;
+    so.motion_pairs->pairs = MotionPairs::kAll;
     const HandEyeResult fit = SolvePark(samples, so);
     if (!fit.usable() || fit.residuals.empty()) {
       c.fit_message = "no fit: " + fit.message;
