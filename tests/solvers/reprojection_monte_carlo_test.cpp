@@ -87,7 +87,7 @@ TEST(ReprojectionMonteCarlo, OneSceneIsWithinItsReportedCovarianceAndItsCovarian
     ASSERT_TRUE(r.uncertainty.available) << r.uncertainty.message;
     const Eigen::Matrix<double, 6, 1> e = MountError(r.flange_from_cam, scene.flange_from_cam);
     EXPECT_LT(e.dot(r.uncertainty.covariance.ldlt().solve(e)), 22.46);
-    if (!options.reprojection.robot_noise) {
+    if (!options.reprojection->robot_noise) {
       EXPECT_NEAR(r.uncertainty.rotation_sigma_deg / crb.rotation_rms_deg, 1.0, 0.1);
       EXPECT_NEAR(r.uncertainty.translation_sigma_m / crb.translation_rms_m, 1.0, 0.1);
     }
