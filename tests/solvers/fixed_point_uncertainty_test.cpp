@@ -50,8 +50,9 @@ TEST(FixedPointUncertainty, OneSceneIsWithinFourReportedSigmas) {
     const HandEyeResult r = FindMethod(name)->solve_points(scene.train, {});
     ASSERT_TRUE(r.usable()) << r.message;
     ASSERT_TRUE(r.uncertainty.available) << r.uncertainty.message;
-    ASSERT_EQ(r.point_uncertainty.size(), 1u);
-    const PointUncertainty& p = r.point_uncertainty.front();
+    ASSERT_TRUE(r.fixed_point.has_value());
+    ASSERT_EQ(r.fixed_point->point_uncertainty.size(), 1u);
+    const PointUncertainty& p = r.fixed_point->point_uncertainty.front();
     ASSERT_EQ(p.point_id, 0);
     ASSERT_TRUE(std::isfinite(p.sigma_m) && p.sigma_m > 0.0);
     EXPECT_LT((p.p_in_world_m - truth).norm(), 4.0 * p.sigma_m);
