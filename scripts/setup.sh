@@ -18,6 +18,7 @@ packages=(
   libbenchmark-dev     # tools/bench: Google Benchmark suite (docs/benchmarks.md)
   ccache               # faster rebuilds (scripts/build.sh, scripts/sanitize.sh use it when present)
   clang-14 libclang-rt-14-dev  # libFuzzer targets (scripts/fuzz.sh, docs/reliability.md)
+  python3 python3-numpy python3-pytest  # tests/python: the export files parsed back by python
 )
 
 missing=()

@@ -17,7 +17,7 @@ target_compile_definitions(handeye_test_support PUBLIC
   HANDEYE_BUNDLED_DATASETS="${CMAKE_SOURCE_DIR}/datasets"
   HANDEYE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
-foreach(layer geometry io detection sim solvers evaluation report cli install)
+foreach(layer geometry io detection sim solvers evaluation report cli install python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

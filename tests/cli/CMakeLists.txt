@@ -17,3 +17,4 @@ handeye_add_test(NAME cli/reliability TIER fast SOURCES reliability_test.cpp cli
 target_compile_definitions(test_cli_reliability PRIVATE HANDEYE_CLI_BINARY="$<TARGET_FILE:handeye>")
 add_dependencies(test_cli_reliability handeye)
 handeye_add_test(NAME cli/convention_check_real TIER real-data SOURCES convention_check_real_test.cpp cli_helpers.cpp DEPS handeye::cli)
+handeye_add_test(NAME cli/export TIER fast SOURCES export_test.cpp cli_helpers.cpp DEPS handeye::cli)

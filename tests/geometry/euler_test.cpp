@@ -4,6 +4,7 @@
 // round trips including gimbal lock.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -159,6 +160,32 @@ TEST(EulerSequence, RoundTripEverySequenceRandomAndGimbalLock) {
       }
     }
   }
+}
+
+// Next to gimbal lock the middle angle's sine is within 1e-6 .. 1e-16 of +-1 (or its cosine of
+// +-1 for proper Euler sequences): an asin or acos of one matrix entry loses half the digits
+// there, and the angles would reproduce the matrix only to about 1e-8. Every sequence must
+// reproduce it to 1e-14 (a few roundings), at lock and at every distance from it.
+TEST(EulerSequence, RoundTripToRoundingNextToGimbalLock) {
+  std::mt19937_64 rng(test::TestSeed());
+  std::uniform_real_distribution<double> u(-kPi, kPi);
+  double worst = 0.0;
+  for (const auto& s : AllEulerSequences()) {
+    for (double offset : {1e-3, 1e-6, 1e-8, 1e-10, 1e-12, 1e-14, 1e-15, 1e-16, 0.0}) {
+      for (int k = 0; k < 20; ++k) {
+        const double sign = k % 2 ? 1.0 : -1.0;
+        const double middle = s.ProperEuler() ? (k % 4 < 2 ? offset : kPi - offset)
+                                              : sign * (kPi / 2 - offset);
+        const Eigen::Vector3d a(u(rng), middle, u(rng));
+        const Eigen::Matrix3d r = EulerSequenceToRotation(s, a);
+        const Eigen::Vector3d back = RotationToEulerSequence(s, r);
+        const double diff = MaxDiff(EulerSequenceToRotation(s, back), r);
+        worst = std::max(worst, diff);
+        EXPECT_LT(diff, 1e-14) << s.Name() << " offset " << offset << " angles " << a.transpose();
+      }
+    }
+  }
+  RecordProperty("worst_round_trip", std::to_string(worst));
 }
 
 TEST(EulerSequence, AnglesInsideTheCanonicalRangeComeBackUnchanged) {

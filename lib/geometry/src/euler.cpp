@@ -20,43 +20,47 @@ double Wrap(double a) {
   return a <= -kPi ? a + 2.0 * kPi : a;
 }
 
+// Below this, cos b (Tait-Bryan) or sin b (proper Euler) is taken as exactly zero: gimbal lock,
+// where only a + c (or a - c) is defined and everything goes into the first angle. The matrix is
+// then reproduced to about this value.
+constexpr double kLock = 1e-15;
+
 // Intrinsic R = R_i(a) R_j(b) R_k(c), i != j != k (Tait-Bryan), middle angle in [-pi/2, pi/2].
+// With s the sign of the permutation (i, j, k) (+1 for cyclic orders):
+//   R(i, k) = s sin b, R(j, k) = -s sin a cos b, R(k, k) = cos a cos b.
+// a comes from the k column; b and c from M = R_i(a)^T R = R_j(b) R_k(c), whose entries are all
+// of order one: M(i, k) = s sin b, M(k, k) = cos b, M(j, i) = s sin c, M(j, j) = cos c. So the
+// angles reproduce R to rounding even next to gimbal lock, where a alone is ill-determined (an
+// asin of R(i, k) would lose half the digits of b there).
 Eigen::Vector3d TaitBryan(int i, int j, int k, const Eigen::Matrix3d& r) {
-  // Sign of the permutation (i, j, k): +1 for cyclic orders. R(i, k) = sign * sin(b).
   const double sign = ((j - i + 3) % 3 == 1) ? 1.0 : -1.0;
-  const double sb = std::clamp(sign * r(i, k), -1.0, 1.0);
-  const double b = std::asin(sb);
-  double a, c;
-  if (std::abs(sb) < 1.0 - 1e-12) {
-    a = std::atan2(-sign * r(j, k), r(k, k));
-    c = std::atan2(-sign * r(i, j), r(i, i));
-  } else {  // gimbal lock: everything into the first angle
-    c = 0.0;
-    a = std::atan2(sign * r(k, j), r(j, j));
+  const double cos_b = std::hypot(r(j, k), r(k, k));
+  if (cos_b < kLock) {  // gimbal lock: everything into the first angle, c = 0
+    const double b = std::atan2(sign * r(i, k), cos_b);
+    return {std::atan2(sign * r(k, j), r(j, j)), b, 0.0};
   }
-  return {a, b, c};
+  const double a = std::atan2(-sign * r(j, k), r(k, k));
+  const Eigen::Matrix3d m = Elementary(i, a).transpose() * r;
+  return {a, std::atan2(sign * m(i, k), m(k, k)), std::atan2(sign * m(j, i), m(j, j))};
 }
 
 // Intrinsic R = R_i(a) R_j(b) R_i(c), j != i (proper Euler), middle angle in [0, pi]. With k the
 // third axis and s the sign of the permutation (i, j, k):
 //   R(i, i) = cos b, R(j, i) = sin a sin b, R(k, i) = -s cos a sin b,
-//   R(i, j) = sin b sin c, R(i, k) = s sin b cos c.
+// and M = R_i(a)^T R = R_j(b) R_i(c) has M(i, i) = cos b, M(k, i) = -s sin b, M(j, j) = cos c,
+// M(j, k) = -s sin c (the same construction as TaitBryan).
 Eigen::Vector3d ProperEuler(int i, int j, const Eigen::Matrix3d& r) {
   const int k = 3 - i - j;
   const double s = ((j - i + 3) % 3 == 1) ? 1.0 : -1.0;
-  const double cb = std::clamp(r(i, i), -1.0, 1.0);
-  const double b = std::acos(cb);
-  double a, c;
-  if (std::abs(cb) < 1.0 - 1e-12) {
-    a = std::atan2(r(j, i), -s * r(k, i));
-    c = std::atan2(r(i, j), s * r(i, k));
-  } else {
+  const double sin_b = std::hypot(r(j, i), r(k, i));
+  if (sin_b < kLock) {
     // b = 0: R = R_i(a + c); b = pi: R = R_i(a) R_j(pi) R_i(c). With c = 0 the j column is
     // R_i(a) e_j in both cases: R(j, j) = cos a, R(k, j) = s sin a.
-    c = 0.0;
-    a = std::atan2(s * r(k, j), r(j, j));
+    return {std::atan2(s * r(k, j), r(j, j)), std::atan2(sin_b, r(i, i)), 0.0};
   }
-  return {a, b, c};
+  const double a = std::atan2(r(j, i), -s * r(k, i));
+  const Eigen::Matrix3d m = Elementary(i, a).transpose() * r;
+  return {a, std::atan2(-s * m(k, i), m(i, i)), std::atan2(-s * m(j, k), m(j, j))};
 }
 
 }  // namespace

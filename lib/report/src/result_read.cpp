@@ -77,12 +77,37 @@ ResultRecord ParseResultJson(const std::string& text, const std::string& file, S
                                       ToString(setup) + ")");
     }
     r.camera_mount = PoseField(j.at(key), key, file);
+    const std::string target_key = setup == Setup::kEyeInHand ? "base_from_target" : "flange_from_target";
+    if (j.contains(target_key)) r.target_mount = PoseField(j.at(target_key), target_key, file);
   }
+  r.input = StringField(j, "input", "", file);
+  r.dataset = StringField(j, "dataset", "", file);
+  r.tool_version = StringField(j, "tool_version", "", file);
   return r;
 }
 
 ResultRecord ReadResultJson(const std::string& path, Setup setup, const std::string& fallback_method) {
   return ParseResultJson(io::ReadFileToString(path), path, setup, fallback_method);
+}
+
+}  // namespace handeye::report
+
+namespace handeye::report {
+
+ResultRecord ReadResultJsonInItsSetup(const std::string& path, const std::string& fallback_method) {
+  const std::string text = io::ReadFileToString(path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw io::IoError(path, "", std::string("not a result.json: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("setup") || !j.at("setup").is_string())
+    throw io::IoError(path, "", "not a result.json: no 'setup' (eye-in-hand or eye-to-hand)");
+  const std::string name = j.at("setup").get<std::string>();
+  const std::optional<Setup> setup = ParseSetup(name);
+  if (!setup) throw io::IoError(path, "", "'setup' is '" + name + "', expected eye-in-hand or eye-to-hand");
+  return ParseResultJson(text, path, *setup, fallback_method);
 }
 
 }  // namespace handeye::report

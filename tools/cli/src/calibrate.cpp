@@ -10,6 +10,7 @@
 #include "check.h"
 #include "commands.h"
 #include "common.h"
+#include "export.h"
 #include "handeye/cli/cli.h"
 #include "handeye/evaluation/compare.h"
 #include "handeye/evaluation/crossval.h"
@@ -36,6 +37,7 @@ struct CalibrateArgs {
   std::string pairs = "auto";   // tsai, park: MotionPairOptions::pairs
   ReprojectionFlags reprojection;
   bool no_check = false;  // skip the convention check (check.h)
+  ExportFlags exports;    // --export and the frame names (export.h)
 };
 
 nlohmann::json DetectionsJson(const evaluation::Observations& obs) {
@@ -76,7 +78,9 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   const std::vector<const MethodInfo*> methods = SelectMethods(args.method);
   // Flags first: a bad value is reported before any file is read.
   const ReprojectionOptions reprojection_options = args.reprojection.Apply("--method " + args.method, methods);
+  const std::vector<report::ExportFormat> export_formats = args.exports.Formats();
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
+  const report::ExportFrames export_frames = args.exports.Frames(dataset.setup);
   bool need_poses = false, need_points = false;
   for (const MethodInfo* m : methods) (m->input == MethodInput::kFixedPoints ? need_points : need_poses) = true;
   const bool point_files = dataset.samples_with_points > 0;
@@ -202,6 +206,8 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
       j["reprojection_options"] = report::ReprojectionOptionsToJson(solver_options.reprojection);
     io::WriteFileAtomic((dir / "result.json").string(), j.dump(2) + "\n");
     if (r.usable()) io::WriteFileAtomic((dir / pose_file).string(), io::FormatVispPoseYaml(r.camera_mount()));
+    WriteResultExports(dir.string(), r, dataset.setup, ran[i]->input == MethodInput::kFixedPoints, dataset.dir,
+                       export_formats, export_frames);
   }
   for (const NotRun& n : not_run) {
     const fs::path dir = fs::path(staged.path()) / n.method->name;
@@ -221,6 +227,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
 
   out << head.str() << table.str();
   out << "results written to " << fs::absolute(args.out).lexically_normal().string() << "\n";
+  out << ExportSummaryLine(export_formats, export_frames, results);
   return kExitOk;
 }
 
@@ -241,6 +248,8 @@ Runner AddCalibrate(CLI::App& app) {
   sub->add_option("--pairs", args->pairs, "tsai, park: motion pairs auto | consecutive | star | star+consecutive | all (auto: all up to 200 samples)");
   args->reprojection.Register(sub);
   args->noise.Register(sub);
+  args->exports.Register(sub, "Also write each usable result as urdf,ros2,json,matrix (any of them, or all) into "
+                              "OUT/<method>/ (docs/EXPORTS.md)");
   sub->add_flag("--no-check", args->no_check,
                 "Skip the convention check (robot pose reading and pairing against the target poses; handeye check)");
   return [args](std::ostream& out, std::ostream& err) { return Run(*args, out, err); };

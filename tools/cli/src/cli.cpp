@@ -32,6 +32,7 @@ int RunMain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   add(&AddRepeatability);
   add(&AddDetect);
   add(&AddCheck);
+  add(&AddExport);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -37,6 +37,7 @@ int RunSimulateJia2024(const std::string& out_dir, std::uint64_t seed, double no
                        std::ostream& out, const Jia2024Images* images = nullptr);
 Runner AddDetect(CLI::App& app);
 Runner AddCheck(CLI::App& app);
+Runner AddExport(CLI::App& app);
 
 const char* Version();
 

@@ -5,6 +5,7 @@
 // into a silent answer.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "handeye/geometry/pose.h"
@@ -20,6 +21,14 @@ struct ResultRecord {
   bool usable = false;
   // flange_from_cam (eye-in-hand) or base_from_cam (eye-to-hand); identity unless usable.
   Pose camera_mount = Pose::Identity();
+  // base_from_target (eye-in-hand) or flange_from_target (eye-to-hand), when the file has it (every
+  // usable result `handeye calibrate` writes does), checked as the camera mount.
+  std::optional<Pose> target_mount;
+  // "input" as written: "target poses", "corner pixels" or "fixed points" (whose target mount is
+  // the position of the lowest point id, its rotation not estimated); may be empty.
+  std::string input;
+  std::string dataset;       // "dataset" as written, may be empty
+  std::string tool_version;  // "tool_version" as written, may be empty
 };
 
 // Parses the text of a result.json. `file` names it in every error; `fallback_method` is used when
@@ -31,5 +40,8 @@ ResultRecord ParseResultJson(const std::string& text, const std::string& file, S
 // Reads `path` (io::ReadFileToString) and parses it.
 ResultRecord ReadResultJson(const std::string& path, Setup setup,
                             const std::string& fallback_method = "");
+// The same, in the setup the file says ("setup"; io::IoError when it is missing or unknown): for
+// readers that have no dataset to take the setup from (`handeye export`).
+ResultRecord ReadResultJsonInItsSetup(const std::string& path, const std::string& fallback_method = "");
 
 }  // namespace handeye::report
