@@ -91,6 +91,10 @@ std::map<std::string, CommandCase> Cases(const std::string& data, const std::str
   c["plan"] = {[=](const std::string& o) {
     return std::vector<std::string>{"plan", "--method", "grid", "--start", data + "/pose_fPe_1.yaml", "--out", o};
   }, false, true, false};
+  // export reads the results folder, not the dataset: the dataset is someone's folder to it
+  // (ExportIntoItsResultsIsRefused checks its own input).
+  c["export"] = {[=](const std::string& o) { return std::vector<std::string>{"export", "--result", results, "--out", o}; },
+                 false, false};
   c["repeatability"] = {[](const std::string& o) { return std::vector<std::string>{"repeatability", "--runs", "2", "--out", o}; },
                         false, false};
   c["simulate"] = {[](const std::string& o) { return std::vector<std::string>{"simulate", "--samples", "4", "--out", o}; },
@@ -142,6 +146,13 @@ TEST_F(OutputSafety, EveryCommandWithOutLeavesItsInputsAndOtherFoldersUntouched)
   }
   std::cout << "output safety: " << commands.size() << " commands, " << runs_ << " refused runs checked\n";
   RecordProperty("refused_runs", runs_);
+}
+
+TEST_F(OutputSafety, ExportIntoItsResultsIsRefused) {
+  for (const std::string& out : {results_, results_ + "/opencv-park", root_}) {
+    ExpectRefused({"export", "--result", results_, "--out", out});
+    ExpectRefused({"export", "--result", results_, "--out", out, "--force"});
+  }
 }
 
 TEST_F(OutputSafety, EveryCommandWithOutHasForce) {

@@ -31,6 +31,7 @@ void AddCommands(CLI::App& app, Runners* runners) {
   add(&AddRepeatability);
   add(&AddDetect);
   add(&AddCheck);
+  add(&AddExport);
 }
 
 // The position of the first byte of `text` that breaks UTF-8, or npos.

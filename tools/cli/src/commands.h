@@ -38,6 +38,7 @@ int RunSimulateJia2024(const OutputFlags& output, std::uint64_t seed, double noi
                        const Jia2024Images* images = nullptr);
 Runner AddDetect(CLI::App& app);
 Runner AddCheck(CLI::App& app);
+Runner AddExport(CLI::App& app);
 
 const char* Version();
 
