@@ -164,7 +164,7 @@ TEST_F(OutputSafety, EveryCommandWithOutHasForce) {
   }
 }
 
-// The cases of the issue that found this, one by one, with their messages.
+// Each case of docs/BAD_INPUT.md "Where the output goes", one by one, with its message.
 TEST_F(OutputSafety, CalibrateIntoItsDatasetIsRefusedAndTheDatasetKept) {
   ExpectRefused({"calibrate", "--dataset", data_, "--out", data_}, "is the folder " + data_ + " (--dataset)");
   ExpectRefused({"calibrate", "--dataset", data_, "--out", parent_}, "contains the folder " + data_ + " (--dataset)");
