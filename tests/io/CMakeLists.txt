@@ -13,3 +13,4 @@ handeye_add_test(NAME io/plausibility TIER fast SOURCES plausibility_test.cpp DE
 handeye_add_test(NAME io/fuzz_regressions TIER fast SOURCES fuzz_regressions_test.cpp DEPS handeye::io)
 handeye_add_test(NAME io/pose_source TIER fast SOURCES pose_source_test.cpp DEPS handeye::io
                  REAL_DATA PoseBlock.RealLayoutsDeclareTheirReading)
+handeye_add_test(NAME io/input_checks TIER fast SOURCES input_checks_test.cpp DEPS handeye::io)

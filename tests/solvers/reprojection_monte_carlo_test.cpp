@@ -79,15 +79,15 @@ TEST(ReprojectionMonteCarlo, OneSceneIsWithinItsReportedCovarianceAndItsCovarian
   ASSERT_GT(crb.rotation_rms_deg, 0.0);
   ASSERT_GT(crb.translation_rms_m, 0.0);
   SolverOptions exact;
-  exact.reprojection.robot_noise = false;
+  exact.reprojection->robot_noise = false;
   for (const SolverOptions& options : {SolverOptions{}, exact}) {
-    SCOPED_TRACE(options.reprojection.robot_noise ? "robot noise estimated" : "robot poses exact");
+    SCOPED_TRACE(options.reprojection->robot_noise ? "robot noise estimated" : "robot poses exact");
     const HandEyeResult r = SolveReprojection(data, options);
     ASSERT_TRUE(r.usable()) << r.message;
     ASSERT_TRUE(r.uncertainty.available) << r.uncertainty.message;
     const Eigen::Matrix<double, 6, 1> e = MountError(r.flange_from_cam, scene.flange_from_cam);
     EXPECT_LT(e.dot(r.uncertainty.covariance.ldlt().solve(e)), 22.46);
-    if (!options.reprojection.robot_noise) {
+    if (!options.reprojection->robot_noise) {
       EXPECT_NEAR(r.uncertainty.rotation_sigma_deg / crb.rotation_rms_deg, 1.0, 0.1);
       EXPECT_NEAR(r.uncertainty.translation_sigma_m / crb.translation_rms_m, 1.0, 0.1);
     }
@@ -125,7 +125,7 @@ TEST(ReprojectionMonteCarlo, ReachesTheFullBoardBoundAndReportsItsSpread) {
     // The same with the robot poses taken as exact (no robot pose noise in the model), which is
     // the exact likelihood of this simulation.
     SolverOptions exact;
-    exact.reprojection.robot_noise = false;
+    exact.reprojection->robot_noise = false;
     const HandEyeResult re = SolveReprojection(data, exact);
     ASSERT_TRUE(re.usable()) << "trial " << trial << ": " << re.message;
     ASSERT_TRUE(re.uncertainty.available) << re.uncertainty.message;

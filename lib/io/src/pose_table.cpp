@@ -5,13 +5,13 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
 #include "handeye/io/pose_source.h"
+#include "handeye/io/text_scan.h"
 #include "io_util.h"
 
 namespace handeye::io {
@@ -154,7 +154,7 @@ std::vector<PoseRecord> ReadTable(const std::string& dir, const PoseSourceSpec& 
                                   const PoseTolerances& tol) {
   const std::string key = std::string(BlockName(spec.role)) + ".table";
   const std::string file = internal::JoinPath(dir, spec.table);
-  std::vector<Row> rows = SplitRows(ReadFileToString(file), spec.delimiter);
+  std::vector<Row> rows = SplitRows(ReadInputFile(file, InputKind::kPoseTable), spec.delimiter);
   std::vector<std::string> names;
   if (!rows.empty() && spec.header.value_or(LooksLikeHeader(rows.front()))) {
     for (const Field& f : rows.front().fields) names.push_back(f.text);
@@ -219,17 +219,9 @@ std::vector<PoseRecord> ReadFiles(const std::string& dir, const PoseSourceSpec& 
   const std::string folder = slash == std::string::npos ? "" : spec.files.substr(0, slash);
   const std::string name = slash == std::string::npos ? spec.files : spec.files.substr(slash + 1);
   const std::size_t at = name.find("{id}");
-  std::string re;
-  auto quote = [](const std::string& s) {
-    std::string q;
-    for (char c : s) {
-      if (std::string(".^$|()[]{}*+?\\").find(c) != std::string::npos) q += '\\';
-      q += c;
-    }
-    return q;
-  };
-  re = "^" + quote(name.substr(0, at)) + "(\\d+)" + quote(name.substr(at + 4)) + "$";
-  const std::regex name_re(re);
+  if (at == std::string::npos)
+    throw IoError(internal::JoinPath(dir, "dataset.yaml"), "", "'" + key + "' '" + spec.files + "' needs {id} in its file name");
+  const std::string name_prefix = name.substr(0, at), name_suffix = name.substr(at + 4);
   const std::string folder_path = folder.empty() ? dir : internal::JoinPath(dir, folder);
   std::error_code ec;
   if (!fs::is_directory(folder_path, ec))
@@ -240,14 +232,13 @@ std::vector<PoseRecord> ReadFiles(const std::string& dir, const PoseSourceSpec& 
   std::map<unsigned long long, std::string> by_value;
   std::vector<PoseRecord> out;
   for (const std::string& f : found) {
-    std::smatch m;
-    if (!std::regex_match(f, m, name_re)) continue;
-    const std::string id = m[1].str();
+    std::string id;
+    if (!MatchNumbered(f, name_prefix, name_suffix, &id)) continue;
     const std::string file = internal::JoinPath(folder_path, f);
     if (id.size() > 18) throw IoError(file, id, "sample id has too many digits");
     const auto [it, inserted] = by_value.emplace(std::stoull(id), f);
     if (!inserted) throw IoError(file, id, "duplicate pose file id: " + f + " and " + it->second + " both give sample " + id);
-    std::vector<Row> rows = SplitRows(ReadFileToString(file, id), spec.delimiter);
+    std::vector<Row> rows = SplitRows(ReadInputFile(file, InputKind::kPoseTable, id), spec.delimiter);
     std::vector<std::string> names;
     if (!rows.empty() && spec.header.value_or(LooksLikeHeader(rows.front()))) {
       for (const Field& fl : rows.front().fields) names.push_back(fl.text);

@@ -1,5 +1,6 @@
 #include "handeye/io/pose_yaml.h"
 
+#include <cmath>
 #include <sstream>
 #include <vector>
 
@@ -9,8 +10,21 @@
 
 namespace handeye::io {
 
+void CheckThetaU(double x, double y, double z, const std::string& path, const std::string& sample_id) {
+  // theta-u is the rotation axis times an angle of at most pi (ViSP writes it so): a longer
+  // vector is not a rotation vector in radians, most often one in degrees.
+  const double angle = Eigen::Vector3d(x, y, z).stableNorm();
+  if (angle > kMaxRotationVectorNormRad) {
+    std::ostringstream os;
+    os << "the rotation vector (tux, tuy, tuz) = (" << x << ", " << y << ", " << z << ") has length " << angle
+       << ", more than pi: theta-u holds an angle of at most pi radians. If these are degrees, the angle is "
+       << angle * M_PI / 180.0 << " rad: write radians";
+    throw IoError(path, sample_id, os.str());
+  }
+}
+
 std::vector<double> ReadVispPoseValues(const std::string& path, const std::string& sample_id) {
-  const YAML::Node root = internal::LoadYamlFile(path, sample_id);
+  const YAML::Node root = internal::LoadYamlFile(path, InputKind::kPoseYaml, sample_id);
   if (!root.IsMap()) {
     throw IoError(path, sample_id, "expected a vpPoseVector map with 'rows', 'cols' and 'data'");
   }
@@ -52,6 +66,7 @@ std::vector<double> ReadVispPoseValues(const std::string& path, const std::strin
 
 Pose ReadVispPoseYaml(const std::string& path, const std::string& sample_id) {
   const std::vector<double> v = ReadVispPoseValues(path, sample_id);
+  CheckThetaU(v[3], v[4], v[5], path, sample_id);
   return MakePose(ExpSO3(Eigen::Vector3d(v[3], v[4], v[5])), Eigen::Vector3d(v[0], v[1], v[2]));
 }
 

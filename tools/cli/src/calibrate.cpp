@@ -10,6 +10,7 @@
 #include "check.h"
 #include "commands.h"
 #include "common.h"
+#include "export.h"
 #include "handeye/cli/cli.h"
 #include "handeye/evaluation/compare.h"
 #include "handeye/evaluation/crossval.h"
@@ -26,7 +27,7 @@ namespace {
 struct CalibrateArgs {
   DatasetFlags data;
   std::string method = "all";
-  std::string out;
+  OutputFlags output;
   std::string intrinsics;
   bool calibrate_intrinsics = false;
   bool from_images = false;
@@ -36,6 +37,7 @@ struct CalibrateArgs {
   std::string pairs = "auto";   // tsai, park: MotionPairOptions::pairs
   ReprojectionFlags reprojection;
   bool no_check = false;  // skip the convention check (check.h)
+  ExportFlags exports;    // --export and the frame names (export.h)
 };
 
 nlohmann::json DetectionsJson(const evaluation::Observations& obs) {
@@ -76,7 +78,13 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   const std::vector<const MethodInfo*> methods = SelectMethods(args.method);
   // Flags first: a bad value is reported before any file is read.
   const ReprojectionOptions reprojection_options = args.reprojection.Apply("--method " + args.method, methods);
+  const std::vector<report::ExportFormat> export_formats = args.exports.Formats();
+  RunInputs inputs_read;
+  inputs_read.AddFolder(args.data.dataset, "--dataset");
+  if (!args.intrinsics.empty()) inputs_read.AddFile(args.intrinsics, "--intrinsics");
+  CheckFolderOutput(args.output, inputs_read);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
+  const report::ExportFrames export_frames = args.exports.Frames(dataset.setup);
   bool need_poses = false, need_points = false;
   for (const MethodInfo* m : methods) (m->input == MethodInput::kFixedPoints ? need_points : need_poses) = true;
   const bool point_files = dataset.samples_with_points > 0;
@@ -109,7 +117,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
 
   SolverOptions solver_options;
   solver_options.setup = dataset.setup;
-  if (!ParseMotionPairs(args.pairs, &solver_options.motion_pairs.pairs))
+  if (!ParseMotionPairs(args.pairs, &solver_options.motion_pairs->pairs))
     throw InputError("--pairs " + args.pairs + ": expected auto, consecutive, star, star+consecutive or all");
   solver_options.reprojection = reprojection_options;
   args.noise.Apply(obs && obs->camera ? obs->camera : dataset.camera, &solver_options);
@@ -183,7 +191,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   }
   for (const NotRun& n : not_run) table << "not run: " << n.method->name << ": " << n.reason << "\n";
 
-  StagedDir staged(args.out);
+  OutputFolder staged(args.output, inputs_read);
   namespace fs = std::filesystem;
   const char* pose_file = dataset.setup == Setup::kEyeInHand ? "eMc.yaml" : "rMc.yaml";
   for (std::size_t i = 0; i < results.size(); ++i) {
@@ -199,9 +207,11 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
                                                             : "fixed points";
     if (spreads[i]) j["point_spread"] = PointSpreadJson(*spreads[i]);
     if (ran[i]->input == MethodInput::kCorners)
-      j["reprojection_options"] = report::ReprojectionOptionsToJson(solver_options.reprojection);
+      j["reprojection_options"] = report::ReprojectionOptionsToJson(*solver_options.reprojection);
     io::WriteFileAtomic((dir / "result.json").string(), j.dump(2) + "\n");
     if (r.usable()) io::WriteFileAtomic((dir / pose_file).string(), io::FormatVispPoseYaml(r.camera_mount()));
+    WriteResultExports(dir.string(), r, dataset.setup, ran[i]->input == MethodInput::kFixedPoints, dataset.dir,
+                       export_formats, export_frames);
   }
   for (const NotRun& n : not_run) {
     const fs::path dir = fs::path(staged.path()) / n.method->name;
@@ -220,7 +230,8 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   staged.Commit();
 
   out << head.str() << table.str();
-  out << "results written to " << fs::absolute(args.out).lexically_normal().string() << "\n";
+  out << "results written to " << staged.target() << "\n";
+  out << ExportSummaryLine(export_formats, export_frames, results);
   return kExitOk;
 }
 
@@ -230,7 +241,7 @@ Runner AddCalibrate(CLI::App& app) {
   auto args = std::make_shared<CalibrateArgs>();
   CLI::App* sub = app.add_subcommand("calibrate", "Estimate the hand-eye transform with one or all methods");
   sub->add_option("--dataset", args->data.dataset, "Dataset folder (ViSP, ViSP 2025, RWHE, point files or jin3d layout)")->required();
-  sub->add_option("--out", args->out, "Output folder: OUT/<method>/result.json and eMc.yaml")->required();
+  args->output.Register(sub, "calibrate", "Output folder: OUT/<method>/result.json and eMc.yaml");
   sub->add_option("--method", args->method, "Method name, comma-separated list, or 'all' (see 'handeye methods')");
   args->data.Register(sub);
   sub->add_option("--intrinsics", args->intrinsics, "Camera intrinsics file (camera.xml or OpenCV YAML)");
@@ -241,6 +252,8 @@ Runner AddCalibrate(CLI::App& app) {
   sub->add_option("--pairs", args->pairs, "tsai, park: motion pairs auto | consecutive | star | star+consecutive | all (auto: all up to 200 samples)");
   args->reprojection.Register(sub);
   args->noise.Register(sub);
+  args->exports.Register(sub, "Also write each usable result as urdf,ros2,json,matrix (any of them, or all) into "
+                              "OUT/<method>/ (docs/EXPORTS.md)");
   sub->add_flag("--no-check", args->no_check,
                 "Skip the convention check (robot pose reading and pairing against the target poses; handeye check)");
   return [args](std::ostream& out, std::ostream& err) { return Run(*args, out, err); };
