@@ -95,7 +95,7 @@ TEST_F(ExportRejected, BadFlagsOfCalibrate) {
 
 TEST_F(ExportRejected, BadResults) {
   ExpectRejected({"export", "--result", root_ + "/nothing", "--out", out_}, {"--result", "not a folder"});
-  ExpectRejected({"export", "--result", out_, "--out", out_ + "/x"}, {"no result.json in it"});
+  ExpectRejected({"export", "--result", out_, "--out", root_ + "/elsewhere"}, {"no result.json in it"});
   ExpectRejected({"export", "--result", result_, "--method", "tsai", "--out", out_},
                  {"--method tsai: no result for it", "(there: grid, park)"});
   // grid cannot run on random stations: its result.json says not-run.

@@ -199,7 +199,7 @@ TEST_F(OutputSafety, AnUnrelatedNonEmptyFolderNeedsForce) {
 
 TEST_F(OutputSafety, AnEarlierOutputIsReplacedWholeAndAnEmptyFolderFilled) {
   ASSERT_EQ(RunCli({"calibrate", "--dataset", data_, "--method", "visp", "--out", results_}).code, 0);
-  EXPECT_EQ(test::ListFiles(results_), (std::vector<std::string>{"summary.txt", "visp/eMc.yaml", "visp/result.json"}));
+  EXPECT_EQ(test::ListFiles(results_), (std::vector<std::string>{"check.json", "summary.txt", "visp/eMc.yaml", "visp/result.json"}));
   const std::string empty = root_ + "/empty";
   fs::create_directories(empty);
   ASSERT_EQ(RunCli({"calibrate", "--dataset", data_, "--method", "visp", "--out", empty}).code, 0);

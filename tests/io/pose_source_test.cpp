@@ -13,6 +13,7 @@
 #include "handeye/io/manifest.h"
 #include "handeye/io/pose_presets.h"
 #include "handeye/io/pose_source.h"
+#include "handeye/io/pose_yaml.h"
 #include "handeye/test/datasets.h"
 #include "handeye/test/matchers.h"
 #include "handeye/test/seed.h"
@@ -254,13 +255,21 @@ TEST(PoseBlock, DirectionInvertsTheVispLayoutPoses) {
     if (e.path().filename().string().rfind("pose_", 0) == 0) std::filesystem::copy_file(e.path(), dir + "/" + e.path().filename().string());
   const Dataset plain = LoadDataset(dir);
   EXPECT_EQ(plain.robot_reading, PoseReading{});
+  // The files declared as the inverses they are not: the targets would be behind the camera.
   WriteText(dir + "/dataset.yaml", "robot_poses: {direction: flange_from_base}\ntarget_poses: {direction: target_from_cam}\n");
+  EXPECT_TRUE(MessageNames(CatchIoError([&] { LoadDataset(dir); }), "pose_cPo_", plain.samples.front().id, "behind the camera"));
+  // The files written as the inverses, and declared so: the same poses as the plain files.
+  for (const DatasetSample& s : plain.samples) {
+    WriteText(dir + "/pose_fPe_" + s.id + ".yaml", FormatVispPoseYaml(s.base_from_flange.inverse()));
+    WriteText(dir + "/pose_cPo_" + s.id + ".yaml", FormatVispPoseYaml(s.cam_from_target->inverse()));
+  }
   const Dataset inv = LoadDataset(dir);
   ASSERT_EQ(inv.samples.size(), plain.samples.size());
   EXPECT_TRUE(inv.robot_reading.inverted);
+  // Written with 17 significant digits and read back through exp/log of SO(3): a few ulp.
   for (std::size_t i = 0; i < inv.samples.size(); ++i) {
-    EXPECT_TRUE(handeye::test::IsNearPose(inv.samples[i].base_from_flange, plain.samples[i].base_from_flange.inverse(), 1e-15, 1e-15));
-    EXPECT_TRUE(handeye::test::IsNearPose(*inv.samples[i].cam_from_target, plain.samples[i].cam_from_target->inverse(), 1e-15, 1e-15));
+    EXPECT_TRUE(handeye::test::IsNearPose(inv.samples[i].base_from_flange, plain.samples[i].base_from_flange, 1e-14, 1e-14));
+    EXPECT_TRUE(handeye::test::IsNearPose(*inv.samples[i].cam_from_target, *plain.samples[i].cam_from_target, 1e-14, 1e-14));
   }
 }
 
@@ -268,11 +277,12 @@ TEST(PoseBlock, TargetPosesFromATable) {
   const std::string dir = MakeTableDataset("target_table", "  preset: ur\n  table: poses.txt\n", "0.4 0.1 0.3 0.1 0.2 0.3\n0.5 0.1 0.3 0.3 0.2 0.1\n");
   WriteText(dir + "/dataset.yaml", "robot_poses:\n  preset: ur\n  table: poses.txt\ntarget_poses:\n  preset: ros\n  table: board.csv\n"
                                    "  direction: target_from_cam\n");
-  WriteText(dir + "/board.csv", "x,y,z,qx,qy,qz,qw\n0.01,0.02,0.4,0,0,0,1\n0.02,0.02,0.4,0,0,1,0\n");
+  // target_from_cam: the camera 0.4 m behind the board (z = -0.4 in the board's frame).
+  WriteText(dir + "/board.csv", "x,y,z,qx,qy,qz,qw\n0.01,0.02,-0.4,0,0,0,1\n0.02,0.02,-0.4,0,0,1,0\n");
   const Dataset ds = LoadDataset(dir);
   ASSERT_TRUE(ds.samples[1].cam_from_target);
   EXPECT_TRUE(ds.target_from_manifest);
-  const Pose given = MakePose(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix(), {0.02, 0.02, 0.4});
+  const Pose given = MakePose(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix(), {0.02, 0.02, -0.4});
   EXPECT_TRUE(handeye::test::IsNearPose(*ds.samples[1].cam_from_target, given.inverse(), 1e-15, 1e-15));
 }
 
