@@ -167,6 +167,44 @@ TEST(Yang2025Scenario, OutliersHaveTheStatedSizeAndOnlyInTraining) {
               1e-15);
 }
 
+// OutlierScope::kOnePoint: the error of the stated size on exactly one point of each outlier
+// sample, every other point (of every sample) good, and outlier_points naming that point. The
+// draws before the outliers are the default scope's, so the views and the noise are the same.
+TEST(Yang2025Scenario, OnePointOutliersMoveOnePointOfTheSample) {
+  Yang2025Options o;
+  o.point_ids = AllCornerIds(o.board);
+  o.depth_noise_fraction = 0.0;
+  o.pixel_sigma_px = 0.0;
+  o.outlier_count = 3;
+  o.outlier_scope = OutlierScope::kOnePoint;
+  std::mt19937_64 rng(test::TestSeed()), rng_sample(test::TestSeed());
+  const Yang2025Scene scene = SynthesizeYang2025(o, rng);
+  o.outlier_scope = OutlierScope::kSample;
+  const Yang2025Scene whole = SynthesizeYang2025(o, rng_sample);
+  ASSERT_EQ(scene.train_true.size(), whole.train_true.size());
+  for (std::size_t i = 0; i < scene.train_true.size(); ++i)
+    EXPECT_EQ(scene.train_true[i].points.back().p_in_cam, whole.train_true[i].points.back().p_in_cam);
+  ASSERT_EQ(scene.outlier_ids.size(), 3u);
+  ASSERT_EQ(scene.outlier_points.size(), 3u);
+  EXPECT_EQ(whole.outlier_points.size(), 3u * o.point_ids.size());
+  const std::set<std::pair<std::string, int>> bad(scene.outlier_points.begin(),
+                                                  scene.outlier_points.end());
+  std::set<std::string> samples_hit;
+  for (std::size_t i = 0; i < scene.train.size(); ++i)
+    for (std::size_t k = 0; k < scene.train[i].points.size(); ++k) {
+      const PointObservation& p = scene.train[i].points[k];
+      const double e = (p.p_in_cam - scene.train_true[i].points[k].p_in_cam).norm();
+      if (bad.count({scene.train[i].id, p.point_id})) {
+        samples_hit.insert(scene.train[i].id);
+        EXPECT_GE(e, o.outlier_min_m - 1e-12);
+        EXPECT_LE(e, o.outlier_max_m + 1e-12);
+      } else {
+        EXPECT_LT(e, 1e-15) << scene.train[i].id << " point " << p.point_id;
+      }
+    }
+  EXPECT_EQ(samples_hit, std::set<std::string>(scene.outlier_ids.begin(), scene.outlier_ids.end()));
+}
+
 TEST(Yang2025Scenario, SameSeedSameScene) {
   const std::uint64_t seed = test::TestSeed();
   std::mt19937_64 a(seed), b(seed);

@@ -260,18 +260,28 @@ Yang2025Scene SynthesizeYang2025(const Yang2025Options& o, std::mt19937_64& rng)
   // Outliers: a partial Fisher-Yates shuffle picks outlier_count distinct training samples.
   std::vector<std::size_t> order(scene.train.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::vector<bool> is_outlier(order.size(), false);
+  // Per training sample: which of its points got the error (empty: none).
+  std::vector<std::vector<std::size_t>> hit(order.size());
   for (int k = 0; k < o.outlier_count; ++k) {
     const std::size_t pick = static_cast<std::size_t>(k) + UniformIndex(rng, order.size() - k);
     std::swap(order[k], order[pick]);
     // Sequenced draws (see DrawView): the size first, as both gcc and clang evaluated it.
     const double size = UniformReal(rng, o.outlier_min_m, o.outlier_max_m);
     const Eigen::Vector3d error = RandomUnitVector(rng) * size;
-    for (PointObservation& p : scene.train[order[k]].points) p.p_in_cam += error;
-    is_outlier[order[k]] = true;
+    std::vector<PointObservation>& points = scene.train[order[k]].points;
+    std::vector<std::size_t>& h = hit[order[k]];
+    if (o.outlier_scope == OutlierScope::kOnePoint)
+      h.push_back(UniformIndex(rng, points.size()));
+    else
+      for (std::size_t p = 0; p < points.size(); ++p) h.push_back(p);
+    for (std::size_t p : h) points[p].p_in_cam += error;
   }
-  for (std::size_t i = 0; i < scene.train.size(); ++i)
-    if (is_outlier[i]) scene.outlier_ids.push_back(scene.train[i].id);
+  for (std::size_t i = 0; i < scene.train.size(); ++i) {
+    if (hit[i].empty()) continue;
+    scene.outlier_ids.push_back(scene.train[i].id);
+    for (std::size_t p : hit[i])
+      scene.outlier_points.push_back({scene.train[i].id, scene.train[i].points[p].point_id});
+  }
   return scene;
 }
 

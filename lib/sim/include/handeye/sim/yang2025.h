@@ -9,10 +9,11 @@
 //   depth:   z = z_true + sigma_z * n,  sigma_z = depth_noise_fraction * z_true * (z_true / 0.5 m)
 //            (a fraction of the range at 0.5 m, growing with the range squared, like stereo depth);
 //   pixels:  u = u_true + pixel_sigma_px * n (same for v), every corner of the board independently;
-//   outliers ("lighting" samples): outlier_count training samples, chosen uniformly without
-//            replacement, get one gross error added to every measured point of the sample:
-//            a uniformly random direction times a magnitude uniform in
-//            [outlier_min_m, outlier_max_m].
+//   outliers: outlier_count training samples, chosen uniformly without replacement, get one
+//            gross error, a uniformly random direction times a magnitude uniform in
+//            [outlier_min_m, outlier_max_m], added to every measured point of the sample
+//            (OutlierScope::kSample: "lighting", a wrong depth frame or pose) or to one of its
+//            points chosen uniformly (kOnePoint: a corner whose depth or pixel is wrong).
 // The target pose cam_from_target of each sample is what a PnP on the same noisy pixels of all
 // corners returns, to first order: the true pose perturbed by the Gauss-Newton step of the pixel
 // noise (no depth, so the outlier error is not in it).
@@ -49,6 +50,12 @@ Pose Yang2025FlangeFromCam();
 Pose Yang2025BaseFromTarget();
 // Every inner-corner id of `board`: 0 .. cols*rows-1.
 std::vector<int> AllCornerIds(const BoardSpec& board);
+
+// Where the gross error of an outlier sample goes (Yang2025Options::outlier_scope).
+enum class OutlierScope {
+  kSample,    // every measured point of the sample, the same error
+  kOnePoint,  // one measured point of the sample, chosen uniformly; the others stay good
+};
 
 struct Yang2025Options {
   // 20 training images (seed 000 section 5.2) and 20 more for evaluation.
@@ -92,10 +99,12 @@ struct Yang2025Options {
   double depth_noise_fraction = 0.005;
   // Corner detection noise, pixels, 1 sigma per coordinate (Harris + subpixel refinement).
   double pixel_sigma_px = 0.3;
-  // Gross errors on P_C of whole training samples (test samples never get one).
+  // Gross errors on P_C of training samples (test samples never get one): how many samples, the
+  // range of the error's size, and whether it moves all the sample's points or one of them.
   int outlier_count = 2;
   double outlier_min_m = 0.005;
   double outlier_max_m = 0.015;
+  OutlierScope outlier_scope = OutlierScope::kSample;
 };
 
 struct Yang2025Scene {
@@ -115,6 +124,9 @@ struct Yang2025Scene {
   std::vector<std::vector<Eigen::Vector2d>> test_corners_px;
   // Ids of the training samples that got a gross error, in the order of `train`.
   std::vector<std::string> outlier_ids;
+  // Every observation that got the gross error, (sample id, point id), in the order of `train`:
+  // all the points of each outlier sample (kSample) or the one point (kOnePoint).
+  std::vector<std::pair<std::string, int>> outlier_points;
   // Ground truth.
   Pose flange_from_cam = Pose::Identity();
   Pose base_from_target = Pose::Identity();
@@ -127,7 +139,8 @@ void ValidateYang2025Options(const Yang2025Options& options);
 
 // Draws the scene: per training sample, then per test sample: the view (rejection sampled), then
 // per board corner two pixel normals and one depth normal (drawn for every corner, so the noise of
-// one corner does not depend on which ids are measured), then the outliers. A zero sigma still
+// one corner does not depend on which ids are measured), then the outliers (per outlier sample:
+// the sample, the size, the direction and, for kOnePoint only, the point). A zero sigma still
 // draws, so for one generator state the noise scales linearly with the sigmas.
 Yang2025Scene SynthesizeYang2025(const Yang2025Options& options, std::mt19937_64& rng);
 
