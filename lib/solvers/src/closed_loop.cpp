@@ -1,6 +1,6 @@
 // closed-loop (docs/METHOD_YANG2025.md): the order-free joint linear solve, the noise-weighted LM
-// on SO(3), the leave-one-out chi-square screening, and the check of the point noise model
-// against the residuals, as the named steps of one small class.
+// on SO(3), the leave-one-out chi-square screening of every observation and of every sample, and
+// the check of the point noise model against the residuals, as the named steps of one small class.
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -13,6 +13,7 @@
 #include "handeye/solvers/validate.h"
 #include "point_noise_model.h"
 #include "point_problem.h"
+#include "point_screening.h"
 #include "point_uncertainty.h"
 #include "shared_error.h"
 
@@ -39,11 +40,13 @@ const char* WeightingName(NoiseWeighting w) {
 constexpr std::size_t kMinAccepted = 5;
 
 // Every sample's leave-one-out chi-square in one screening iteration, and the robust location and
-// scale (median, 1.4826 MAD) of the statistics per dof of the tested samples in the fit.
+// scale (median, 1.4826 MAD) of the statistics per dof of the tested samples in the fit; with
+// samples of several points, every observation's too (`points`).
 struct SampleStatistics {
   std::vector<double> stat, threshold;
   std::vector<int> dof;
   double median = 0.0, robust_sigma = 0.0;
+  point_problem::PointLevel points;
 
   double RobustZ(std::size_t i) const {
     const double v = stat[i] / dof[i];
@@ -85,9 +88,18 @@ class ClosedLoop {
         options_(options),
         fp_(options.fixed_point),
         model_(options),
-        in_(samples.size(), true) {
+        in_(samples.size(), true),
+        clean_(samples) {
     result_.method = "closed-loop";
     result_.setup = options.setup;
+    std::size_t observations = 0;
+    for (const FixedPointSample& s : samples) {
+      point_in_.emplace_back(s.points.size(), true);
+      observations += s.points.size();
+      screen_points_ = screen_points_ || (fp_.screen_points && s.points.size() >= 3);
+    }
+    if (screen_points_) point_threshold_ =
+        point_problem::PointThreshold(fp_.outlier_false_alarm, observations);
   }
 
   HandEyeResult Solve();
@@ -103,8 +115,20 @@ class ClosedLoop {
   // changes. With allow_removal false it only re-admits. False when a refit is degenerate.
   bool Screen(bool allow_removal);
   SampleStatistics Measure(std::map<int, double>* threshold_cache) const;
-  // One screening iteration: records it in result_ and applies it; true when a sample changed.
+  // The point-level statistics of every observation of the samples in the fit, into s->points.
+  void MeasurePoints(const std::vector<std::vector<double>>& clean_stats,
+                     SampleStatistics* s) const;
+  // A sample in the fit with points the point test flags is tested on its other points: a bad
+  // depth or pixel is the point test's, and the sample test asks whether the rest of the sample
+  // (its pose) is wrong too.
+  void LeaveOutFlaggedPoints(SampleStatistics* s) const;
+  // One screening iteration: records it in result_ and applies it; true when a sample or an
+  // observation changed. Every observation is tested, then every sample on its observations the
+  // point test does not flag; an iteration that removes a sample changes no observation.
   bool ScreeningStep(bool allow_removal, std::map<int, double>* threshold_cache);
+  bool PointStep(const SampleStatistics& s, bool allow_removal, ScreeningIteration* record);
+  // clean_: the input samples without the observations removed (point_in_).
+  void UpdateClean();
   // The noise model in use (model_) with the squared levels theta.
   void UseLevels(const Eigen::Vector3d& theta);
   // The levels of one weighting at its own fit, from theta (updated): kFitted all three by
@@ -123,6 +147,14 @@ class ClosedLoop {
   const FixedPointOptions& fp_;
   SolverOptions model_;   // the noise model in use: the configured one, or the levels fitted
   std::vector<bool> in_;  // per sample: in the fit
+  // Per sample and point (index in its points): in the fit when the sample is. clean_ holds the
+  // samples with only those points, which every fit, test and report of the method uses.
+  std::vector<std::vector<bool>> point_in_;
+  std::vector<FixedPointSample> clean_;
+  // Whether the observations are screened one by one (some sample has three points or more), and
+  // their threshold.
+  bool screen_points_ = false;
+  double point_threshold_ = 0.0;
   Pose x_ = Pose::Identity();
   Problem problem_;
   FitResult fit_;
@@ -144,7 +176,7 @@ std::vector<std::size_t> ClosedLoop::Accepted() const {
 }
 
 bool ClosedLoop::Refit() {
-  problem_ = point_problem::BuildProblem(samples_, Accepted(), model_);
+  problem_ = point_problem::BuildProblem(clean_, Accepted(), model_);
   fit_ = point_problem::Fit(problem_, point_problem::InitialState(problem_, x_), fp_);
   total_iterations_ += fit_.iterations;
   if (fit_.status == SolveStatus::kDegenerate) return false;
@@ -159,19 +191,32 @@ SampleStatistics ClosedLoop::Measure(std::map<int, double>* threshold_cache) con
   s.threshold.assign(n, 0.0);
   s.dof.assign(n, 0);
   std::vector<double> per_dof;  // stat / dof of the tested samples in the fit
+  std::vector<std::vector<double>> clean_stats(screen_points_ ? n : 0);
   for (std::size_t i = 0; i < n; ++i) {
     // Leave-one-out by deletion diagnostics on the current fit (no refit per sample); a sample
-    // without which X is not determined cannot be tested (dof stays 0).
-    if (!point_problem::DeletionChiSquare(samples_, i, in_[i], problem_, fit_, model_, &s.stat[i],
-                                          &s.dof[i])) {
+    // without which X is not determined cannot be tested (dof stays 0). Its points' own
+    // statistics come from the same pass.
+    std::vector<double>* point_stats = screen_points_ && in_[i] ? &clean_stats[i] : nullptr;
+    if (!point_problem::DeletionChiSquare(clean_, i, in_[i], problem_, fit_, model_, &s.stat[i],
+                                          &s.dof[i], point_stats)) {
       s.stat[i] = 0.0;
       s.dof[i] = 0;
     }
+  }
+  if (screen_points_) {
+    MeasurePoints(clean_stats, &s);
+    LeaveOutFlaggedPoints(&s);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    // The level per sample is outlier_false_alarm over the sample's points: a false alarm costs
+    // every point of the sample, so a good sample loses outlier_false_alarm good observations on
+    // average whatever its size (one point: the level itself).
     auto cached = threshold_cache->find(s.dof[i]);
     if (cached == threshold_cache->end())
       cached = threshold_cache
                    ->emplace(s.dof[i], s.dof[i] > 0
-                                           ? ChiSquareQuantile(s.dof[i], fp_.outlier_false_alarm)
+                                           ? ChiSquareQuantile(s.dof[i], fp_.outlier_false_alarm /
+                                                                             (s.dof[i] / 3))
                                            : 0.0)
                    .first;
     s.threshold[i] = cached->second;
@@ -184,15 +229,96 @@ SampleStatistics ClosedLoop::Measure(std::map<int, double>* threshold_cache) con
   return s;
 }
 
+void ClosedLoop::LeaveOutFlaggedPoints(SampleStatistics* s) const {
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    if (!in_[i]) continue;
+    const std::vector<std::size_t> flagged =
+        point_problem::FlaggedPoints(s->points, i, point_in_[i], fp_.point_robust_z);
+    if (flagged.empty()) continue;
+    // The flagged points by their index in clean_[i].points.
+    std::vector<bool> skip_input(samples_[i].points.size(), false), skip;
+    for (std::size_t j : flagged) skip_input[j] = true;
+    for (std::size_t j = 0; j < samples_[i].points.size(); ++j)
+      if (point_in_[i][j]) skip.push_back(skip_input[j]);
+    if (!point_problem::DeletionChiSquare(clean_, i, true, problem_, fit_, model_, &s->stat[i],
+                                          &s->dof[i], nullptr, &skip)) {
+      s->stat[i] = 0.0;
+      s->dof[i] = 0;
+    }
+  }
+}
+
+void ClosedLoop::MeasurePoints(const std::vector<std::vector<double>>& clean_stats,
+                               SampleStatistics* s) const {
+  point_problem::PointLevel& level = s->points;
+  level.threshold = point_threshold_;
+  level.stat.resize(samples_.size());
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    const std::vector<PointObservation>& points = samples_[i].points;
+    level.stat[i].assign(points.size(), -1.0);
+    if (!in_[i]) continue;
+    // The points in the fit, in clean_ order, then the removed ones against the fit.
+    std::size_t k = 0;
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      level.stat[i][j] =
+          point_in_[i][j] ? clean_stats[i][k++]
+                          : point_problem::OutOfFitPointChiSquare(samples_[i], i, points[j],
+                                                                  problem_, fit_, model_);
+      if (level.stat[i][j] >= 0.0) ++level.tested;
+    }
+  }
+  level.Summarise(point_in_);
+}
+
+void ClosedLoop::UpdateClean() {
+  for (std::size_t i = 0; i < samples_.size(); ++i) {
+    clean_[i].points.clear();
+    for (std::size_t j = 0; j < samples_[i].points.size(); ++j)
+      if (point_in_[i][j]) clean_[i].points.push_back(samples_[i].points[j]);
+  }
+}
+
+bool ClosedLoop::PointStep(const SampleStatistics& s, bool allow_removal,
+                           ScreeningIteration* record) {
+  const point_problem::PointLevel& level = s.points;
+  const point_problem::PointChanges changes = point_problem::DecidePoints(
+      level, samples_, in_, point_in_, allow_removal, fp_.point_robust_z);
+  if (changes.empty()) return false;
+  auto screened = [&](std::size_t i, std::size_t j) {
+    ScreenedPoint p;
+    p.sample_id = samples_[i].id;
+    p.point_id = samples_[i].points[j].point_id;
+    p.statistic = level.stat[i][j];
+    p.threshold = level.threshold;
+    p.robust_z = level.RobustZ(i, j);
+    return p;
+  };
+  for (const auto& [i, j] : changes.removed) {
+    ScreenedPoint p = screened(i, j);
+    std::ostringstream why;
+    why << "chi-square screening iteration " << result_.screening.size() + 1
+        << ": point deletion chi2 = " << p.statistic << " > " << p.threshold
+        << " (3 dof, false-alarm rate " << fp_.outlier_false_alarm << " over the observations)";
+    if (fp_.point_robust_z > 0.0)
+      why << ", robust z among the sample's points " << p.robust_z << " > " << fp_.point_robust_z;
+    p.reason = why.str();
+    record->removed_points.push_back(p);
+    point_in_[i][j] = false;
+  }
+  for (const auto& [i, j] : changes.readmitted) {
+    record->readmitted_points.push_back(screened(i, j));
+    point_in_[i][j] = true;
+  }
+  UpdateClean();
+  return true;
+}
+
 bool ClosedLoop::ScreeningStep(bool allow_removal, std::map<int, double>* threshold_cache) {
   const std::size_t n = samples_.size();
   const std::size_t accepted = Accepted().size();
   const SampleStatistics s = Measure(threshold_cache);
   ScreeningIteration record;
   record.rule = "chi-square";
-  double worst_excess = 0.0;
-  std::size_t worst = n;
-  std::vector<std::size_t> readmit;
   for (std::size_t i = 0; i < n; ++i) {
     ScreeningSample ss;
     ss.id = samples_[i].id;
@@ -202,6 +328,11 @@ bool ClosedLoop::ScreeningStep(bool allow_removal, std::map<int, double>* thresh
     ss.threshold = s.threshold[i];
     ss.accepted = in_[i];
     record.samples.push_back(ss);
+  }
+  double worst_excess = 0.0;
+  std::size_t worst = n;
+  std::vector<std::size_t> readmit;
+  for (std::size_t i = 0; i < n; ++i) {
     if (s.dof[i] == 0) continue;
     const bool outlying = s.Outlying(i, fp_.sample_robust_z);
     if (allow_removal && in_[i] && outlying && s.stat[i] / s.threshold[i] > worst_excess) {
@@ -225,12 +356,20 @@ bool ClosedLoop::ScreeningStep(bool allow_removal, std::map<int, double>* thresh
     record.removed.push_back({samples_[worst].id, why.str()});
     in_[worst] = false;
   }
+  // The observations change only when no sample is removed: a sample whose pose is wrong moves
+  // the fit, and with it every other sample's points.
+  if (screen_points_) {
+    record.point_threshold = s.points.threshold;
+    record.points_tested = s.points.tested;
+    if (worst == n) PointStep(s, allow_removal, &record);
+  }
   for (std::size_t i : readmit) {
     record.readmitted.push_back(samples_[i].id);
     in_[i] = true;
   }
   result_.screening.push_back(record);
-  return !record.removed.empty() || !record.readmitted.empty();
+  return !record.removed.empty() || !record.readmitted.empty() ||
+         !record.removed_points.empty() || !record.readmitted_points.empty();
 }
 
 bool ClosedLoop::Screen(bool allow_removal) {
@@ -308,7 +447,7 @@ bool ClosedLoop::ReplaceNoiseModel(const Eigen::Vector3d& theta_fitted, std::str
     if (!Levels(kind, &t)) continue;
     theta_of[kind] = t;
     UseLevels(t);
-    const double e = point_problem::InnerPredictionError(samples_, Accepted(), x_start, model_,
+    const double e = point_problem::InnerPredictionError(clean_, Accepted(), x_start, model_,
                                                          &per_sample[kind]);
     nm.candidates.emplace_back(WeightingName(kind), e);
     kinds.push_back(kind);
@@ -338,7 +477,8 @@ bool ClosedLoop::ReplaceNoiseModel(const Eigen::Vector3d& theta_fitted, std::str
   bool ok = Refit() && Screen(false);
   bool readmitted = false;
   for (std::size_t r = rounds_before; r < result_.screening.size(); ++r)
-    readmitted = readmitted || !result_.screening[r].readmitted.empty();
+    readmitted = readmitted || !result_.screening[r].readmitted.empty() ||
+                 !result_.screening[r].readmitted_points.empty();
   if (ok && readmitted) {
     ok = Levels(best, &theta);
     if (ok) {
@@ -366,13 +506,26 @@ HandEyeResult ClosedLoop::Finish(const std::string& model_note) {
         if (rej.id == samples_[i].id) reason = rej.reason;
     result_.rejected.push_back({samples_[i].id, reason});
   }
+  // The observations left out of the samples kept, each with its last removal.
+  std::map<std::pair<std::string, int>, ScreenedPoint> last_removal;
+  for (const ScreeningIteration& r : result_.screening)
+    for (const ScreenedPoint& p : r.removed_points) last_removal[{p.sample_id, p.point_id}] = p;
+  for (std::size_t i : accepted)
+    for (std::size_t j = 0; j < samples_[i].points.size(); ++j)
+      if (!point_in_[i][j])
+        result_.rejected_points.push_back(
+            last_removal[{samples_[i].id, samples_[i].points[j].point_id}]);
+  std::string points_note;
+  if (!result_.rejected_points.empty())
+    points_note = ", " + std::to_string(result_.rejected_points.size()) + " observation" +
+                  (result_.rejected_points.size() == 1 ? "" : "s") + " left out";
   result_.iterations = total_iterations_;
   result_.elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  FinishFixedPointResult(samples_, accepted, x_, fit_.status,
+  FinishFixedPointResult(clean_, accepted, x_, fit_.status,
                          "closed-loop: " + std::to_string(accepted.size()) + " of " +
-                             std::to_string(samples_.size()) + " samples, weighted LM on SO(3)" +
-                             model_note,
+                             std::to_string(samples_.size()) + " samples" + points_note +
+                             ", weighted LM on SO(3)" + model_note,
                          options_, &result_);
   if (result_.usable())
     point_problem::FillUncertainty(problem_, fit_, "x the noise model", 1.0, &result_,

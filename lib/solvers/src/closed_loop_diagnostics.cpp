@@ -22,9 +22,12 @@ namespace handeye::point_problem {
 // fit without the sample does not determine X (the sample cannot be tested).
 bool DeletionChiSquare(const std::vector<FixedPointSample>& samples, std::size_t i, bool in_fit,
                        const Problem& fit_problem, const FitResult& fit,
-                       const SolverOptions& options, double* stat, int* dof) {
+                       const SolverOptions& options, double* stat, int* dof,
+                       std::vector<double>* point_stats, const std::vector<bool>* skip) {
   *stat = 0.0;
   *dof = 0;
+  if (point_stats) point_stats->assign(samples[i].points.size(), -1.0);
+  std::size_t index = 0;
   const double sign = in_fit ? -1.0 : 1.0;
   double ee = 0.0;
   Eigen::Matrix<double, 6, 6> s = fit.schur;
@@ -34,6 +37,8 @@ bool DeletionChiSquare(const std::vector<FixedPointSample>& samples, std::size_t
   Eigen::Matrix3d j_p;
   int used = 0;
   for (const PointObservation& p : samples[i].points) {
+    const std::size_t point = index++;
+    if (skip && (*skip)[point]) continue;
     const auto it = fit_problem.slots.find(p.point_id);
     if (it == fit_problem.slots.end()) continue;
     const Observation o = MakeObservation(samples[i], i, it->second, p.p_in_cam, options);
@@ -41,6 +46,7 @@ bool DeletionChiSquare(const std::vector<FixedPointSample>& samples, std::size_t
     const Eigen::Vector3d pred = Predict(o, fit.state);
     const Eigen::Vector3d e = o.whiten * (pred - o.p_in_cam);
     ObservationJacobian(o, fit.state, pred, &j_x, &j_p);
+    if (point_stats) (*point_stats)[point] = PointChiSquare(e, j_x, j_p, k, fit, in_fit);
     ee += e.squaredNorm();
     const Eigen::Matrix3d hpp = fit.hpp[k] + sign * (j_p.transpose() * j_p);
     const Eigen::Matrix<double, 6, 3> hxp = fit.hxp[k] + sign * (j_x.transpose() * j_p);
@@ -65,6 +71,39 @@ bool DeletionChiSquare(const std::vector<FixedPointSample>& samples, std::size_t
   *stat = ee - sign * q;
   *dof = 3 * used;
   return std::isfinite(*stat);
+}
+
+// The leverage of one observation, h = J H^-1 J^T with J = [J_x J_p] (its point's slot k) and the
+// block-arrow inverse of H: the X block S^-1, the point block Hpp^-1 + B^T S^-1 B and the coupling
+// -S^-1 B, B = Hxp Hpp^-1. So h = A S^-1 A^T + J_p Hpp^-1 J_p^T with A = J_x - J_p Hpp^-1 Hpx:
+// O(1) per observation. In the fit, (I - h)^-1 e is its deletion residual, whose covariance is
+// (I - h)^-1 (Woodbury, as for a sample): e^T (I - h)^-1 e is the predictive chi-square against
+// the fit without it, and its leverage keeps a good observation from looking good because the fit
+// used it. Out of the fit, the residual's predictive covariance is I + h.
+double PointChiSquare(const Eigen::Vector3d& e, const Eigen::Matrix<double, 3, 6>& j_x,
+                      const Eigen::Matrix3d& j_p, int slot, const FitResult& fit, bool in_fit) {
+  const Eigen::Matrix3d jp_hinv = j_p * fit.hpp_inv[slot];
+  const Eigen::Matrix<double, 3, 6> a = j_x - jp_hinv * fit.hxp[slot].transpose();
+  Eigen::Matrix3d m = a * fit.cov_xx * a.transpose() + jp_hinv * j_p.transpose();
+  m = in_fit ? Eigen::Matrix3d(Eigen::Matrix3d::Identity() - m)
+             : Eigen::Matrix3d(Eigen::Matrix3d::Identity() + m);
+  const Eigen::LLT<Eigen::Matrix3d> llt(m);
+  if (llt.info() != Eigen::Success) return -1.0;
+  const double t = e.dot(llt.solve(e));
+  return std::isfinite(t) ? t : -1.0;
+}
+
+double OutOfFitPointChiSquare(const FixedPointSample& sample, std::size_t i,
+                              const PointObservation& p, const Problem& fit_problem,
+                              const FitResult& fit, const SolverOptions& options) {
+  const auto it = fit_problem.slots.find(p.point_id);
+  if (it == fit_problem.slots.end()) return -1.0;
+  const Observation o = MakeObservation(sample, i, it->second, p.p_in_cam, options);
+  const Eigen::Vector3d pred = Predict(o, fit.state);
+  Eigen::Matrix<double, 3, 6> j_x;
+  Eigen::Matrix3d j_p;
+  ObservationJacobian(o, fit.state, pred, &j_x, &j_p);
+  return PointChiSquare(o.whiten * (pred - o.p_in_cam), j_x, j_p, o.slot, fit, false);
 }
 
 // 5-fold prediction error of the weighted fit (no screening) on the samples `indices` (index j of

@@ -66,6 +66,9 @@ bool FixedPointOptions::IsValid(std::string* why) const {
   } else if (!(sample_robust_z >= 0.0) || !std::isfinite(sample_robust_z)) {
     os << "sample_robust_z must be finite and >= 0 (0: the chi-square test alone), got "
        << sample_robust_z;
+  } else if (!(point_robust_z >= 0.0) || !std::isfinite(point_robust_z)) {
+    os << "point_robust_z must be finite and >= 0 (0: the chi-square test alone), got "
+       << point_robust_z;
   } else if (!(noise_model_false_alarm > 0.0 && noise_model_false_alarm < 0.5)) {
     os << "noise_model_false_alarm must be in (0, 0.5), got " << noise_model_false_alarm;
   } else if (!(noise_weighting_z >= 0.0) || !std::isfinite(noise_weighting_z)) {

@@ -7,6 +7,7 @@
 
 #include "handeye/geometry/pose.h"
 #include "handeye/geometry/setup.h"
+#include "handeye/solvers/closed_loop_screening.h"
 
 namespace handeye {
 
@@ -69,6 +70,14 @@ struct ScreeningIteration {
   double z_range_m = 0.0;
   std::vector<RejectedSample> removed;   // removed at this iteration, with why
   std::vector<std::string> readmitted;   // earlier removals accepted again at this iteration
+  // "chi-square" with samples of three points or more: the point-level test of this iteration
+  // (each sample's statistic above leaves out the points it flags; an iteration that removes a
+  // sample changes no observation). The threshold of every observation, how many were tested,
+  // and the observations removed and re-admitted.
+  double point_threshold = 0.0;
+  int points_tested = 0;
+  std::vector<ScreenedPoint> removed_points;
+  std::vector<ScreenedPoint> readmitted_points;
 };
 
 // 1-sigma uncertainty of the camera mount (docs/METHOD_REPROJECTION.md, "Uncertainty"): the
@@ -166,6 +175,9 @@ struct HandEyeResult {
   Pose flange_from_target = Pose::Identity();
   std::vector<SampleResidual> residuals;  // one per accepted sample, input order
   std::vector<RejectedSample> rejected;   // samples the solver did not use, with the reason
+  // Closed-loop: single observations it did not use in samples it kept (the point-level
+  // screening), with the statistic of their last removal.
+  std::vector<ScreenedPoint> rejected_points;
   std::vector<std::string> warnings;      // e.g. "Andreff is weak with few poses"
   int iterations = 0;                     // 0 for closed-form methods
   double elapsed_s = 0.0;
@@ -221,7 +233,18 @@ struct FixedPointOptions {
   // (Iglewicz and Hoaglin's 3.5), so that a noise the model underestimates for every sample does
   // not remove half of them. 0: the chi-square test alone.
   double sample_robust_z = 3.5;
-  // Upper bound on screening iterations (each removes at most one sample in closed-loop).
+  // Closed-loop, samples of three points or more: each observation is tested first, by its
+  // deletion chi-square (3 dof) against the chi-square quantile at outlier_false_alarm divided by
+  // the number of observations (Bonferroni: a calibration removes a good observation with about
+  // that probability). An observation above it is removed alone only when its statistic is also
+  // this many robust sigmas above the median of its own sample's points (a wrong depth or pixel
+  // stands out from the sample's other points; a wrong pose moves them all, and the sample test
+  // removes the sample), and only while fewer than half of the sample's points are removed. 0:
+  // the chi-square test alone. screen_points false: the sample test alone.
+  bool screen_points = true;
+  double point_robust_z = 3.5;
+  // Upper bound on screening iterations (each removes at most one sample in closed-loop, or
+  // observations only).
   int max_screening_iterations = 20;
   // Levenberg-Marquardt refinement: iteration limit and relative step tolerance.
   int max_lm_iterations = 100;
