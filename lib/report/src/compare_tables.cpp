@@ -25,6 +25,31 @@ std::string MdCell(const std::string& s) {
   return out;
 }
 
+// What each method's screening removed: samples, and single observations of the samples kept
+// (closed-loop's point test), the first 24 with their statistic; every one with its reason in
+// rejected.csv.
+void MdRemovals(const evaluation::DatasetComparison& d, std::ostringstream& md) {
+  constexpr std::size_t kListed = 24;
+  for (const evaluation::MethodRun& run : d.runs) {
+    const HandEyeResult& r = run.result;
+    if (!run.ran || (r.rejected.empty() && r.rejected_points.empty())) continue;
+    md << "Removed by " << run.method << ":";
+    if (!r.rejected.empty()) {
+      md << " sample" << (r.rejected.size() == 1 ? "" : "s");
+      for (std::size_t i = 0; i < r.rejected.size(); ++i) md << (i ? ", " : " ") << MdCell(r.rejected[i].id);
+      if (!r.rejected_points.empty()) md << ";";
+    }
+    if (!r.rejected_points.empty()) md << " observations (sample / point, deletion chi2 > threshold)";
+    for (std::size_t i = 0; i < r.rejected_points.size() && i < kListed; ++i) {
+      const ScreenedPoint& p = r.rejected_points[i];
+      md << (i ? ", " : " ") << MdCell(p.sample_id) << " / " << p.point_id << " (" << Num(p.statistic, 1) << " > "
+         << Num(p.threshold, 1) << ")";
+    }
+    if (r.rejected_points.size() > kListed) md << ", ... (" << r.rejected_points.size() << " in all)";
+    md << "\n\n";
+  }
+}
+
 }  // namespace
 
 void CheckExtras(const CompareReport& report) {
@@ -44,7 +69,7 @@ std::string MethodsCsv(const CompareReport& report) {
   out << "dataset,method,input,status,usable,t_x_mm,t_y_mm,t_z_mm,rotvec_x_deg,rotvec_y_deg,rotvec_z_deg,"
          "target_spread_mm,point_spread_mm,crossval_mm,truth_rotation_deg,truth_translation_mm,"
          "table2_mean_mm,table2_variance_mm2,sigma_rotation_deg,sigma_translation_mm,uncertainty,rejected,"
-         "screening_iterations,solver_ms,wall_ms,message\n";
+         "rejected_observations,screening_iterations,solver_ms,wall_ms,message\n";
   for (const evaluation::DatasetComparison& d : report.datasets) {
     for (const MethodRow& r : internal::MethodRows(d)) {
       out << Csv(r.dataset) << "," << r.method << "," << r.input << "," << r.status << "," << (r.usable ? 1 : 0);
@@ -56,7 +81,8 @@ std::string MethodsCsv(const CompareReport& report) {
         out << "," << (*v ? Num(**v, 6) : "");
       // Empty only when the method did not produce a mount; otherwise "computed" or "n/a: why".
       out << "," << (r.sigma_rotation_deg ? "computed" : Csv(r.uncertainty_note));
-      out << "," << r.rejected << "," << r.screening_iterations << "," << Num(r.solver_ms, 3) << ","
+      out << "," << r.rejected << "," << r.rejected_observations << "," << r.screening_iterations << ","
+          << Num(r.solver_ms, 3) << ","
           << Num(r.wall_ms, 3) << "," << Csv(r.message) << "\n";
     }
   }
@@ -105,13 +131,16 @@ std::string AgreementCsv(const CompareReport& report) {
 
 std::string RejectedCsv(const CompareReport& report) {
   std::ostringstream out;
-  out << "dataset,method,sample,stage,reason\n";
+  out << "dataset,method,sample,stage,reason,point_id,statistic,threshold\n";
   for (const evaluation::DatasetComparison& d : report.datasets)
     for (const evaluation::MethodRun& run : d.runs) {
       for (const RejectedSample& s : run.dropped_before_solving)
-        out << Csv(d.name) << "," << run.method << "," << Csv(s.id) << ",input," << Csv(s.reason) << "\n";
+        out << Csv(d.name) << "," << run.method << "," << Csv(s.id) << ",input," << Csv(s.reason) << ",,,\n";
       for (const RejectedSample& s : run.result.rejected)
-        out << Csv(d.name) << "," << run.method << "," << Csv(s.id) << ",solver," << Csv(s.reason) << "\n";
+        out << Csv(d.name) << "," << run.method << "," << Csv(s.id) << ",solver," << Csv(s.reason) << ",,,\n";
+      for (const ScreenedPoint& p : run.result.rejected_points)
+        out << Csv(d.name) << "," << run.method << "," << Csv(p.sample_id) << ",observation," << Csv(p.reason) << ","
+            << p.point_id << "," << Num(p.statistic, 6) << "," << Num(p.threshold, 6) << "\n";
     }
   return out.str();
 }
@@ -183,6 +212,7 @@ std::string MarkdownReport(const CompareReport& report, const std::vector<Plot>&
       }
     }
     md << "\n";
+    MdRemovals(d, md);
     // 1-sigma of P_B per fixed-point method (the first points; every point in point_uncertainty.csv).
     const std::vector<MethodRow> rows = internal::MethodRows(d);
     for (std::size_t k = 0; k < d.runs.size(); ++k) {

@@ -163,7 +163,7 @@ void DatasetSection(std::ostringstream& h, const evaluation::DatasetComparison& 
   }
   PointUncertaintySection(h, d, rows, stem);
 
-  // Rejected samples.
+  // Rejected samples and, beside them, the single observations of the samples kept.
   std::ostringstream rej;
   int n_rej = 0;
   for (const evaluation::MethodRun& run : d.runs) {
@@ -171,9 +171,13 @@ void DatasetSection(std::ostringstream& h, const evaluation::DatasetComparison& 
       rej << "<tr><td class=\"l\">" << Esc(run.method) << "</td><td class=\"l\">" << Esc(s.id) << "</td><td class=\"l\">input</td><td class=\"l\">" << Esc(s.reason) << "</td></tr>\n", ++n_rej;
     for (const RejectedSample& s : run.result.rejected)
       rej << "<tr><td class=\"l\">" << Esc(run.method) << "</td><td class=\"l\">" << Esc(s.id) << "</td><td class=\"l\">solver</td><td class=\"l\">" << Esc(s.reason) << "</td></tr>\n", ++n_rej;
+    // Closed-loop's point test.
+    for (const ScreenedPoint& p : run.result.rejected_points)
+      rej << "<tr><td class=\"l\">" << Esc(run.method) << "</td><td class=\"l\">" << Esc(p.sample_id) << ", point " << p.point_id
+          << "</td><td class=\"l\">observation</td><td class=\"l\">" << Esc(p.reason) << "</td></tr>\n", ++n_rej;
   }
-  h << "<h3>Rejected samples</h3>\n";
-  if (n_rej == 0) h << "<p class=\"note\">No method rejected a sample.</p>\n";
+  h << "<h3>Rejected samples and observations</h3>\n";
+  if (n_rej == 0) h << "<p class=\"note\">No method rejected a sample or an observation.</p>\n";
   else h << "<details open><summary>" << n_rej << " rejections</summary><table><tr><th class=\"l\">method</th><th class=\"l\">sample</th>"
             "<th class=\"l\">stage</th><th class=\"l\">reason</th></tr>\n" << rej.str() << "</table></details>\n";
 

@@ -62,6 +62,22 @@ nlohmann::json PointUncertaintyToJson(const std::vector<PointUncertainty>& point
   return out;
 }
 
+// Closed-loop's observations (one point of one sample) removed or re-admitted by its point test.
+nlohmann::json ScreenedPointsToJson(const std::vector<ScreenedPoint>& points) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const ScreenedPoint& p : points) {
+    nlohmann::json j = {{"sample", p.sample_id},
+                        {"point_id", p.point_id},
+                        {"statistic", p.statistic},
+                        {"dof", 3},
+                        {"threshold", p.threshold},
+                        {"robust_z", p.robust_z}};
+    if (!p.reason.empty()) j["reason"] = p.reason;
+    out.push_back(j);
+  }
+  return out;
+}
+
 nlohmann::json ScreeningToJson(const std::vector<ScreeningIteration>& iterations) {
   nlohmann::json out = nlohmann::json::array();
   for (std::size_t k = 0; k < iterations.size(); ++k) {
@@ -78,12 +94,19 @@ nlohmann::json ScreeningToJson(const std::vector<ScreeningIteration>& iterations
     }
     nlohmann::json removed = nlohmann::json::array();
     for (const RejectedSample& r : it.removed) removed.push_back({{"id", r.id}, {"reason", r.reason}});
-    out.push_back({{"iteration", k + 1},
-                   {"rule", it.rule},
-                   {"z_range_m", it.z_range_m},
-                   {"samples", samples},
-                   {"removed", removed},
-                   {"readmitted", it.readmitted}});
+    nlohmann::json j = {{"iteration", k + 1},
+                        {"rule", it.rule},
+                        {"z_range_m", it.z_range_m},
+                        {"samples", samples},
+                        {"removed", removed},
+                        {"readmitted", it.readmitted}};
+    if (it.points_tested > 0) {
+      j["point_threshold"] = it.point_threshold;
+      j["points_tested"] = it.points_tested;
+      j["removed_points"] = ScreenedPointsToJson(it.removed_points);
+      j["readmitted_points"] = ScreenedPointsToJson(it.readmitted_points);
+    }
+    out.push_back(j);
   }
   return out;
 }
@@ -152,6 +175,10 @@ nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
   for (const RejectedSample& s : r.rejected)
     rejected.push_back({{"id", s.id}, {"stage", "solver"}, {"reason", s.reason}});
   j["rejected"] = rejected;
+  // Observations left out of the samples kept (closed-loop's point test, when it ran).
+  bool points_screened = false;
+  for (const ScreeningIteration& it : r.screening) points_screened = points_screened || it.points_tested > 0;
+  if (points_screened) j["rejected_observations"] = ScreenedPointsToJson(r.rejected_points);
   j["warnings"] = r.warnings;
   j["screening"] = ScreeningToJson(r.screening);
   j["iterations"] = r.iterations;

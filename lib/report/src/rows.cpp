@@ -64,6 +64,7 @@ std::vector<MethodRow> MethodRows(const evaluation::DatasetComparison& d) {
     row.message = r.message;
     row.usable = r.usable();
     row.rejected = static_cast<int>(run.dropped_before_solving.size() + r.rejected.size());
+    row.rejected_observations = static_cast<int>(r.rejected_points.size());
     row.screening_iterations = static_cast<int>(r.screening.size());
     row.solver_ms = 1000.0 * r.elapsed_s;
     row.wall_ms = 1000.0 * run.wall_s;

@@ -27,6 +27,7 @@ struct MethodRow {
   std::string uncertainty_note;
   bool fixed_points = false;                 // input "fixed points": P_B has a 1-sigma (or says why not)
   int rejected = 0;                          // input + solver
+  int rejected_observations = 0;             // single observations of samples kept (closed-loop)
   int screening_iterations = 0;
   double solver_ms = 0.0, wall_ms = 0.0;
   std::vector<std::string> warnings;

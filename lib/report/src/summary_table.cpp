@@ -19,6 +19,33 @@ std::string Pad(const std::string& s, std::size_t width) {
   return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' ');
 }
 
+// What each screening removed: samples, and single observations of the samples kept
+// (closed-loop's point test), the first 24 with their statistic; the reasons are in each
+// result.json.
+std::string RemovalLines(const std::vector<HandEyeResult>& results) {
+  constexpr std::size_t kListed = 24;
+  std::ostringstream os;
+  for (const HandEyeResult& r : results) {
+    if (!r.rejected.empty()) {
+      os << "removed by " << r.method << ": sample" << (r.rejected.size() == 1 ? "" : "s");
+      for (std::size_t i = 0; i < r.rejected.size(); ++i) os << (i ? ", " : " ") << r.rejected[i].id;
+      os << "\n";
+    }
+    if (r.rejected_points.empty()) continue;
+    os << "observations removed by " << r.method << " (sample/point: deletion chi2 > threshold):";
+    for (std::size_t i = 0; i < r.rejected_points.size() && i < kListed; ++i) {
+      const ScreenedPoint& p = r.rejected_points[i];
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), " %s/%d: %.1f > %.1f", p.sample_id.c_str(), p.point_id,
+                    p.statistic, p.threshold);
+      os << (i ? "," : "") << buf;
+    }
+    if (r.rejected_points.size() > kListed) os << " ... (" << r.rejected_points.size() << " in all)";
+    os << "\n";
+  }
+  return os.str();
+}
+
 }  // namespace
 
 std::string FormatSummaryTable(const std::vector<HandEyeResult>& results,
@@ -87,6 +114,7 @@ std::string FormatSummaryTable(const std::vector<HandEyeResult>& results,
   }
   for (const HandEyeResult& r : results)
     for (const std::string& w : r.warnings) os << "warning (" << r.method << "): " << w << "\n";
+  os << RemovalLines(results);
   return os.str();
 }
 

@@ -22,8 +22,13 @@ struct RunContext {
 // "rotation_vector_rad": [...]}.
 nlohmann::json PoseToJson(const Pose& pose);
 // Every screening iteration (seed 000 Fig. 6 is drawn from it): per sample P_B, Z-scores or the
-// test statistic with its threshold, whether it was in the fit; removed ids and why.
+// test statistic with its threshold, whether it was in the fit; removed ids and why; and, when
+// closed-loop tested single observations, their threshold, how many, and those removed and
+// re-admitted.
 nlohmann::json ScreeningToJson(const std::vector<ScreeningIteration>& iterations);
+// Observations (sample id, point id) with their deletion chi-square, dof, threshold, robust z and,
+// for a removal, the reason.
+nlohmann::json ScreenedPointsToJson(const std::vector<ScreenedPoint>& points);
 // The camera mount's 1-sigma (degrees, millimetres, per axis) and 6x6 covariance when available;
 // {"available": false, "message": ...} otherwise.
 nlohmann::json UncertaintyToJson(const MountUncertainty& uncertainty);

@@ -12,8 +12,8 @@ namespace handeye::report {
 
 // Columns: method, status, camera-mount translation (mm) and rotation vector (deg), target spread
 // in the world frame (mean/max mm), error against truth when given, time. Failed methods show
-// their message. The 1-sigma of methods that report an uncertainty and the warnings follow the
-// table.
+// their message. The 1-sigma of methods that report an uncertainty, the warnings, and the samples
+// and single observations each screening removed follow the table.
 std::string FormatSummaryTable(const std::vector<HandEyeResult>& results,
                                const std::optional<io::Truth>& truth);
 
