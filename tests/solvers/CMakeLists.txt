@@ -12,7 +12,8 @@ handeye_add_test(NAME solvers/fixed_point_errata TIER fast SOURCES fixed_point_e
 handeye_add_test(NAME solvers/fixed_point_monte_carlo TIER fast SOURCES fixed_point_monte_carlo_test.cpp
                  DEPS handeye::solvers handeye::sim handeye::evaluation
                  STATISTICAL FixedPointMonteCarlo.ClosedLoopReachesTheBoundAndCatchesTheOutliers
-                             FixedPointMonteCarlo.EveryCornerAtOnceReachesItsBound)
+                             FixedPointMonteCarlo.EveryCornerAtOnceReachesItsBound
+                             FixedPointMonteCarlo.OneBadCornerOfEightyEightIsRemovedAlone)
 handeye_add_test(NAME solvers/tcp TIER fast SOURCES tcp_test.cpp DEPS handeye::solvers handeye::sim
                  STATISTICAL Tcp.ResidualIsOfTheOrderOfTheTouchError)
 handeye_add_test(NAME solvers/grid TIER fast SOURCES grid_test.cpp DEPS handeye::solvers handeye::sim
@@ -40,3 +41,5 @@ handeye_add_test(NAME solvers/fixed_point_shared_error TIER fast SOURCES fixed_p
                              FixedPointSharedError.NoSharedOffsetStillMatches)
 handeye_add_test(NAME solvers/fixed_point_noise_model TIER statistical SOURCES fixed_point_noise_model_test.cpp
                  DEPS handeye::solvers handeye::sim handeye::evaluation)
+handeye_add_test(NAME solvers/closed_loop_points TIER fast SOURCES closed_loop_points_test.cpp
+                 DEPS handeye::solvers handeye::sim)
