@@ -96,6 +96,11 @@ TEST(Jin3d, PointMethodsMatchTheReferenceRotationAndReportTheirSpread) {
   // at most the one whose statistic stands out.
   const nlohmann::json cl = test::ReadJson(out + "/closed-loop/result.json");
   EXPECT_GE(cl.at("residuals").size(), 28u) << cl.at("message");  // one per accepted sample
+  // Its point test removes single corners under the configured levels (recorded run: 6 of
+  // samples 25 and 44), and re-admits every one under the weighting chosen for the data: no
+  // observation of a kept sample is lost.
+  ASSERT_TRUE(cl.contains("rejected_observations")) << cl.at("message");
+  EXPECT_TRUE(cl.at("rejected_observations").empty()) << cl.at("rejected_observations");
   // The configured (D405-like) proportions do not fit this D415 recording: the likelihood-ratio
   // test rejects them (recorded run: 378 against 13.8) and closed-loop fits the levels to the data.
   const nlohmann::json nm = cl.at("noise_model");
