@@ -131,16 +131,17 @@ std::string AgreementCsv(const CompareReport& report) {
 
 std::string RejectedCsv(const CompareReport& report) {
   std::ostringstream out;
-  out << "dataset,method,sample,stage,reason,point_id,statistic,threshold\n";
+  // The free-text reason last; point_id, statistic and threshold only for an observation.
+  out << "dataset,method,sample,stage,point_id,statistic,threshold,reason\n";
   for (const evaluation::DatasetComparison& d : report.datasets)
     for (const evaluation::MethodRun& run : d.runs) {
       for (const RejectedSample& s : run.dropped_before_solving)
-        out << Csv(d.name) << "," << run.method << "," << Csv(s.id) << ",input," << Csv(s.reason) << ",,,\n";
+        out << Csv(d.name) << "," << run.method << "," << Csv(s.id) << ",input,,,," << Csv(s.reason) << "\n";
       for (const RejectedSample& s : run.result.rejected)
-        out << Csv(d.name) << "," << run.method << "," << Csv(s.id) << ",solver," << Csv(s.reason) << ",,,\n";
+        out << Csv(d.name) << "," << run.method << "," << Csv(s.id) << ",solver,,,," << Csv(s.reason) << "\n";
       for (const ScreenedPoint& p : run.result.rejected_points)
-        out << Csv(d.name) << "," << run.method << "," << Csv(p.sample_id) << ",observation," << Csv(p.reason) << ","
-            << p.point_id << "," << Num(p.statistic, 6) << "," << Num(p.threshold, 6) << "\n";
+        out << Csv(d.name) << "," << run.method << "," << Csv(p.sample_id) << ",observation," << p.point_id << ","
+            << Num(p.statistic, 6) << "," << Num(p.threshold, 6) << "," << Csv(p.reason) << "\n";
     }
   return out.str();
 }
