@@ -6,3 +6,4 @@ handeye_add_test(NAME report/repeatability_tables TIER fast SOURCES repeatabilit
                  DEPS handeye::report)
 handeye_add_test(NAME report/screened_points TIER fast SOURCES screened_points_test.cpp
                  DEPS handeye::report handeye::sim)
+handeye_add_test(NAME report/exports TIER fast SOURCES exports_test.cpp DEPS handeye::report)
