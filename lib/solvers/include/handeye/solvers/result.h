@@ -10,6 +10,7 @@
 
 #include "handeye/geometry/pose.h"
 #include "handeye/geometry/setup.h"
+#include "handeye/solvers/closed_loop_screening.h"
 #include "handeye/solvers/per_method.h"
 
 namespace handeye {
@@ -86,6 +87,9 @@ struct HandEyeResult {
   Pose flange_from_target = Pose::Identity();
   std::vector<SampleResidual> residuals;  // one per accepted sample, input order
   std::vector<RejectedSample> rejected;   // samples the solver did not use, with the reason
+  // Closed-loop: single observations it did not use in samples it kept (the point-level
+  // screening), with the statistic of their last removal.
+  std::vector<ScreenedPoint> rejected_points;
   std::vector<std::string> warnings;      // e.g. "Andreff is weak with few poses"
   int iterations = 0;                     // 0 for closed-form methods
   double elapsed_s = 0.0;
