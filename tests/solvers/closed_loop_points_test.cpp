@@ -63,11 +63,11 @@ TEST(ClosedLoopPoints, OneWrongObservationIsRemovedAloneAndItsSampleKept) {
   EXPECT_GT(p.robust_z, FixedPointOptions{}.point_robust_z);
   EXPECT_NE(p.reason.find("point deletion chi2"), std::string::npos) << p.reason;
   // The screening record: every observation tested, this one removed at one iteration.
-  ASSERT_FALSE(r.screening.empty());
-  EXPECT_EQ(r.screening[0].points_tested, static_cast<int>(Observations(samples)));
-  EXPECT_NEAR(r.screening[0].point_threshold, threshold, 1e-9 * threshold);
+  ASSERT_FALSE(r.fixed_point->screening.empty());
+  EXPECT_EQ(r.fixed_point->screening[0].points_tested, static_cast<int>(Observations(samples)));
+  EXPECT_NEAR(r.fixed_point->screening[0].point_threshold, threshold, 1e-9 * threshold);
   int removals = 0;
-  for (const ScreeningIteration& it : r.screening)
+  for (const ScreeningIteration& it : r.fixed_point->screening)
     for (const ScreenedPoint& q : it.removed_points)
       removals += q.sample_id == bad_sample.id && q.point_id == bad_point ? 1 : 0;
   EXPECT_EQ(removals, 1);
@@ -100,7 +100,7 @@ TEST(ClosedLoopPoints, AWrongPoseIsRemovedAsASampleNotPointByPoint) {
   ASSERT_EQ(r.rejected.size(), 1u);
   EXPECT_EQ(r.rejected[0].id, samples[11].id);
   EXPECT_TRUE(r.rejected_points.empty());
-  for (const ScreeningIteration& it : r.screening)
+  for (const ScreeningIteration& it : r.fixed_point->screening)
     for (const ScreenedPoint& q : it.removed_points) EXPECT_NE(q.sample_id, samples[11].id);
 }
 
@@ -114,12 +114,12 @@ TEST(ClosedLoopPoints, ObservationsRemovedUnderARejectedNoiseModelAreReadmitted)
   std::vector<FixedPointSample> samples = scene.train;
   MoveAcrossTheRay(&samples[6].points[40], 0.005);
   SolverOptions options;
-  options.fixed_point.pixel_sigma_px = 0.03;
+  options.fixed_point->pixel_sigma_px = 0.03;
   const HandEyeResult r = SolveClosedLoop(samples, options);
   ASSERT_TRUE(r.usable()) << r.message;
-  ASSERT_TRUE(r.noise_model.estimated) << r.noise_model.message;
+  ASSERT_TRUE(r.fixed_point->noise_levels.estimated) << r.fixed_point->noise_levels.message;
   std::set<std::pair<std::string, int>> removed, readmitted;
-  for (const ScreeningIteration& it : r.screening) {
+  for (const ScreeningIteration& it : r.fixed_point->screening) {
     for (const ScreenedPoint& q : it.removed_points) removed.insert({q.sample_id, q.point_id});
     for (const ScreenedPoint& q : it.readmitted_points) {
       readmitted.insert({q.sample_id, q.point_id});
@@ -147,15 +147,15 @@ TEST(ClosedLoopPoints, OnePointPerSampleIsScreenedBySampleOnly) {
   const sim::Yang2025Scene scene = sim::SynthesizeYang2025(o, rng);
   const HandEyeResult r = SolveClosedLoop(scene.train);
   SolverOptions samples_only;
-  samples_only.fixed_point.screen_points = false;
+  samples_only.fixed_point->screen_points = false;
   const HandEyeResult s = SolveClosedLoop(scene.train, samples_only);
   ASSERT_TRUE(r.usable() && s.usable()) << r.message << " / " << s.message;
   EXPECT_TRUE(r.rejected_points.empty());
-  for (const ScreeningIteration& it : r.screening) {
+  for (const ScreeningIteration& it : r.fixed_point->screening) {
     EXPECT_EQ(it.points_tested, 0);
     EXPECT_TRUE(it.removed_points.empty() && it.readmitted_points.empty());
   }
-  EXPECT_EQ(r.screening.size(), s.screening.size());
+  EXPECT_EQ(r.fixed_point->screening.size(), s.fixed_point->screening.size());
   ASSERT_EQ(r.rejected.size(), s.rejected.size());
   for (std::size_t k = 0; k < r.rejected.size(); ++k) EXPECT_EQ(r.rejected[k].id, s.rejected[k].id);
   // The same code path: the same numbers, bit for bit.
