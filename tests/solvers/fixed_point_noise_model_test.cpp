@@ -164,7 +164,7 @@ TEST(ClosedLoopNoiseModel, FitsTheLevelsWhenTheConfiguredProportionsAreWrong) {
   // correlation through X neglected): at most 2 of 50, as for the likelihood-ratio test above. A
   // detection would drop the preference for the fitted levels in that scene.
   // Its statistic has the expectation the test assumes (its dof): the mean ratio within 4
-  // standard errors of 1 (recorded: 1.014 +- 0.026; the pixel level's 5 % bias below does not
+  // standard errors of 1 (recorded: 0.992 +- 0.025; the pixel level's 5 % bias below does not
   // show in it).
   EXPECT_EQ(shared_wrong, trials);
   EXPECT_LE(detected_wrong, 2);
@@ -172,7 +172,7 @@ TEST(ClosedLoopNoiseModel, FitsTheLevelsWhenTheConfiguredProportionsAreWrong) {
   // The fitted levels recover the simulated ones: the mean ratio within 4 standard errors of the
   // trials' scatter (about 1 % each at 50 trials). The pixel level is the smaller of the two
   // lateral contributions (0.18 mm against the depth term's lateral part of up to 1 mm) and comes
-  // out 4.6 % low (recorded: 0.954 +- 0.010, and 0.97 on the right configuration over 100 trials),
+  // out 4.7 % low (recorded: 0.953 +- 0.010, and 0.97 on the right configuration over 100 trials),
   // a bias measured and not removed: the leverage correction is exact to first order (its trace
   // equals the parameter count), and the likely cause is that the model takes the ray direction
   // from the measured point, which carries the pixel noise itself (docs/METHOD_YANG2025.md
