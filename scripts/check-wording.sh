@@ -15,14 +15,14 @@ for p in "${paths[@]}"; do [ -e "$p" ] && existing+=("$p"); done
 
 # Each rule: an extended regex (matched case-insensitively, per line) and what it forbids.
 rules=(
-  # An ordinal or relative period of work: "the fifth session", "earlier this session",
-  # "the seventh's changes". A user's recording session ("a 20-sample session", "the spread
-  # session") has no such word before it and is fine.
+  # An ordinal or relative period of work: an ordinal or "earlier", "this", "that" before the
+  # word session, or an ordinal with 's ("the seventh's changes"). A user's recording session
+  # ("a 20-sample session", "the spread session") has no such word before it and is fine.
   '\b(first|second|third|fourth|fifth|sixth|seventh|eighth|ninth|tenth|previous|earlier|later|last|next|this|that|same)[ -]sessions?\b|a period of work'
   '\b(third|fourth|fifth|sixth|seventh|eighth|ninth|tenth)'"'"'s\b'
   '\bsessions? (ago|before|earlier|later)\b|\bsince the (first|second|third|fourth|fifth|sixth|seventh|eighth|ninth|tenth)\b'
-  # Issue numbers and the issue as a period of work: "issue 7", "issue-3-closedloop", "the
-  # issue's bar", "a later issue". Upstream bug references name their project ("OpenCV #24871").
+  # Issue numbers and the issue as a period of work: the word issue followed by a number (with a
+  # space, a dash or #), "the issue's bar", "a later issue". Upstream bug references name their project ("OpenCV #24871").
   '\bissues?[ -]?#?[0-9]+'
   '\b(the|this|that|a|our|later|earlier|previous|next|foundation) issues?('"'"'s)?\b'
   # Who or what shared the machine or made the change.
