@@ -103,8 +103,20 @@ TEST_F(BadInput, SimulateRejectsBadArguments) {
   EXPECT_FALSE(fs::exists(root_ + "/x"));
   const test::CliRun s = RunCli({"simulate", "--out", root_ + "/y", "--noise-px", "-1"});
   EXPECT_EQ(s.code, 2);
-  EXPECT_NE(s.err.find("noise levels must be non-negative numbers"), std::string::npos) << s.err;
+  EXPECT_NE(s.err.find("--noise-px must be a noise level from 0 to 100; got -1"), std::string::npos) << s.err;
   EXPECT_FALSE(fs::exists(root_ + "/y"));
+  // A level no measurement has is refused before it makes the corners non-finite, for every
+  // scenario (yang2025 reads --noise-px too).
+  for (const std::vector<std::string>& extra :
+       {std::vector<std::string>{"--noise-px", "1e308"}, {"--noise-px", "inf"}, {"--robot-noise-mm", "1e6"},
+        {"--scenario", "yang2025", "--noise-px", "1e308"}}) {
+    std::vector<std::string> args = {"simulate", "--out", root_ + "/z"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const test::CliRun t = RunCli(args);
+    EXPECT_EQ(t.code, 2) << extra[extra.size() - 2] << " " << extra.back() << ": " << t.err;
+    EXPECT_NE(t.err.find("must be a noise level from 0 to"), std::string::npos) << t.err;
+    EXPECT_FALSE(fs::exists(root_ + "/z"));
+  }
 }
 
 TEST_F(BadInput, IntrinsicsRejectsUnknownOutputFormat) {

@@ -237,8 +237,30 @@ int RunYang2025(const SimulateArgs& args, std::ostream& out) {
   return kExitOk;
 }
 
+// Every noise flag: a finite, non-negative level below what any real measurement has (a corner
+// off by more than 100 px, a robot off by more than 1 m or 180 deg is no calibration), so that a
+// huge value is a usage error rather than non-finite corners deep inside the simulation.
+void CheckNoiseFlags(const SimulateArgs& args) {
+  const struct {
+    const char* flag;
+    double value, max;
+  } levels[] = {{"--noise-px", args.noise_px, 100.0},
+                {"--robot-noise-deg", args.robot_noise_deg, 180.0},
+                {"--robot-noise-mm", args.robot_noise_mm, 1000.0},
+                {"--target-noise-deg", args.target_noise_deg, 180.0},
+                {"--target-noise-mm", args.target_noise_mm, 1000.0}};
+  for (const auto& l : levels) {
+    if (!(l.value >= 0.0) || !(l.value <= l.max)) {
+      std::ostringstream os;
+      os << l.flag << " must be a noise level from 0 to " << l.max << "; got " << l.value;
+      throw InputError(os.str());
+    }
+  }
+}
+
 int Run(const SimulateArgs& args, std::ostream& out) {
   namespace fs = std::filesystem;
+  CheckNoiseFlags(args);
   CheckFolderOutput(args.output, RunInputs{});  // a simulation: no input files
   if (args.scenario == "yang2025") return RunYang2025(args, out);
   if (args.scenario == "jia2024") {
@@ -264,9 +286,6 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   if (!args.scenario.empty())
     throw InputError("--scenario must be yang2025 or jia2024 (or absent for the chessboard scene); got '" + args.scenario + "'");
   if (args.samples < 3) throw InputError("--samples must be at least 3; got " + std::to_string(args.samples));
-  for (double v : {args.noise_px, args.robot_noise_deg, args.robot_noise_mm, args.target_noise_deg,
-                   args.target_noise_mm})
-    if (!(v >= 0.0)) throw InputError("noise levels must be non-negative numbers");
   if (args.outliers < 0 || args.outliers > args.samples)
     throw InputError("--outliers must be between 0 and --samples");
 
