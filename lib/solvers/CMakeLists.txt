@@ -5,5 +5,6 @@ handeye_add_library(NAME solvers
           src/statistics.cpp src/fixed_point_options.cpp src/point_problem.cpp src/fixed_point_linear.cpp src/point_noise_model.cpp
           src/shared_error.cpp src/point_uncertainty.cpp src/yang2025.cpp src/closed_loop_diagnostics.cpp
           src/closed_loop.cpp src/point_screening.cpp src/corner_problem.cpp src/robot_noise.cpp
+          src/robot_world_fit.cpp src/robot_world.cpp
   PUBLIC_DEPS handeye::geometry
   PRIVATE_DEPS ${OpenCV_LIBS} ${VISP_LIBRARIES})

@@ -43,3 +43,7 @@ handeye_add_test(NAME solvers/fixed_point_noise_model TIER statistical SOURCES f
                  DEPS handeye::solvers handeye::sim handeye::evaluation)
 handeye_add_test(NAME solvers/closed_loop_points TIER fast SOURCES closed_loop_points_test.cpp
                  DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/robot_world TIER fast SOURCES robot_world_test.cpp
+                 DEPS handeye::solvers handeye::sim)
+handeye_add_test(NAME solvers/robot_world_monte_carlo TIER statistical SOURCES robot_world_monte_carlo_test.cpp
+                 DEPS handeye::solvers handeye::sim)

@@ -1,5 +1,7 @@
 #include "handeye/report/result_json.h"
 
+#include "handeye/solvers/robot_world_options.h"
+
 namespace handeye::report {
 
 nlohmann::json PoseToJson(const Pose& pose) {
@@ -42,6 +44,24 @@ nlohmann::json UncertaintyToJson(const MountUncertainty& u) {
   j["noise_unit"] = u.noise_unit;
   j["dof"] = u.dof;
   return j;
+}
+
+// The robot-world method's fit: its noise levels and its own per-sample residuals under the
+// AX = ZB model (docs/METHOD_ROBOT_WORLD.md).
+nlohmann::json RobotWorldToJson(const RobotWorldDiagnostics& d) {
+  nlohmann::json residuals = nlohmann::json::array();
+  for (const RobotWorldResidual& s : d.residuals)
+    residuals.push_back({{"id", s.id}, {"rotation_deg", s.rotation_deg}, {"translation_m", s.translation_m}});
+  return {{"rotation_sigma_deg", d.rotation_sigma_rad * 180.0 / 3.14159265358979323846},
+          {"translation_sigma_mm", 1000.0 * d.translation_sigma_m},
+          {"noise_estimated", d.noise_estimated},
+          {"noise_refits", d.noise_refits},
+          {"converged", d.converged},
+          {"dof", d.dof},
+          {"residual_definition",
+           "per sample: the measured cam_from_target against the predicted hand_from_cam^-1 * "
+           "world_from_hand^-1 * world_from_target"},
+          {"residuals", residuals}};
 }
 
 // Fixed-point methods: the 1-sigma of every fixed point in the world frame (P_B), by point id.
@@ -184,6 +204,8 @@ nlohmann::json ResultToJson(const HandEyeResult& r, const RunContext& context) {
   j["screening"] = ScreeningToJson(fp.screening);
   j["iterations"] = r.iterations;
   j["uncertainty"] = UncertaintyToJson(r.uncertainty);
+  if (r.target_uncertainty.available) j["target_uncertainty"] = UncertaintyToJson(r.target_uncertainty);
+  if (r.robot_world.has_value()) j["robot_world"] = RobotWorldToJson(*r.robot_world);
   if (fp.noise_levels.tested) {
     const NoiseLevelTest& c = fp.noise_levels;
     const WeightingChoice& w = fp.weighting;

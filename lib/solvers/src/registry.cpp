@@ -6,6 +6,7 @@
 #include "handeye/solvers/linear.h"
 #include "handeye/solvers/reprojection.h"
 #include "handeye/solvers/method_a.h"
+#include "handeye/solvers/robot_world.h"
 
 namespace handeye {
 namespace {
@@ -35,6 +36,23 @@ MethodInfo OpenCv(const char* name, const char* description, OpenCvMethod method
             return SolveOpenCv(s, method, o);
           },
           nullptr, nullptr};
+}
+
+// `method` marked as estimating the target mount (MethodInfo::estimates_target_mount).
+MethodInfo WithTargetMount(MethodInfo method) {
+  method.estimates_target_mount = true;
+  return method;
+}
+
+// An OpenCV 4.6 cv::calibrateRobotWorldHandEye entry (AX = ZB, both mounts from OpenCV).
+MethodInfo OpenCvRobotWorld(const char* name, const char* description, OpenCvRobotWorldMethod method) {
+  return WithTargetMount({name, description, kPoseInput,
+                          "every absolute pose once (no pose pairs); both mounts from OpenCV",
+                          MethodInput::kTargetPoses, true,
+                          [method](const std::vector<PoseSample>& s, const SolverOptions& o) {
+                            return SolveOpenCvRobotWorld(s, method, o);
+                          },
+                          nullptr, nullptr});
 }
 
 // `method` with the line `handeye methods` prints about its uncertainty (MethodInfo::uncertainty).
@@ -113,6 +131,27 @@ const std::vector<MethodInfo>& Methods() {
        kPoseInput, "pairs: all up to 200 samples, else star + consecutive (SolverOptions::motion_pairs)",
        MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolvePark(s, o); },
        nullptr, nullptr},
+      OpenCvRobotWorld("opencv-shah",
+                       "Shah 2013 robot-world-hand-eye AX = ZB, Kronecker product (OpenCV 4.6 "
+                       "cv::calibrateRobotWorldHandEye)",
+                       OpenCvRobotWorldMethod::kShah),
+      OpenCvRobotWorld("opencv-li",
+                       "Li et al. 2010 robot-world-hand-eye AX = ZB, dual quaternions and Kronecker "
+                       "product (OpenCV 4.6 cv::calibrateRobotWorldHandEye)",
+                       OpenCvRobotWorldMethod::kLi),
+      WithTargetMount(WithUncertainty(
+          {"robot-world",
+           "ours: AX = ZB over the absolute poses, closed-form Kronecker start, maximum likelihood "
+           "on SE(3) x SE(3) with the target-pose noise estimated, O(n)",
+           kPoseInput,
+           "estimates both mounts (the target mount is the fit's, not the consensus); the robot "
+           "poses are taken as exact (docs/METHOD_ROBOT_WORLD.md)",
+           MethodInput::kTargetPoses, true,
+           [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveRobotWorld(s, o); },
+           nullptr, nullptr},
+          "1-sigma of both mounts: the inverse Fisher information at the optimum, rotation and "
+          "translation noise of the target poses estimated from the residuals "
+          "(docs/METHOD_ROBOT_WORLD.md)")),
       WithUncertainty({"reprojection",
        "maximum likelihood: camera and target mounts from the reprojection error of every corner, "
        "LM from the best of tsai/park, optional Huber/Cauchy loss, 1-sigma covariance",

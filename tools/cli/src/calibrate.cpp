@@ -194,6 +194,8 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   OutputFolder staged(args.output, inputs_read);
   namespace fs = std::filesystem;
   const char* pose_file = dataset.setup == Setup::kEyeInHand ? "eMc.yaml" : "rMc.yaml";
+  // The target mount of the methods that estimate it (AX = ZB): base_from_target or flange_from_target.
+  const char* target_file = dataset.setup == Setup::kEyeInHand ? "fMo.yaml" : "eMo.yaml";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const HandEyeResult& r = results[i];
     const fs::path dir = fs::path(staged.path()) / r.method;
@@ -210,6 +212,8 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
       j["reprojection_options"] = report::ReprojectionOptionsToJson(*solver_options.reprojection);
     io::WriteFileAtomic((dir / "result.json").string(), j.dump(2) + "\n");
     if (r.usable()) io::WriteFileAtomic((dir / pose_file).string(), io::FormatVispPoseYaml(r.camera_mount()));
+    if (r.usable() && ran[i]->estimates_target_mount)
+      io::WriteFileAtomic((dir / target_file).string(), io::FormatVispPoseYaml(r.target_mount()));
     WriteResultExports(dir.string(), r, dataset.setup, ran[i]->input == MethodInput::kFixedPoints, dataset.dir,
                        export_formats, export_frames);
   }

@@ -1,7 +1,7 @@
 // Options shared by every solver (input validation and degeneracy checks, done before solving),
 // and each method family's own options, held as PerMethod<T> (per_method.h) so that T lives in its
 // family's header: FixedPointOptions (fixed_point_options.h), MotionPairOptions (motion_pairs.h),
-// ReprojectionOptions (reprojection_options.h).
+// ReprojectionOptions (reprojection_options.h), RobotWorldOptions (robot_world_options.h).
 #pragma once
 
 #include <string>
@@ -14,6 +14,7 @@ namespace handeye {
 struct FixedPointOptions;
 struct MotionPairOptions;
 struct ReprojectionOptions;
+struct RobotWorldOptions;
 
 // Options shared by every solver, and the per-family options.
 struct SolverOptions {
@@ -46,6 +47,8 @@ struct SolverOptions {
   PerMethod<MotionPairOptions> motion_pairs;
   // Used by the reprojection method only (MethodInput::kCorners).
   PerMethod<ReprojectionOptions> reprojection;
+  // Used by the robot-world AX = ZB method only (docs/METHOD_ROBOT_WORLD.md).
+  PerMethod<RobotWorldOptions> robot_world;
   bool IsValid(std::string* why) const;
 };
 

@@ -35,6 +35,10 @@ struct MethodInfo {
   // fixed-point methods), one line for `handeye methods`; empty: none (uncertainty.available stays
   // false and the report prints "n/a").
   std::string uncertainty = {};
+  // The method estimates the target mount as an unknown of its own (the AX = ZB methods) rather
+  // than as the consensus of the per-sample predictions: `handeye calibrate` writes it as a file
+  // next to the camera mount's (fMo.yaml eye-in-hand, eMo.yaml eye-to-hand).
+  bool estimates_target_mount = false;
 };
 
 // Every entry's solve function is wrapped by GuardedMethod.

@@ -72,6 +72,7 @@ struct MountUncertainty {
 
 struct FixedPointDiagnostics;    // fixed_point_options.h
 struct ReprojectionDiagnostics;  // reprojection_options.h
+struct RobotWorldDiagnostics;    // robot_world_options.h
 
 // What every solver returns. For eye-in-hand, flange_from_cam and base_from_target are the
 // answer; for eye-to-hand, base_from_cam and flange_from_target. The pair that does not belong to
@@ -94,14 +95,15 @@ struct HandEyeResult {
   int iterations = 0;                     // 0 for closed-form methods
   double elapsed_s = 0.0;
   // Covariance of the camera mount (methods that compute one: reprojection, yang2025, method-b,
-  // closed-loop).
+  // closed-loop, robot-world).
   MountUncertainty uncertainty;
   // Covariance of the target mount, for the methods that estimate it with its own 1-sigma
-  // (robot-world methods; not computed by the hand-eye methods of today).
+  // (robot-world).
   MountUncertainty target_uncertainty;
   // Per family: set by the methods of that family (has_value()), empty otherwise.
   PerMethod<FixedPointDiagnostics> fixed_point;  // yang2025, method-b, closed-loop
   PerMethod<ReprojectionDiagnostics> reprojection;
+  PerMethod<RobotWorldDiagnostics> robot_world;
 
   // True when status is kConverged or kMaxIterations; then the transforms are finite rotations.
   bool usable() const;
