@@ -21,3 +21,4 @@ handeye_add_test(NAME cli/output_hostile TIER fast SOURCES output_hostile_test.c
 handeye_add_test(NAME cli/bad_files TIER fast SOURCES bad_files_test.cpp cli_helpers.cpp DEPS handeye::cli)
 handeye_add_test(NAME cli/convention_check_real TIER real-data SOURCES convention_check_real_test.cpp cli_helpers.cpp DEPS handeye::cli)
 handeye_add_test(NAME cli/export TIER fast SOURCES export_test.cpp cli_helpers.cpp DEPS handeye::cli)
+handeye_add_test(NAME cli/robot_world_real TIER real-data SOURCES robot_world_real_test.cpp cli_helpers.cpp DEPS handeye::cli)

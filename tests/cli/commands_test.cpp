@@ -112,6 +112,16 @@ void CheckNoiseFreeRoundTrip(const std::string& setup) {
     // The ViSP pose file holds the same transform (written at full precision).
     const Pose from_yaml = io::ReadVispPoseYaml(out + "/" + m.name + (in_hand ? "/eMc.yaml" : "/rMc.yaml"));
     EXPECT_TRUE(test::IsNearPose(from_yaml, x, 1e-12, 1e-12));
+    const std::string target_file = out + "/" + m.name + (in_hand ? "/fMo.yaml" : "/eMo.yaml");
+    if (m.estimates_target_mount) {
+      // The target mount it estimates, in result.json and its own pose file.
+      const Pose w = test::PoseFromJson(j.at(in_hand ? "base_from_target" : "flange_from_target"));
+      EXPECT_TRUE(test::IsNearPose(w, in_hand ? truth.base_from_target : truth.flange_from_target, 1e-9, 1e-9));
+      EXPECT_TRUE(test::IsNearPose(io::ReadVispPoseYaml(target_file), w, 1e-12, 1e-12));
+      if (!m.uncertainty.empty()) EXPECT_TRUE(j.at("target_uncertainty").at("available").get<bool>());
+    } else {
+      EXPECT_FALSE(std::filesystem::exists(target_file)) << target_file;
+    }
     EXPECT_EQ(j.at("residuals").size(), 20u);
   }
   EXPECT_GT(point_methods, 0);
