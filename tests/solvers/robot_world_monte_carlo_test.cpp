@@ -32,7 +32,7 @@ struct MonteCarlo {
   int trials = 0;
 };
 
-MonteCarlo Run(int stations, int trials, std::uint64_t seed) {
+MonteCarlo RunTrials(int stations, int trials, std::uint64_t seed) {
   MonteCarlo mc;
   std::mt19937_64 rng(seed);
   for (int t = 0; t < trials; ++t) {
@@ -80,7 +80,7 @@ class RobotWorldCramerRao : public ::testing::TestWithParam<int> {};
 // sanitizers (9.1 %, with the slack of test::ExtraSlack).
 TEST_P(RobotWorldCramerRao, ErrorIsAtTheBoundAndTheReportedSigmaMatchesIt) {
   const int full = 200, trials = test::Trials(full, 20);
-  const MonteCarlo mc = Run(GetParam(), trials, test::TestSeed());
+  const MonteCarlo mc = RunTrials(GetParam(), trials, test::TestSeed());
   ASSERT_EQ(mc.trials, trials);
   const double slack = test::ExtraSlack(trials, full, 3);
   const struct {

@@ -190,7 +190,7 @@ INSTANTIATE_TEST_SUITE_P(RobotWorld, AxZbMethods,
 // the 4 % the noise estimate from 6 n residuals carries at n = 200).
 TEST(RobotWorld, NoisyErrorIsWithinItsReportedSigmaOfTheInjectedNoise) {
   std::mt19937_64 rng(test::TestSeed());
-  for (Setup setup : {Setup::kEyeInHand, Setup::kEyeToHand}) {
+  for (handeye::Setup setup : {Setup::kEyeInHand, Setup::kEyeToHand}) {
     SCOPED_TRACE(ToString(setup));
     sim::SceneOptions o;
     o.setup = setup;
