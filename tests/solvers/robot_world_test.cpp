@@ -228,6 +228,31 @@ TEST(RobotWorld, NoisyErrorIsWithinItsReportedSigmaOfTheInjectedNoise) {
   }
 }
 
+// With 3 or 4 stations the translation residuals alone can be fitted exactly (3 n <= 12
+// parameters), so each level on its own is not estimable: the fit keeps the closed form's ratio
+// and estimates one scale. Every seeded trial at n = 3, 4 and 5 gives a usable answer with finite
+// levels above the noise-free floor.
+TEST(RobotWorld, FewStationsWithNoiseStayUsable) {
+  for (int n : {3, 4, 5}) {
+    SCOPED_TRACE(n);
+    std::mt19937_64 rng(test::TestSeed() + static_cast<std::uint64_t>(n));
+    for (int t = 0; t < 100; ++t) {
+      sim::SceneOptions o;
+      o.samples = n;
+      sim::Scene scene = sim::SynthesizeScene(o, rng);
+      sim::NoiseOptions noise;
+      noise.target_rotation_sigma_deg = 0.05;
+      noise.target_translation_sigma_m = 0.0005;
+      sim::AddNoise(noise, rng, &scene);
+      const HandEyeResult r = SolveRobotWorld(test::MeasuredSamples(scene), {});
+      ASSERT_TRUE(r.usable()) << "trial " << t << ": " << r.message;
+      ASSERT_TRUE(r.robot_world.has_value());
+      EXPECT_GT(r.robot_world->translation_sigma_m, 1e-9) << "trial " << t;
+      EXPECT_GT(r.robot_world->rotation_sigma_rad, 1e-9) << "trial " << t;
+    }
+  }
+}
+
 TEST(RobotWorld, BadOptionsAreInvalidInputNamingTheOption) {
   std::mt19937_64 rng(test::TestSeed());
   sim::SceneOptions o;

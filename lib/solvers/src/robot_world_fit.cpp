@@ -247,6 +247,11 @@ Levels FitWithLevels(const std::vector<Pose>& hands, const std::vector<Pose>& ca
   // the noise-free optimum does not depend on them.
   const double floor_r = 1e-30, floor_t = 1e-30 * length * length;
   const bool known = o.rotation_sigma_rad > 0.0;
+  // Each level on its own needs more residuals of its kind (3 n) than the 12 parameters: with
+  // fewer (n <= 4) the fit can zero the translation residuals alone, and that level would collapse
+  // to the floor. There the ratio of the two levels stays the closed form's and one common scale
+  // is estimated from all 6 n - 12 degrees of freedom.
+  const bool pooled = 3.0 * dn <= 12.0;
   *sums = Accumulate(hands, cams, *x, *w, false);
   Levels l;
   l.s_r = known ? o.rotation_sigma_rad * o.rotation_sigma_rad : std::max(sums->ssr_r / (3.0 * dn), floor_r);
@@ -256,10 +261,17 @@ Levels FitWithLevels(const std::vector<Pose>& hands, const std::vector<Pose>& ca
   for (fit->refits = 0; fit->refits < (known ? 1 : o.max_noise_iterations); ++fit->refits) {
     l.lm_converged = Minimise(hands, cams, l.s_r, l.s_t, length, o, x, w, sums, &fit->iterations);
     if (known) break;
-    Eigen::LDLT<Matrix12d> ldlt(sums->Normal(l.s_r, l.s_t));
-    const double gamma_r = std::clamp((ldlt.solve(sums->n_r / l.s_r)).trace(), 0.0, 12.0);
-    const double new_r = std::max(sums->ssr_r / std::max(1.0, 3.0 * dn - gamma_r), floor_r);
-    const double new_t = std::max(sums->ssr_t / std::max(1.0, 3.0 * dn - (12.0 - gamma_r)), floor_t);
+    double new_r = 0.0, new_t = 0.0;
+    if (pooled) {
+      const double scale = sums->Cost(l.s_r, l.s_t) / (6.0 * dn - 12.0);
+      new_r = std::max(scale * l.s_r, floor_r);
+      new_t = std::max(scale * l.s_t, floor_t);
+    } else {
+      Eigen::LDLT<Matrix12d> ldlt(sums->Normal(l.s_r, l.s_t));
+      const double gamma_r = std::clamp((ldlt.solve(sums->n_r / l.s_r)).trace(), 0.0, 12.0);
+      new_r = std::max(sums->ssr_r / std::max(1.0, 3.0 * dn - gamma_r), floor_r);
+      new_t = std::max(sums->ssr_t / std::max(1.0, 3.0 * dn - (12.0 - gamma_r)), floor_t);
+    }
     const bool changed = std::abs(new_r - l.s_r) > o.noise_tolerance * std::max(new_r, l.s_r) ||
                          std::abs(new_t - l.s_t) > o.noise_tolerance * std::max(new_t, l.s_t);
     l.s_r = new_r;
@@ -319,14 +331,20 @@ RobotWorldFit FitRobotWorld(const std::vector<Pose>& world_from_hand,
                                  &x, &w, &sums, &fit);
   // The covariance at the optimum under the final levels.
   sums = Accumulate(world_from_hand, cam_from_target, x, w, true);
-  Eigen::SelfAdjointEigenSolver<Matrix12d> eig(sums.Normal(l.s_r, l.s_t));
-  if (eig.info() != Eigen::Success || !(eig.eigenvalues()[0] > 1e-14 * eig.eigenvalues()[11]) ||
+  // Observability is judged on the information scaled to unit diagonal (free of the units of
+  // rotation and translation and of the two levels' ratio).
+  const Matrix12d information = sums.Normal(l.s_r, l.s_t);
+  const Vector12d d = information.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseInverse();
+  Eigen::SelfAdjointEigenSolver<Matrix12d> eig(d.asDiagonal() * information * d.asDiagonal());
+  if (eig.info() != Eigen::Success || !d.allFinite() || !(eig.eigenvalues()[0] > 1e-12) ||
       !IsFinite(x) || !IsFinite(w)) {
     fit.message = "the information matrix of the fit is singular (a parameter is not observable)";
     return fit;
   }
-  fit.covariance = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
-                   eig.eigenvectors().transpose();
+  fit.covariance = d.asDiagonal() *
+                   (eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
+                    eig.eigenvectors().transpose()) *
+                   d.asDiagonal();
   fit.ok = true;
   fit.converged = l.lm_converged && l.settled;
   fit.hand_from_cam = x;
