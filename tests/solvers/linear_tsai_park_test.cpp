@@ -9,6 +9,7 @@
 #include "handeye/sim/scene.h"
 #include "handeye/solvers/baselines.h"
 #include "handeye/solvers/linear.h"
+#include "handeye/solvers/robot_world.h"
 #include "handeye/test/matchers.h"
 #include "handeye/test/scene_samples.h"
 #include "handeye/test/seed.h"
@@ -98,6 +99,38 @@ TEST_P(LongRecording, NoiseFreeRecoveryWithLinearTimePairs) {
 
 INSTANTIATE_TEST_SUITE_P(LinearTsaiPark, LongRecording,
                          ::testing::Values(Setup::kEyeInHand, Setup::kEyeToHand));
+
+// The default above auto_all_max_samples: the star + consecutive estimate refined over the
+// absolute poses by the AX = ZB maximum likelihood, so it lands on robot-world's optimum; an
+// explicit --pairs star+consecutive is the closed form alone.
+TEST(LinearTsaiPark, DefaultAboveTheAllPairsLimitIsRefinedOverTheAbsolutePoses) {
+  std::mt19937_64 rng(test::TestSeed());
+  sim::SceneOptions scene_options;
+  scene_options.samples = 500;
+  sim::Scene scene = sim::SynthesizeScene(scene_options, rng);
+  sim::NoiseOptions noise;
+  noise.target_rotation_sigma_deg = 0.05;
+  noise.target_translation_sigma_m = 0.0005;
+  sim::AddNoise(noise, rng, &scene);
+  const std::vector<PoseSample> samples = test::MeasuredSamples(scene);
+  const HandEyeResult ml = SolveRobotWorld(samples, {});
+  ASSERT_TRUE(ml.usable()) << ml.message;
+  SolverOptions star;
+  star.motion_pairs->pairs = MotionPairs::kStarConsecutive;
+  for (auto solve : {&SolveTsai, &SolvePark}) {
+    const HandEyeResult r = solve(samples, {});
+    SCOPED_TRACE(r.method);
+    ASSERT_TRUE(r.usable()) << r.message;
+    EXPECT_NE(r.message.find("refined by the maximum likelihood"), std::string::npos) << r.message;
+    // The same optimum from two starts: equal far below its 1-sigma (1e-3 of it).
+    EXPECT_TRUE(test::IsNearPose(r.camera_mount(), ml.camera_mount(),
+                                 1e-3 * ml.uncertainty.rotation_sigma_deg * 3.14159265358979323846 / 180.0,
+                                 1e-3 * ml.uncertainty.translation_sigma_m));
+    const HandEyeResult s = solve(samples, star);
+    ASSERT_TRUE(s.usable()) << s.message;
+    EXPECT_EQ(s.message.find("refined"), std::string::npos) << s.message;
+  }
+}
 
 TEST(LinearTsaiPark, SmallRotationFilterAndBadOptions) {
   std::mt19937_64 rng(test::TestSeed());

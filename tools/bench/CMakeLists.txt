@@ -20,3 +20,9 @@ handeye_set_warnings(handeye_fixed_point_sigma_study)
 add_executable(handeye_convention_check_bench convention_check_bench.cpp)
 target_link_libraries(handeye_convention_check_bench PRIVATE handeye::evaluation)
 handeye_set_warnings(handeye_convention_check_bench)
+
+# The accuracy of tsai's and park's pair sets against n, with the AX = ZB maximum likelihood and
+# its Cramer-Rao bound (docs/benchmarks.md, "The default pair set").
+add_executable(handeye_pairs_study pairs_study.cpp)
+target_link_libraries(handeye_pairs_study PRIVATE handeye::solvers handeye::sim)
+handeye_set_warnings(handeye_pairs_study)

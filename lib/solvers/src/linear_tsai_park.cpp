@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "handeye/solvers/linear.h"
+#include "handeye/solvers/robot_world.h"
 #include "handeye/solvers/validate.h"
 
 namespace handeye {
@@ -112,6 +113,29 @@ bool SolveMotions(const std::vector<PoseSample>& samples, Kind kind, const Solve
   return true;
 }
 
+// `--pairs auto` above auto_all_max_samples: the star + consecutive estimate `x` refined over the
+// n absolute poses by the AX = ZB maximum likelihood (robot_world.h, default options), O(n) and
+// as accurate as every pair (docs/benchmarks.md, "The default pair set"). False, with `x`
+// untouched and the reason in `note`, when the fit fails.
+bool RefineOverAbsolutePoses(const std::vector<PoseSample>& samples, const SolverOptions& options,
+                             Pose* x, bool* converged, std::string* note) {
+  std::vector<Pose> hands, cams, predicted;
+  hands.reserve(samples.size());
+  cams.reserve(samples.size());
+  predicted.reserve(samples.size());
+  for (const PoseSample& s : samples) {
+    hands.push_back(WorldFromHand(s, options.setup));
+    cams.push_back(s.cam_from_target);
+    predicted.push_back(hands.back() * *x * s.cam_from_target);
+  }
+  const RobotWorldFit fit = FitRobotWorld(hands, cams, *x, MeanPose(predicted));
+  *note = fit.message;
+  if (!fit.ok) return false;
+  *x = fit.hand_from_cam;
+  *converged = fit.converged;
+  return true;
+}
+
 HandEyeResult Solve(const std::vector<PoseSample>& samples, Kind kind, const SolverOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   HandEyeResult result;
@@ -133,7 +157,20 @@ HandEyeResult Solve(const std::vector<PoseSample>& samples, Kind kind, const Sol
   std::ostringstream msg;
   msg << "closed-form solution over " << used << " motion pairs ("
       << ToString(ResolveMotionPairs(samples.size(), *options.motion_pairs)) << ")";
-  FinishResult(samples, x, SolveStatus::kConverged, msg.str(), options, &result);
+  SolveStatus status = SolveStatus::kConverged;
+  const MotionPairOptions& mp = *options.motion_pairs;
+  if (mp.pairs == MotionPairs::kAuto && samples.size() > static_cast<std::size_t>(mp.auto_all_max_samples)) {
+    bool converged = false;
+    std::string note;
+    if (RefineOverAbsolutePoses(samples, options, &x, &converged, &note)) {
+      msg << ", refined by the " << note;
+      if (!converged) status = SolveStatus::kMaxIterations;
+    } else {
+      result.warnings.push_back("the refinement over the absolute poses failed (" + note +
+                                "): the star + consecutive estimate is returned as it is");
+    }
+  }
+  FinishResult(samples, x, status, msg.str(), options, &result);
   result.elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

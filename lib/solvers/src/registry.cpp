@@ -124,11 +124,13 @@ const std::vector<MethodInfo>& Methods() {
       GridMethodInfo("grid-sphere", GridRotationFrom::kRegistration, GridPositionFrom::kTwoPoint, GridCompensation::kSphere),
       GridMethodInfo("grid-linear", GridRotationFrom::kRegistration, GridPositionFrom::kTwoPoint, GridCompensation::kLinear),
       {"tsai", "Tsai-Lenz 1989 in Eigen, linear time: motion pairs by --pairs, small rotations skipped",
-       kPoseInput, "pairs: all up to 200 samples, else star + consecutive (SolverOptions::motion_pairs)",
+       kPoseInput, "pairs: all up to 200 samples, else star + consecutive refined over the absolute poses by "
+       "the AX = ZB maximum likelihood (SolverOptions::motion_pairs, docs/benchmarks.md)",
        MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveTsai(s, o); },
        nullptr, nullptr},
       {"park", "Park-Martin 1994 in Eigen, linear time: motion pairs by --pairs, small rotations skipped",
-       kPoseInput, "pairs: all up to 200 samples, else star + consecutive (SolverOptions::motion_pairs)",
+       kPoseInput, "pairs: all up to 200 samples, else star + consecutive refined over the absolute poses by "
+       "the AX = ZB maximum likelihood (SolverOptions::motion_pairs, docs/benchmarks.md)",
        MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolvePark(s, o); },
        nullptr, nullptr},
       OpenCvRobotWorld("opencv-shah",
