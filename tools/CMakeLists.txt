@@ -6,7 +6,8 @@ add_library(handeye_cli STATIC
   cli/src/methods.cpp cli/src/intrinsics.cpp cli/src/evaluate.cpp
   cli/src/tcp.cpp cli/src/grid.cpp cli/src/detect.cpp)
 add_library(handeye::cli ALIAS handeye_cli)
-target_sources(handeye_cli PRIVATE cli/src/compare.cpp cli/src/check.cpp cli/src/export.cpp)
+target_sources(handeye_cli PRIVATE cli/src/compare.cpp cli/src/check.cpp cli/src/export.cpp
+                   cli/src/plan_next.cpp)
 target_include_directories(handeye_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)
 target_link_libraries(handeye_cli PUBLIC handeye::report handeye::detection handeye::sim
                       PRIVATE CLI11::CLI11)

@@ -18,3 +18,5 @@ target_compile_definitions(test_cli_reliability PRIVATE HANDEYE_CLI_BINARY="$<TA
 add_dependencies(test_cli_reliability handeye)
 handeye_add_test(NAME cli/convention_check_real TIER real-data SOURCES convention_check_real_test.cpp cli_helpers.cpp DEPS handeye::cli)
 handeye_add_test(NAME cli/export TIER fast SOURCES export_test.cpp cli_helpers.cpp DEPS handeye::cli)
+handeye_add_test(NAME cli/plan TIER fast SOURCES plan_test.cpp cli_helpers.cpp DEPS handeye::cli)
+handeye_add_test(NAME cli/plan_real TIER real-data SOURCES plan_real_test.cpp cli_helpers.cpp DEPS handeye::cli)

@@ -62,7 +62,7 @@ TEST(GridCli, PlanBadInput) {
   io::WriteVispPoseYaml(root + "/start.yaml", Pose::Identity());
   const test::CliRun m = RunCli({"plan", "--method", "tsai", "--start", root + "/start.yaml", "--out", root + "/o"});
   EXPECT_EQ(m.code, 2);
-  EXPECT_NE(m.err.find("--method must be grid"), std::string::npos) << m.err;
+  EXPECT_NE(m.err.find("--method tsai: without --next or --tolerance, plan writes the motion set of the grid method"), std::string::npos) << m.err;
   const test::CliRun s = RunCli({"plan", "--start", root + "/missing.yaml", "--out", root + "/o"});
   EXPECT_EQ(s.code, 2);
   EXPECT_NE(s.err.find("missing.yaml"), std::string::npos) << s.err;

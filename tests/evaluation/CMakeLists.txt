@@ -14,3 +14,7 @@ handeye_add_test(NAME evaluation/reprojection_real TIER real-data SOURCES reproj
 handeye_add_test(NAME evaluation/convention_check TIER fast SOURCES convention_check_test.cpp
                  DEPS handeye::evaluation handeye::sim
                  STATISTICAL ConventionCheckStatistical.MonteCarloRates)
+handeye_add_test(NAME evaluation/planner_monte_carlo TIER statistical SOURCES planner_monte_carlo_test.cpp
+                 DEPS handeye::evaluation handeye::solvers handeye::sim)
+handeye_add_test(NAME evaluation/planner TIER fast SOURCES planner_test.cpp
+                 DEPS handeye::evaluation handeye::solvers handeye::sim)

@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "common.h"
 #include "export.h"
+#include "plan_next.h"
 #include "handeye/cli/cli.h"
 #include "handeye/evaluation/compare.h"
 #include "handeye/evaluation/crossval.h"
@@ -38,6 +39,7 @@ struct CalibrateArgs {
   ReprojectionFlags reprojection;
   bool no_check = false;  // skip the convention check (check.h)
   ExportFlags exports;    // --export and the frame names (export.h)
+  std::string tolerance;  // "0.1deg,0.5mm": is the data enough? (plan_next.h)
 };
 
 nlohmann::json DetectionsJson(const evaluation::Observations& obs) {
@@ -79,6 +81,8 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   // Flags first: a bad value is reported before any file is read.
   const ReprojectionOptions reprojection_options = args.reprojection.Apply("--method " + args.method, methods);
   const std::vector<report::ExportFormat> export_formats = args.exports.Formats();
+  std::optional<Tolerance> tolerance;
+  if (!args.tolerance.empty()) tolerance = ParseToleranceFlag(args.tolerance);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
   const report::ExportFrames export_frames = args.exports.Frames(dataset.setup);
   bool need_poses = false, need_points = false;
@@ -186,6 +190,10 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
     }
   }
   for (const NotRun& n : not_run) table << "not run: " << n.method->name << ": " << n.reason << "\n";
+  // Is the data enough: every method with a 1-sigma against the tolerance.
+  const std::vector<nlohmann::json> tolerance_json =
+      tolerance ? JudgeTolerances(*tolerance, ran, results, inputs, solver_options, dataset, table)
+                : std::vector<nlohmann::json>(results.size());
 
   StagedDir staged(args.out);
   namespace fs = std::filesystem;
@@ -202,6 +210,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
                  : ran[i]->input == MethodInput::kCorners   ? "corner pixels"
                                                             : "fixed points";
     if (spreads[i]) j["point_spread"] = PointSpreadJson(*spreads[i]);
+    if (!tolerance_json[i].is_null()) j["tolerance"] = tolerance_json[i];
     if (ran[i]->input == MethodInput::kCorners)
       j["reprojection_options"] = report::ReprojectionOptionsToJson(solver_options.reprojection);
     io::WriteFileAtomic((dir / "result.json").string(), j.dump(2) + "\n");
@@ -250,6 +259,9 @@ Runner AddCalibrate(CLI::App& app) {
   args->noise.Register(sub);
   args->exports.Register(sub, "Also write each usable result as urdf,ros2,json,matrix (any of them, or all) into "
                               "OUT/<method>/ (docs/EXPORTS.md)");
+  sub->add_option("--tolerance", args->tolerance,
+                  "Is the data enough: compare each method's 1-sigma with this (e.g. 0.1deg,0.5mm) and say how many "
+                  "planned poses would meet it (handeye plan --next)");
   sub->add_flag("--no-check", args->no_check,
                 "Skip the convention check (robot pose reading and pairing against the target poses; handeye check)");
   return [args](std::ostream& out, std::ostream& err) { return Run(*args, out, err); };

@@ -12,6 +12,8 @@
 #include "handeye/evaluation/convention_input.h"
 #include "handeye/io/file_util.h"
 #include "handeye/io/pose_source.h"
+#include "handeye/solvers/registry.h"
+#include "plan_next.h"
 
 namespace handeye::cli {
 namespace {
@@ -193,10 +195,70 @@ struct CheckArgs {
   bool calibrate_intrinsics = false;
   bool from_images = false;
   int rows = 10;
+  std::string tolerance;  // "0.1deg,0.5mm" (plan_next.h)
 };
+
+// The 1-sigma a calibration of the recording would have (the planner's default method, run with
+// its defaults), and the tolerance verdict when one is given.
+std::string PredictedSigmaText(const io::Dataset& dataset, const evaluation::ObservationOptions& options,
+                               const evaluation::DatasetInputs& inputs, const std::optional<Tolerance>& tolerance,
+                               nlohmann::json* json) {
+  std::string why;
+  const MethodInfo* m = DefaultPlanMethod(inputs, &why);
+  // Without corner pixels the fixed points may come from the target poses and the board (which
+  // the check itself does not need).
+  evaluation::DatasetInputs with_points;
+  if (m == nullptr || (m->input == MethodInput::kFixedPoints && !inputs.points)) {
+    try {
+      with_points = evaluation::PrepareInputs(dataset, options, inputs.poses.has_value(), true);
+      m = DefaultPlanMethod(with_points, &why);
+    } catch (const evaluation::ObservationError& e) {
+      why += std::string(" (") + e.what() + ")";
+    }
+  }
+  const evaluation::DatasetInputs& in = with_points.points ? with_points : inputs;
+  if (!m) {
+    (*json)["not_available"] = why;
+    return "1-sigma: not available: " + why + "\n";
+  }
+  SolverOptions so;
+  so.setup = dataset.setup;
+  // As calibrate's defaults (PointNoiseFlags): the focal length of the intrinsics used.
+  PointNoiseFlags{}.Apply(in.poses && in.poses->camera ? in.poses->camera : dataset.camera, &so);
+  const std::string not_run = evaluation::WhyNotRun(*m, in, so);
+  if (!not_run.empty()) {
+    (*json)["not_available"] = m->name + ": " + not_run;
+    return "1-sigma: not available: " + m->name + ": " + not_run + "\n";
+  }
+  const HandEyeResult r = evaluation::RunMethod(*m, in, so);
+  std::ostringstream os;
+  if (!r.usable() || !r.uncertainty.available) {
+    const std::string text = m->name + ": " + (r.usable() ? r.uncertainty.message : r.message);
+    (*json)["not_available"] = text;
+    return "1-sigma: not available: " + text + "\n";
+  }
+  os << "1-sigma (" << m->name << " with its defaults, if calibrated now): rotation " << Fixed(r.uncertainty.rotation_sigma_deg, 4)
+     << " deg, translation " << Fixed(1000.0 * r.uncertainty.translation_sigma_m, 3) << " mm\n";
+  (*json)["method"] = m->name;
+  (*json)["rotation_sigma_deg"] = r.uncertainty.rotation_sigma_deg;
+  (*json)["translation_sigma_mm"] = 1000.0 * r.uncertainty.translation_sigma_m;
+  if (tolerance) {
+    const std::optional<PlanOnData> p = ModelOfResult(*m, r, in, so, &why);
+    if (!p) {
+      os << "tolerance " << tolerance->Text() << ": " << why << "\n";
+    } else {
+      const ToleranceVerdict v = JudgeTolerance(*p, ReachablePoses(dataset), *tolerance, dataset.dir);
+      os << v.line << "\n";
+      (*json)["tolerance"] = v.json;
+    }
+  }
+  return os.str();
+}
 
 int Run(const CheckArgs& args, std::ostream& out) {
   if (args.rows < 1) throw InputError("--rows must be at least 1");
+  std::optional<Tolerance> tolerance;
+  if (!args.tolerance.empty()) tolerance = ParseToleranceFlag(args.tolerance);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
   evaluation::ObservationOptions o;
   o.from_images = args.from_images;
@@ -215,10 +277,15 @@ int Run(const CheckArgs& args, std::ostream& out) {
       << " samples\n";
   for (const std::string& note : dataset.notes) out << "note: " << note << "\n";
   out << FormatConventionCheck(check, dataset, args.rows);
+  nlohmann::json sigma_json = nlohmann::json::object();
+  // A recording whose convention is wrong would only give a wrong 1-sigma.
+  if (!(check.ran && check.result.verdict == evaluation::CheckVerdict::kInconsistent))
+    out << PredictedSigmaText(dataset, o, inputs, tolerance, &sigma_json);
   if (!args.out.empty()) {
     StagedDir staged(args.out);
-    io::WriteFileAtomic((std::filesystem::path(staged.path()) / "check.json").string(),
-                        ConventionCheckJson(check, dataset).dump(2) + "\n");
+    nlohmann::json j = ConventionCheckJson(check, dataset);
+    j["predicted_sigma"] = sigma_json;
+    io::WriteFileAtomic((std::filesystem::path(staged.path()) / "check.json").string(), j.dump(2) + "\n");
     staged.Commit();
     out << "check written to " << std::filesystem::absolute(args.out).lexically_normal().string() << "/check.json\n";
   }
@@ -238,6 +305,8 @@ Runner AddCheck(CLI::App& app) {
   sub->add_flag("--calibrate-intrinsics", args->calibrate_intrinsics, "Calibrate the intrinsics from the dataset's images first");
   sub->add_flag("--from-images", args->from_images, "Detect the target in the images even where pose_cPo files exist");
   sub->add_option("--rows", args->rows, "Candidates shown in the table (default 10)");
+  sub->add_option("--tolerance", args->tolerance,
+                  "Is the data enough: the 1-sigma against this (e.g. 0.1deg,0.5mm), and how many planned poses would meet it");
   return [args](std::ostream& out, std::ostream&) { return Run(*args, out); };
 }
 

@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "plan_next.h"
 #include "handeye/cli/cli.h"
 #include "handeye/evaluation/repeatability.h"
 #include "handeye/io/camera_files.h"
@@ -49,8 +50,10 @@ void WritePlan(const fs::path& dir, const sim::GridPlan& plan) {
 
 // ---- plan -------------------------------------------------------------------------------------
 
+// Both modes of `handeye plan`: the grid method's motion set (--method grid --start), and the next
+// poses of a recording (--next / --tolerance --dataset, plan_next.h).
 struct PlanArgs {
-  std::string method = "grid";
+  std::string method;
   std::string start, out, estimate, mount, start_target, intrinsics, board, square;
   std::string step = "20mm", step_x, step_y, step_z;
   int grid_half = 1;
@@ -59,11 +62,30 @@ struct PlanArgs {
   double gamma_deg = 5.0;
   double border_px = 10.0;
   bool force = false;
+  std::vector<CLI::Option*> grid_options;  // the flags of the grid mode only
+  NextPlanArgs next;
 };
 
-int RunPlan(const PlanArgs& a, std::ostream& out) {
-  if (a.method != "grid")
-    throw InputError("--method must be grid (the only method with a motion plan); got '" + a.method + "'");
+// The names of the flags of `list` that were given, comma-separated.
+std::string Given(const std::vector<CLI::Option*>& list) {
+  std::string names;
+  for (const CLI::Option* o : list)
+    if (o->count() > 0) names += (names.empty() ? "" : ", ") + o->get_name();
+  return names;
+}
+
+int RunGridPlan(const PlanArgs& a, std::ostream& out) {
+  if (!a.method.empty() && a.method != "grid")
+    throw InputError("--method " + a.method + ": without --next or --tolerance, plan writes the motion set of the grid "
+                     "method (--method grid --start START.yaml); to plan the next poses of a recording for " + a.method +
+                     ", give --next N --dataset DIR");
+  const std::string next_only = Given(a.next.options);
+  if (!next_only.empty())
+    throw InputError(next_only + ": appl" + (next_only.find(',') == std::string::npos ? "ies" : "y") +
+                     " to the next-pose plan of a recording (--next N or --tolerance, with --dataset)");
+  if (a.start.empty())
+    throw InputError("plan needs --next N --dataset DIR (the next poses of a recording) or --method grid --start "
+                     "START.yaml (the grid method's motion set)");
   CheckOut(a.out, a.force);
   sim::GridPlanOptions o;
   o.base_from_flange_start = io::ReadVispPoseYaml(a.start, "start");
@@ -211,27 +233,47 @@ int RunSimulateJia2024(const std::string& out_dir, std::uint64_t seed, double no
 
 Runner AddPlan(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
-  CLI::App* sub = app.add_subcommand("plan", "Poses to record for a method with a motion plan (seed 002 grid)");
-  sub->add_option("--method", args->method, "grid (the only planned method)");
-  sub->add_option("--start", args->start, "Start flange pose near the view centre (pose_fPe YAML)")->required();
-  sub->add_option("--out", args->out, "Output folder: pose_fPe_<id>.yaml + plan.csv")->required();
-  sub->add_option("--step", args->step, "Grid step along every flange axis (default 20mm)");
-  sub->add_option("--step-x", args->step_x, "Grid step along flange X (default --step)");
-  sub->add_option("--step-y", args->step_y, "Grid step along flange Y (default --step)");
-  sub->add_option("--step-z", args->step_z, "Grid step along flange Z (default --step)");
-  sub->add_option("--grid-half", args->grid_half, "Grid positions per side of each axis: (2n+1)^3 poses (default 1)");
-  sub->add_option("--beta-deg", args->beta_deg, "Largest rotation about each flange axis [deg] (default 10)");
-  sub->add_option("--rotation-steps", args->rotation_steps, "Angles per side and axis (default 1: +-beta)");
-  sub->add_option("--estimate", args->estimate, "First flange_from_cam estimate (eMc YAML): adds the compensation poses");
-  sub->add_option("--gamma-deg", args->gamma_deg, "Compensation rotation about the estimated camera [deg] (default 5)");
-  sub->add_option("--mount", args->mount, "Nominal flange_from_cam for the view check (eMc YAML)");
-  sub->add_option("--start-target", args->start_target, "Target pose seen at the start pose (pose_cPo YAML)");
-  sub->add_option("--intrinsics", args->intrinsics, "camera.xml or OpenCV YAML, for the view check");
-  sub->add_option("--board", args->board, "Inner corners, e.g. 9x6, for the view check");
-  sub->add_option("--square", args->square, "Square size, e.g. 25mm, for the view check");
-  sub->add_option("--border-px", args->border_px, "Corners must stay this far inside the image (default 10)");
+  CLI::App* sub = app.add_subcommand(
+      "plan", "Poses to record: the next N that most reduce the expected error of a recording (--next N --dataset DIR), "
+              "or the grid method's motion set (--method grid --start START.yaml)");
+  sub->add_option("--method", args->method,
+                  "grid: the grid method's motion set; with --next: the method whose uncertainty the plan reduces "
+                  "(default: reprojection with images, else closed-loop)");
+  sub->add_option("--out", args->out, "Output folder (refused when not empty, unless --force)")->required();
+  sub->add_option("--intrinsics", args->intrinsics, "camera.xml or OpenCV YAML (grid: for the view check)");
+  sub->add_option("--board", args->board, "Inner corners, e.g. 9x6");
+  sub->add_option("--square", args->square, "Square size, e.g. 25mm");
+  sub->add_option("--border-px", args->border_px, "Target points must stay this far inside the image (default 10)");
   sub->add_flag("--force", args->force, "Replace a non-empty output folder");
-  return [args](std::ostream& out, std::ostream&) { return RunPlan(*args, out); };
+  args->grid_options = {
+      sub->add_option("--start", args->start, "grid: start flange pose near the view centre (pose_fPe YAML)"),
+      sub->add_option("--step", args->step, "grid: step along every flange axis (default 20mm)"),
+      sub->add_option("--step-x", args->step_x, "grid: step along flange X (default --step)"),
+      sub->add_option("--step-y", args->step_y, "grid: step along flange Y (default --step)"),
+      sub->add_option("--step-z", args->step_z, "grid: step along flange Z (default --step)"),
+      sub->add_option("--grid-half", args->grid_half, "grid: positions per side of each axis: (2n+1)^3 poses (default 1)"),
+      sub->add_option("--beta-deg", args->beta_deg, "grid: largest rotation about each flange axis [deg] (default 10)"),
+      sub->add_option("--rotation-steps", args->rotation_steps, "grid: angles per side and axis (default 1: +-beta)"),
+      sub->add_option("--estimate", args->estimate, "grid: first flange_from_cam estimate (eMc YAML): adds the compensation poses"),
+      sub->add_option("--gamma-deg", args->gamma_deg, "grid: compensation rotation about the estimated camera [deg] (default 5)"),
+      sub->add_option("--mount", args->mount, "grid: nominal flange_from_cam for the view check (eMc YAML)"),
+      sub->add_option("--start-target", args->start_target, "grid: target pose seen at the start pose (pose_cPo YAML)")};
+  args->next.Register(sub);
+  return [args](std::ostream& out, std::ostream&) {
+    const PlanArgs& a = *args;
+    if (!a.next.Selected()) return RunGridPlan(a, out);
+    const std::string grid_only = Given(a.grid_options);
+    if (!grid_only.empty())
+      throw InputError(grid_only + ": appl" + (grid_only.find(',') == std::string::npos ? "ies" : "y") +
+                       " to the grid method's motion set (--method grid), not to --next / --tolerance");
+    if (a.method == "grid")
+      throw InputError("--method grid: the grid method has its own motion set (plan --method grid --start START.yaml); "
+                       "--next plans for a method that reports an uncertainty");
+    NextPlanArgs next = a.next;
+    next.data.board = a.board;
+    next.data.square = a.square;
+    return RunNextPlan(next, a.method, a.intrinsics, a.out, a.border_px, a.force, out);
+  };
 }
 
 Runner AddRepeatability(CLI::App& app) {
