@@ -18,7 +18,8 @@ packages=(
   libbenchmark-dev     # tools/bench: Google Benchmark suite (docs/benchmarks.md)
   ccache               # faster rebuilds (scripts/build.sh, scripts/sanitize.sh use it when present)
   clang-14 libclang-rt-14-dev  # libFuzzer targets (scripts/fuzz.sh, docs/reliability.md)
-  python3 python3-numpy python3-pytest  # tests/python: the export files parsed back by python
+  python3 python3-dev pybind11-dev  # tools/python: the Python module (docs/PYTHON.md)
+  python3-numpy python3-pytest  # tests/python: the module and the export files, from python
 )
 
 missing=()

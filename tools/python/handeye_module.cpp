@@ -1,0 +1,191 @@
+// The Python module `handeye` (pybind11; docs/PYTHON.md): load a dataset, list the methods, run a
+// method on numpy arrays or on a loaded dataset, and get the result with numpy transforms. The
+// calls are the ones `handeye calibrate` makes (lib/evaluation compare.h: PrepareInputs, WhyNotRun,
+// RunMethod), so a dataset calibrated here gives the numbers of the command's result.json. Bad
+// input raises handeye.Error (a ValueError) with the message the command prints after
+// "handeye calibrate: ".
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "handeye/evaluation/compare.h"
+#include "handeye/evaluation/observations.h"
+#include "handeye/io/dataset.h"
+#include "handeye/io/error.h"
+#include "handeye/solvers/registry.h"
+#include "python_arrays.h"
+
+namespace py = pybind11;
+
+namespace handeye::python {
+namespace {
+
+// A dataset as `handeye calibrate` reads it, with the inputs of every method.
+struct PyDataset {
+  io::Dataset dataset;
+  evaluation::DatasetInputs inputs;
+};
+
+const MethodInfo& MethodByName(const std::string& name) {
+  const MethodInfo* m = FindMethod(name);
+  if (m == nullptr) throw InputError("unknown method '" + name + "' (handeye.methods() lists them)");
+  return *m;
+}
+
+Setup SetupByName(const std::string& name) {
+  const std::optional<Setup> s = ParseSetup(name);
+  if (!s) throw InputError("setup '" + name + "': expected eye-in-hand or eye-to-hand");
+  return *s;
+}
+
+// The solver options of `handeye calibrate` with its default flags on this input.
+SolverOptions CalibrateOptions(Setup setup, const std::optional<CameraIntrinsics>& camera) {
+  SolverOptions o;
+  o.setup = setup;
+  if (camera && camera->fx_px > 0.0) o.fixed_point.focal_px = camera->fx_px;
+  return o;
+}
+
+PyResult Run(const MethodInfo& m, const evaluation::DatasetInputs& inputs, const SolverOptions& options) {
+  const std::string why = evaluation::WhyNotRun(m, inputs, options);
+  // As the command with this one method: "no method can run on this dataset: <why>".
+  if (!why.empty()) throw InputError("no method can run on this dataset: " + why);
+  const HandEyeResult r = evaluation::RunMethod(m, inputs, options);
+  // As the command: a result that is not usable because the input is bad is an error.
+  if (r.status == SolveStatus::kInvalidInput) throw InputError("no method produced a calibration: " + r.message);
+  return PyResult(r);
+}
+
+PyDataset LoadDataset(const std::string& dir, const std::optional<std::string>& setup,
+                      const std::optional<std::string>& board, const std::optional<double>& square_m,
+                      bool from_images) {
+  io::LoadOptions lo;
+  if (setup) lo.setup = SetupByName(*setup);
+  if (board) {
+    int cols = 0, rows = 0;
+    char x = 0;
+    std::istringstream is(*board);
+    if (!(is >> cols >> x >> rows) || (x != 'x' && x != 'X') || cols < 2 || rows < 2 || !is.eof())
+      throw InputError("board '" + *board + "': expected COLSxROWS inner corners, e.g. 9x6");
+    lo.board_cols = cols;
+    lo.board_rows = rows;
+  }
+  if (square_m) {
+    if (!(std::isfinite(*square_m) && *square_m > 0.0)) throw InputError("square must be a positive length in metres");
+    lo.square_m = *square_m;
+  }
+  PyDataset d{io::LoadDataset(dir, lo), {}};
+  evaluation::ObservationOptions oo;
+  oo.from_images = from_images;
+  // As `handeye calibrate --method all`: target poses and fixed points, whichever the data give.
+  try {
+    d.inputs = evaluation::PrepareInputs(d.dataset, oo, true, true);
+  } catch (const evaluation::ObservationError& e) {
+    throw InputError(e.what());
+  }
+  return d;
+}
+
+py::dict MethodDict(const MethodInfo& m) {
+  py::dict d;
+  d["name"] = m.name;
+  d["input"] = InputName(m.input);
+  d["description"] = m.description;
+  d["needs"] = m.needs;
+  d["uncertainty"] = m.uncertainty;
+  return d;
+}
+
+void DefineResult(py::module_& m) {
+  py::class_<PyResult>(m, "Result", "A calibration result (the fields of result.json)")
+      .def_readonly("method", &PyResult::method)
+      .def_readonly("setup", &PyResult::setup)
+      .def_readonly("status", &PyResult::status)
+      .def_readonly("message", &PyResult::message)
+      .def_readonly("usable", &PyResult::usable)
+      .def_property_readonly("camera_mount", [](const PyResult& r) { return PoseArray(r.camera_mount); },
+                             "flange_from_cam (eye-in-hand) or base_from_cam (eye-to-hand), 4x4, metres")
+      .def_property_readonly("target_mount", [](const PyResult& r) { return PoseArray(r.target_mount); },
+                             "base_from_target (eye-in-hand) or flange_from_target (eye-to-hand), 4x4, metres")
+      .def_readonly("residual_ids", &PyResult::residual_ids)
+      .def_property_readonly("residuals", [](const PyResult& r) { return MatrixArray(r.residuals); },
+                             "per accepted sample: rotation [deg], translation [m] (n x 2)")
+      .def_readonly("rejected", &PyResult::rejected, "(sample id, reason) of the samples not used")
+      .def_readonly("warnings", &PyResult::warnings)
+      .def_readonly("sigma_available", &PyResult::sigma_available)
+      .def_readonly("sigma_message", &PyResult::sigma_message)
+      .def_readonly("rotation_sigma_deg", &PyResult::rotation_sigma_deg)
+      .def_readonly("translation_sigma_m", &PyResult::translation_sigma_m)
+      .def_property_readonly("covariance", [](const PyResult& r) { return MatrixArray(r.covariance); },
+                             "6x6 covariance of (rotation [rad], translation [m]) of the camera mount")
+      .def("__repr__", [](const PyResult& r) {
+        return "<handeye.Result " + r.method + " " + r.status + (r.usable ? "" : ": " + r.message) + ">";
+      });
+}
+
+void DefineDataset(py::module_& m) {
+  py::class_<PyDataset>(m, "Dataset", "A recording as `handeye calibrate` reads it")
+      .def_property_readonly("dir", [](const PyDataset& d) { return d.dataset.dir; })
+      .def_property_readonly("layout", [](const PyDataset& d) { return d.dataset.layout; })
+      .def_property_readonly("setup", [](const PyDataset& d) { return std::string(ToString(d.dataset.setup)); })
+      .def_property_readonly("ids", [](const PyDataset& d) { return PoseSampleIds(d.inputs); },
+                             "ids of the samples with a target pose, in order")
+      .def_property_readonly("robot_poses", [](const PyDataset& d) { return RobotPoseArray(d.inputs); },
+                             "base_from_flange of the samples with a target pose (n x 4 x 4)")
+      .def_property_readonly("target_poses", [](const PyDataset& d) { return TargetPoseArray(d.inputs); },
+                             "cam_from_target of those samples (n x 4 x 4)")
+      .def_property_readonly("dropped", [](const PyDataset& d) { return DroppedSamples(d.inputs); },
+                             "(sample id, reason) of the samples without a target pose")
+      .def("__repr__", [](const PyDataset& d) { return "<handeye.Dataset " + d.dataset.dir + ">"; });
+}
+
+}  // namespace
+}  // namespace handeye::python
+
+PYBIND11_MODULE(handeye, m) {
+  using namespace handeye;
+  using namespace handeye::python;
+  m.doc() = "Hand-eye calibration (docs/PYTHON.md)";
+  m.attr("__version__") = HANDEYE_VERSION;
+  static py::exception<InputError> error(m, "Error", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      error(e.what());
+    } catch (const io::IoError& e) {
+      error(e.what());
+    } catch (const std::invalid_argument& e) {
+      error(e.what());
+    }
+  });
+  DefineResult(m);
+  DefineDataset(m);
+  m.def("methods", [] {
+    py::list out;
+    for (const MethodInfo& info : Methods()) out.append(MethodDict(info));
+    return out;
+  }, "Every method: name, input, description, needs, uncertainty");
+  m.def("load_dataset", &LoadDataset, py::arg("dir"), py::arg("setup") = py::none(), py::arg("board") = py::none(),
+        py::arg("square_m") = py::none(), py::arg("from_images") = false,
+        "Reads a dataset as `handeye calibrate --dataset DIR` does (board 'COLSxROWS', square in metres)");
+  m.def("calibrate", [](const PyDataset& d, const std::string& method) {
+    const evaluation::DatasetInputs& in = d.inputs;
+    const std::optional<CameraIntrinsics> camera = in.poses && in.poses->camera ? in.poses->camera : d.dataset.camera;
+    return Run(MethodByName(method), in, CalibrateOptions(d.dataset.setup, camera));
+  }, py::arg("dataset"), py::arg("method"), "Calibrates a loaded dataset as `handeye calibrate --method METHOD`");
+  m.def("calibrate", [](const py::array_t<double>& robot_poses, const py::array_t<double>& target_poses,
+                        const std::string& method, const std::string& setup, const std::optional<std::vector<std::string>>& ids) {
+    evaluation::DatasetInputs in = PoseInputs(robot_poses, target_poses, ids);
+    return Run(MethodByName(method), in, CalibrateOptions(SetupByName(setup), std::nullopt));
+  }, py::arg("robot_poses"), py::arg("target_poses"), py::arg("method") = "park", py::arg("setup") = "eye-in-hand",
+     py::arg("ids") = py::none(),
+     "Runs a target-pose method on base_from_flange and cam_from_target arrays (n x 4 x 4, metres)");
+}
