@@ -75,12 +75,12 @@ TEST(ScreenedPoints, ResultJsonRecordsEveryRemovedObservationAndEachIteration) {
   // The iterations: each holds the point threshold and count, and the removals over all of them
   // are the two observations.
   const nlohmann::json& screening = j.at("screening");
-  ASSERT_EQ(screening.size(), r.screening.size());
+  ASSERT_EQ(screening.size(), r.fixed_point->screening.size());
   std::set<Observation> removed;
   for (std::size_t k = 0; k < screening.size(); ++k) {
-    EXPECT_EQ(screening[k].at("points_tested").get<int>(), r.screening[k].points_tested);
-    EXPECT_EQ(screening[k].at("point_threshold").get<double>(), r.screening[k].point_threshold);
-    EXPECT_EQ(screening[k].at("readmitted_points").size(), r.screening[k].readmitted_points.size());
+    EXPECT_EQ(screening[k].at("points_tested").get<int>(), r.fixed_point->screening[k].points_tested);
+    EXPECT_EQ(screening[k].at("point_threshold").get<double>(), r.fixed_point->screening[k].point_threshold);
+    EXPECT_EQ(screening[k].at("readmitted_points").size(), r.fixed_point->screening[k].readmitted_points.size());
     for (const nlohmann::json& p : screening[k].at("removed_points"))
       removed.insert({p.at("sample").get<std::string>(), p.at("point_id").get<int>()});
   }

@@ -19,6 +19,7 @@
 #include "handeye/evaluation/crb.h"
 #include "handeye/sim/yang2025.h"
 #include "handeye/solvers/baselines.h"
+#include "handeye/solvers/fixed_point_options.h"
 #include "handeye/solvers/registry.h"
 #include "handeye/test/budget.h"
 #include "handeye/test/seed.h"
@@ -267,7 +268,7 @@ TEST(FixedPointMonteCarlo, OneBadCornerOfEightyEightIsRemovedAlone) {
   const int trials = test::Trials(200, 4);
   const bool compare = !test::kSanitized;  // the comparison row only in the normal build
   SolverOptions samples_only;
-  samples_only.fixed_point.screen_points = false;
+  samples_only.fixed_point->screen_points = false;
   Errors cl, sample_test, oracle;
   ObservationCount cl_obs, sample_obs, oracle_obs;
   double crb_rot_sq = 0.0, crb_trans_sq = 0.0;

@@ -21,6 +21,9 @@
 #include <map>
 #include <random>
 
+#include "handeye/solvers/fixed_point_options.h"
+#include "handeye/solvers/motion_pairs.h"
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/sim/corners.h"
 #include "handeye/sim/jia2024.h"
 #include "handeye/sim/scene.h"
@@ -275,7 +278,7 @@ TEST_P(FixedPointMethodProperties, MillimetresInsteadOfMetres) {
   // Every length x1000, and every length option with it: depth sigma = k z^2 becomes
   // (k / 1000) z_mm^2 in mm, the floor and the 2 mm z-range criterion x1000.
   SolverOptions mm_options;
-  FixedPointOptions& f = mm_options.fixed_point;
+  FixedPointOptions& f = *mm_options.fixed_point;
   f.depth_sigma_at_1m_m /= 1000.0;
   f.sigma_floor_m *= 1000.0;
   f.z_range_m *= 1000.0;
@@ -322,7 +325,7 @@ TEST_F(FixedPointScene, OneGrossOutlierMovesARobustAnswerLessThanTheNoise) {
     if (m.input != MethodInput::kFixedPoints) continue;
     const HandEyeResult clean = m.solve_points(noisy_, {});
     ASSERT_TRUE(clean.usable()) << m.name << ": " << clean.message;
-    if (clean.screening.empty()) continue;
+    if (clean.fixed_point->screening.empty()) continue;
     SCOPED_TRACE(m.name);
     ++robust;
     // One sample's points moved by 5 cm (20 sigma of a point) in the camera frame: a gross error
@@ -355,11 +358,11 @@ INSTANTIATE_TEST_SUITE_P(Registry, FixedPointMethodProperties,
 // The method is closed form (SVD, Kabsch, a circle or two-point centre, closest point of lines, a
 // linear or sphere fit), with every threshold a comparison of robot motions; each property below is
 // an exact identity of that arithmetic, on noisy data as well as noise-free, so both are held to
-// 1e-9 (rounding: measured below 3e-13 m on 0.17 m, 2e-15 rad). Two defects this found, fixed in
-// lib/solvers/src/grid.cpp: the reference of a rotation group was the first sample in input order
-// (a permutation changed the answer, and the circle variants failed outright), and a planned
-// rotation of exactly min_rotation_deg (2 deg, jia2024's step) was used or not by rounding, so a
-// change of base frame moved the noisy answer by up to 5.8 mm.
+// 1e-9 (rounding: measured below 3e-13 m on 0.17 m, 2e-15 rad). Two things they hold
+// lib/solvers/src/grid.cpp to: the reference of a rotation group does not depend on the input
+// order (with the first sample in input order a permutation would change the answer, and the
+// circle variants would fail), and a planned rotation of exactly min_rotation_deg (2 deg,
+// jia2024's step) is used whatever the rounding, so a change of base frame cannot move the answer.
 // Eye-in-hand vs eye-to-hand does not apply: the grid method is eye-in-hand only (seed 002 moves
 // the camera on the flange); asserted: eye-to-hand input is refused with that message, never
 // answered.
@@ -550,7 +553,7 @@ TEST_P(CornerMethodProperties, EyeInHandEyeToHandDuality) {
 // size in the image.
 TEST_P(CornerMethodProperties, OneGrossOutlierMovesTheRobustAnswerLessThanTheNoise) {
   SolverOptions robust;
-  robust.reprojection.loss = RobustLoss::kCauchy;
+  robust.reprojection->loss = RobustLoss::kCauchy;
   const std::size_t k = noisy_.samples.size() / 2;
   CornerDataset spoiled = noisy_, without = noisy_;
   std::reverse(spoiled.samples[k].corners_px.begin(), spoiled.samples[k].corners_px.end());

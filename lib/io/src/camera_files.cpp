@@ -13,6 +13,7 @@
 
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
+#include "handeye/io/input_file.h"
 #include "io_util.h"
 
 namespace handeye::io {
@@ -116,6 +117,13 @@ class XmlReader {
     }
   }
   std::unique_ptr<XmlNode> ParseElement() {
+    // One call per level of nesting: bounded, so that a file of 100 000 nested elements is an
+    // error rather than a stack overflow (a camera.xml is 4 levels deep).
+    if (++depth_ > kMaxDepth) Fail("elements nested more than " + std::to_string(kMaxDepth) + " deep");
+    struct Leave {
+      int* d;
+      ~Leave() { --*d; }
+    } leave{&depth_};
     auto node = std::make_unique<XmlNode>();
     node->line = Line();
     ++pos_;  // '<'
@@ -171,9 +179,11 @@ class XmlReader {
     }
   }
 
+  static constexpr int kMaxDepth = 64;
   const std::string& s_;
   const std::string& file_;
   std::size_t pos_ = 0;
+  int depth_ = 0;
 };
 
 double XmlNumber(const XmlNode& parent, const char* key, const std::string& file,
@@ -243,7 +253,7 @@ bool IsIntegral(double v) { return std::floor(v) == v && std::abs(v) < 1e9; }
 }  // namespace
 
 CameraIntrinsics ReadVispCameraXml(const std::string& path, const std::string& camera_name) {
-  const std::string text = ReadFileToString(path);
+  const std::string text = ReadInputFile(path, InputKind::kCameraFile);
   const std::unique_ptr<XmlNode> root = XmlReader(text, path).ParseDocument();
   if (root->name != "root") {
     throw IoError(path, "", "root element is <" + root->name +
@@ -421,7 +431,7 @@ int OpenCvInteger(const YAML::Node& n, const std::string& path, const std::strin
 }  // namespace
 
 CameraIntrinsics ReadOpenCvCameraYaml(const std::string& path) {
-  std::string text = ReadFileToString(path);
+  std::string text = ReadInputFile(path, InputKind::kCameraFile);
   // OpenCV writes "%YAML:1.0", which is not a YAML directive; it becomes a comment (same line count).
   if (text.rfind("%YAML", 0) == 0) text[0] = '#';
   const YAML::Node root = internal::ParseYamlText(text, path);

@@ -76,7 +76,7 @@ void PointUncertaintySection(std::ostringstream& h, const evaluation::DatasetCom
   for (std::size_t k = 0; k < d.runs.size(); ++k) {
     const MethodRow& r = rows[k];
     if (!r.fixed_points || !r.usable) continue;
-    const std::vector<PointUncertainty>& points = d.runs[k].result.point_uncertainty;
+    const std::vector<PointUncertainty>& points = d.runs[k].result.fixed_point->point_uncertainty;
     if (points.empty()) {
       h << "<p class=\"note na\">P_B 1-sigma (" << Esc(r.method) << "): "
         << Esc(internal::NoUncertaintyNote(d.runs[k].result)) << "</p>\n";
@@ -152,7 +152,7 @@ void DatasetSection(std::ostringstream& h, const evaluation::DatasetComparison& 
        "gives none, and why. Green: best of the column.</p>\n";
   for (const MethodRow& r : rows)
     for (const std::string& w : r.warnings) h << "<p class=\"note\">warning (" << Esc(r.method) << "): " << Esc(w) << "</p>\n";
-  // Uncertainty (issue 7): how each method's 1-sigma of the camera mount was obtained (the numbers
+  // Uncertainty: how each method's 1-sigma of the camera mount was obtained (the numbers
   // are the table's columns), then the 1-sigma of every fixed point P_B of the fixed-point methods.
   for (const evaluation::MethodRun& run : d.runs) {
     const MountUncertainty& u = run.result.uncertainty;

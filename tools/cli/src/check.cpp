@@ -190,7 +190,7 @@ namespace {
 
 struct CheckArgs {
   DatasetFlags data;
-  std::string out;
+  OutputFlags output;  // optional: check.json
   std::string intrinsics;
   bool calibrate_intrinsics = false;
   bool from_images = false;
@@ -259,6 +259,10 @@ int Run(const CheckArgs& args, std::ostream& out) {
   if (args.rows < 1) throw InputError("--rows must be at least 1");
   std::optional<Tolerance> tolerance;
   if (!args.tolerance.empty()) tolerance = ParseToleranceFlag(args.tolerance);
+  RunInputs inputs_read;
+  inputs_read.AddFolder(args.data.dataset, "--dataset");
+  if (!args.intrinsics.empty()) inputs_read.AddFile(args.intrinsics, "--intrinsics");
+  if (args.output.given()) CheckFolderOutput(args.output, inputs_read);
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
   evaluation::ObservationOptions o;
   o.from_images = args.from_images;
@@ -281,13 +285,13 @@ int Run(const CheckArgs& args, std::ostream& out) {
   // A recording whose convention is wrong would only give a wrong 1-sigma.
   if (!(check.ran && check.result.verdict == evaluation::CheckVerdict::kInconsistent))
     out << PredictedSigmaText(dataset, o, inputs, tolerance, &sigma_json);
-  if (!args.out.empty()) {
-    StagedDir staged(args.out);
+  if (args.output.given()) {
+    OutputFolder staged(args.output, inputs_read);
     nlohmann::json j = ConventionCheckJson(check, dataset);
     j["predicted_sigma"] = sigma_json;
     io::WriteFileAtomic((std::filesystem::path(staged.path()) / "check.json").string(), j.dump(2) + "\n");
     staged.Commit();
-    out << "check written to " << std::filesystem::absolute(args.out).lexically_normal().string() << "/check.json\n";
+    out << "check written to " << staged.target() << "/check.json\n";
   }
   return check.ran && check.result.verdict == evaluation::CheckVerdict::kInconsistent ? kExitBadInput : kExitOk;
 }
@@ -300,7 +304,7 @@ Runner AddCheck(CLI::App& app) {
       "check", "Check the robot pose conventions and the pairing against the target poses, before calibrating");
   sub->add_option("--dataset", args->data.dataset, "Dataset folder (any layout, or a dataset.yaml robot_poses block)")->required();
   args->data.Register(sub);
-  sub->add_option("--out", args->out, "Output folder for check.json");
+  args->output.Register(sub, "check", "Output folder for check.json", /*required=*/false);
   sub->add_option("--intrinsics", args->intrinsics, "Camera intrinsics file (camera.xml or OpenCV YAML)");
   sub->add_flag("--calibrate-intrinsics", args->calibrate_intrinsics, "Calibrate the intrinsics from the dataset's images first");
   sub->add_flag("--from-images", args->from_images, "Detect the target in the images even where pose_cPo files exist");

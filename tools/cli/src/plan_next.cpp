@@ -267,8 +267,7 @@ struct PlanFlags {
   ReprojectionOptions reprojection;
 };
 
-PlanFlags CheckPlanFlags(const NextPlanArgs& a, const std::string& method_name, const std::string& out_dir,
-                         double border_px, bool force) {
+PlanFlags CheckPlanFlags(const NextPlanArgs& a, const std::string& method_name, double border_px) {
   if (a.data.dataset.empty()) throw InputError("--next / --tolerance plan from a recording: give --dataset DIR");
   if (a.next < 0) throw InputError("--next must be >= 0");
   PlanFlags f;
@@ -299,8 +298,6 @@ PlanFlags CheckPlanFlags(const NextPlanArgs& a, const std::string& method_name, 
   f.reprojection = a.reprojection.Apply(
       "--method " + (method_name.empty() ? std::string("(default)") : method_name),
       f.method ? std::vector<const MethodInfo*>{f.method} : std::vector<const MethodInfo*>{FindMethod("reprojection")});
-  if (fs::exists(out_dir) && !fs::is_empty(out_dir) && !force)
-    throw InputError("output " + out_dir + " exists and is not empty; pass --force to replace it");
   return f;
 }
 
@@ -472,8 +469,12 @@ nlohmann::json PlanJson(const io::Dataset& dataset, const PlanOnData& s, const e
 }  // namespace
 
 int RunNextPlan(const NextPlanArgs& a, const std::string& method_name, const std::string& intrinsics,
-                const std::string& out_dir, double border_px, bool force, std::ostream& out) {
-  const PlanFlags f = CheckPlanFlags(a, method_name, out_dir, border_px, force);
+                const OutputFlags& output, double border_px, std::ostream& out) {
+  const PlanFlags f = CheckPlanFlags(a, method_name, border_px);
+  RunInputs inputs_read;
+  inputs_read.AddFolder(a.data.dataset, "--dataset");
+  if (!intrinsics.empty()) inputs_read.AddFile(intrinsics, "--intrinsics");
+  CheckFolderOutput(output, inputs_read);
   const io::Dataset dataset = io::LoadDataset(a.data.dataset, a.data.ToLoadOptions());
   const PlanOnData s = CalibrateForPlan(a, f, intrinsics, dataset);
   evaluation::PlanResult plan;
@@ -488,7 +489,7 @@ int RunNextPlan(const NextPlanArgs& a, const std::string& method_name, const std
   nlohmann::json tolerance_json;
   const std::string tolerance_line = PlanToleranceLine(f.tolerance, plan, f.options, &tolerance_json);
 
-  StagedDir staged(out_dir);
+  OutputFolder staged(output, inputs_read);
   const fs::path dir(staged.path());
   nlohmann::json poses = WritePoseFiles(dir, dataset, plan, ids);
   const nlohmann::json j = PlanJson(dataset, s, plan, f.options, std::move(poses), std::move(tolerance_json));
@@ -496,7 +497,7 @@ int RunNextPlan(const NextPlanArgs& a, const std::string& method_name, const std
   staged.Commit();
   out << PlanHead(dataset, s, plan, f.options) << PlanTable(plan, ids) << tolerance_line << "wrote " << plan.poses.size()
       << " planned poses (next_poses.txt in the dataset's reading, pose_fPe_<id>.yaml, plan.csv, plan.json) to "
-      << fs::absolute(out_dir).lexically_normal().string() << "\n";
+      << staged.target() << "\n";
   return kExitOk;
 }
 

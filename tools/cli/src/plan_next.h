@@ -80,8 +80,8 @@ struct NextPlanArgs {
   void Register(CLI::App* sub);
   bool Selected() const;  // --next or --tolerance given
 };
-// `method`, `intrinsics`, `out`, `border_px` and `force` are the plan command's shared flags.
+// `method`, `intrinsics`, `output` and `border_px` are the plan command's shared flags.
 int RunNextPlan(const NextPlanArgs& args, const std::string& method, const std::string& intrinsics,
-                const std::string& out_dir, double border_px, bool force, std::ostream& out);
+                const OutputFlags& output, double border_px, std::ostream& out);
 
 }  // namespace handeye::cli
