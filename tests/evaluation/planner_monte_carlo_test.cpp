@@ -121,7 +121,7 @@ void RunStudy(Setup setup, std::mt19937_64& rng, SetupStudy* out) {
     st.initial.AddError(r6.camera_mount(), truth);
 
     std::vector<evaluation::PlanStation> stations;
-    const evaluation::PlanModel model = evaluation::ReprojectionPlanModel(r6, first, solver.reprojection, &stations);
+    const evaluation::PlanModel model = evaluation::ReprojectionPlanModel(r6, first, *solver.reprojection, &stations);
     std::vector<Pose> reachable;
     for (const sim::SimSample& s : scene.samples) reachable.push_back(s.base_from_flange);
     evaluation::PlanOptions plan_options;

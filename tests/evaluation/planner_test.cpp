@@ -48,10 +48,10 @@ Recording MakeRecording(Setup setup, int samples, bool robot_noise, std::mt19937
   s.data = sim::SceneCorners(s.scene);
   SolverOptions solver;
   solver.setup = setup;
-  solver.reprojection.robot_noise = robot_noise;
+  solver.reprojection->robot_noise = robot_noise;
   s.result = SolveReprojection(s.data, solver);
   EXPECT_TRUE(s.result.usable()) << s.result.message;
-  s.model = ReprojectionPlanModel(s.result, s.data, solver.reprojection, &s.stations);
+  s.model = ReprojectionPlanModel(s.result, s.data, *solver.reprojection, &s.stations);
   for (const sim::SimSample& x : s.scene.samples) s.reachable.push_back(x.base_from_flange);
   return s;
 }

@@ -49,7 +49,7 @@ Setup SetupByName(const std::string& name) {
 SolverOptions CalibrateOptions(Setup setup, const std::optional<CameraIntrinsics>& camera) {
   SolverOptions o;
   o.setup = setup;
-  if (camera && camera->fx_px > 0.0) o.fixed_point.focal_px = camera->fx_px;
+  if (camera && camera->fx_px > 0.0) o.fixed_point->focal_px = camera->fx_px;
   return o;
 }
 

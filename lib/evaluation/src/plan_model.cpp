@@ -1,7 +1,6 @@
 // The planner's model from a method's result (planner.h: ReprojectionPlanModel, FixedPointPlanModel).
 #include <cmath>
 #include <map>
-#include <regex>
 #include <set>
 #include <stdexcept>
 
@@ -24,17 +23,6 @@ void RequireUsable(const HandEyeResult& r) {
                                 "): the plan needs the method's noise levels");
 }
 
-// The robot's per-axis levels the reprojection method estimated, from its uncertainty message
-// ("... robot rotation R deg, robot translation T mm per axis ...": lib/solvers/src/reprojection.cpp).
-bool RobotLevels(const MountUncertainty& u, double* rotation_rad, double* translation_m) {
-  static const std::regex re(R"(robot rotation ([-+0-9.eE]+) deg, robot translation ([-+0-9.eE]+) mm per axis)");
-  std::smatch m;
-  if (!std::regex_search(u.message, m, re)) return false;
-  *rotation_rad = std::stod(m[1]) * 3.14159265358979323846 / 180.0;
-  *translation_m = std::stod(m[2]) / 1000.0;
-  return std::isfinite(*rotation_rad) && std::isfinite(*translation_m);
-}
-
 }  // namespace
 
 PlanModel ReprojectionPlanModel(const HandEyeResult& result, const CornerDataset& data,
@@ -50,9 +38,14 @@ PlanModel ReprojectionPlanModel(const HandEyeResult& result, const CornerDataset
   m.points_in_target = data.points_in_target;
   m.pixel_sigma_px = result.uncertainty.noise_sigma;
   m.robot_noise_frame = options.robot_noise_frame;
-  if (options.robot_noise && !RobotLevels(result.uncertainty, &m.robot_rotation_sigma_rad, &m.robot_translation_sigma_m))
-    throw std::invalid_argument(result.method + ": the estimated robot noise levels are not in its uncertainty (" +
-                                result.uncertainty.message + ")");
+  if (options.robot_noise) {
+    // The robot's per-axis levels the method estimated (or was given).
+    if (!result.reprojection.has_value() || !result.reprojection->robot_noise)
+      throw std::invalid_argument(result.method + ": the result carries no robot noise levels (" +
+                                  result.uncertainty.message + ")");
+    m.robot_rotation_sigma_rad = result.reprojection->robot_rotation_sigma_rad;
+    m.robot_translation_sigma_m = result.reprojection->robot_translation_sigma_m;
+  }
   const std::set<std::string> used = UsedIds(result);
   stations->clear();
   for (const CornerSample& s : data.samples)
@@ -70,13 +63,13 @@ PlanModel FixedPointPlanModel(const HandEyeResult& result, const std::vector<Fix
   m.setup = result.setup;
   m.hand_from_cam = result.camera_mount();
   if (camera) m.camera = *camera;
-  m.point_noise = options.fixed_point;
-  const PointNoiseModelCheck& check = result.noise_model;
-  if (check.estimated && check.weighting == "fitted") {
-    m.point_noise.depth_sigma_at_1m_m = check.depth_sigma_at_1m_m;
-    m.point_noise.pixel_sigma_px = check.pixel_sigma_px;
-    m.point_noise.sigma_floor_m = std::max(check.isotropic_sigma_m, m.point_noise.sigma_floor_m);
-  } else if (check.estimated && check.weighting == "isotropic") {
+  m.point_noise = *options.fixed_point;
+  const FixedPointDiagnostics& d = *result.fixed_point;
+  if (d.noise_levels.estimated && d.weighting.weighting == NoiseWeighting::kFitted) {
+    m.point_noise.depth_sigma_at_1m_m = d.noise_levels.depth_sigma_at_1m_m;
+    m.point_noise.pixel_sigma_px = d.noise_levels.pixel_sigma_px;
+    m.point_noise.sigma_floor_m = std::max(d.noise_levels.isotropic_sigma_m, m.point_noise.sigma_floor_m);
+  } else if (d.noise_levels.estimated && d.weighting.weighting == NoiseWeighting::kIsotropic) {
     m.point_noise.depth_sigma_at_1m_m = 0.0;
     m.point_noise.pixel_sigma_px = 0.0;
     m.point_noise.sigma_floor_m = 1e-3;

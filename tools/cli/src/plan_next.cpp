@@ -141,7 +141,7 @@ std::optional<PlanOnData> ModelOfResult(const MethodInfo& method, const HandEyeR
   p.result = result;
   try {
     if (method.input == MethodInput::kCorners) {
-      p.model = evaluation::ReprojectionPlanModel(result, inputs.corners->data, options.reprojection, &p.stations);
+      p.model = evaluation::ReprojectionPlanModel(result, inputs.corners->data, *options.reprojection, &p.stations);
     } else if (method.input == MethodInput::kFixedPoints) {
       std::optional<CameraIntrinsics> camera;
       if (inputs.poses && inputs.poses->camera) camera = inputs.poses->camera;

@@ -23,6 +23,8 @@
 #include "handeye/geometry/fixed_point_types.h"
 #include "handeye/geometry/pose.h"
 #include "handeye/geometry/setup.h"
+#include "handeye/solvers/fixed_point_options.h"
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye::evaluation {
