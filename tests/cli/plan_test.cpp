@@ -189,8 +189,12 @@ TEST_F(PlanRejected, BadFlags) {
   Expect({"--candidates", "100"}, {"--candidates: applies to the next-pose plan of a recording"});
   Expect({"--method", "grid", "--start", data + "/pose_fPe_1.yaml", "--candidates", "100"},
          {"--candidates: applies to the next-pose plan of a recording"});
-  // Without --force a non-empty output folder is refused (both modes).
-  ExpectRejected({"plan", "--out", out_, "--next", "3", "--dataset", data}, {"exists and is not empty; pass --force"});
+  // Without --force a folder that is not a handeye output is refused (docs/CLI.md "Output safety").
+  const std::string user = root_ + "/user";
+  std::filesystem::create_directories(user);
+  test::WriteText(user + "/notes.txt", "someone's notes");
+  ExpectRejected({"plan", "--out", user, "--next", "3", "--dataset", data}, {user, "Pass --force to replace it"});
+  EXPECT_EQ(test::ReadText(user + "/notes.txt"), "someone's notes");
   // calibrate and check refuse a bad tolerance before reading anything.
   ExpectRejected({"calibrate", "--dataset", data, "--out", out_, "--tolerance", "0.1,0.5"}, {"--tolerance must be"});
   ExpectRejected({"check", "--dataset", data, "--out", out_, "--tolerance", "1deg,-1mm"}, {"--tolerance must be"});

@@ -58,8 +58,9 @@ def assert_same(result, record, setup):
 
 
 def runnable_methods():
-    # grid needs a planned motion set, which random stations never fit (`--method all` leaves it out).
-    return [m["name"] for m in handeye.methods() if m["name"] != "grid"]
+    # The grid methods need a planned motion set, which random stations never fit (`--method all`
+    # leaves them out).
+    return [m["name"] for m in handeye.methods() if not m["needs_plan"]]
 
 
 @pytest.mark.parametrize("setup", SETUPS)
@@ -88,7 +89,7 @@ def test_array_results_equal_the_command(setup, tmp_path):
     ds = handeye.load_dataset(path)
     assert ds.robot_poses.shape == (len(ds.ids), 4, 4)
     assert ds.target_poses.shape == ds.robot_poses.shape
-    pose_methods = [m["name"] for m in handeye.methods() if m["input"] == "target poses" and m["name"] != "grid"]
+    pose_methods = [m["name"] for m in handeye.methods() if m["input"] == "target poses" and not m["needs_plan"]]
     records = command_results(path, pose_methods, tmp_path / "out")
     for m in pose_methods:
         r = handeye.calibrate(ds.robot_poses, ds.target_poses, method=m, setup=setup, ids=ds.ids)

@@ -100,6 +100,7 @@ py::dict MethodDict(const MethodInfo& m) {
   d["description"] = m.description;
   d["needs"] = m.needs;
   d["uncertainty"] = m.uncertainty;
+  d["needs_plan"] = m.needs_plan;
   return d;
 }
 
@@ -172,7 +173,7 @@ PYBIND11_MODULE(handeye, m) {
     py::list out;
     for (const MethodInfo& info : Methods()) out.append(MethodDict(info));
     return out;
-  }, "Every method: name, input, description, needs, uncertainty");
+  }, "Every method: name, input, description, needs, uncertainty, needs_plan");
   m.def("load_dataset", &LoadDataset, py::arg("dir"), py::arg("setup") = py::none(), py::arg("board") = py::none(),
         py::arg("square_m") = py::none(), py::arg("from_images") = false,
         "Reads a dataset as `handeye calibrate --dataset DIR` does (board 'COLSxROWS', square in metres)");
