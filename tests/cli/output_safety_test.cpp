@@ -23,6 +23,14 @@ namespace {
 namespace fs = std::filesystem;
 using test::RunCli;
 
+// How to run each command that has --out, with its inputs in the scratch tree.
+struct CommandCase {
+  std::function<std::vector<std::string>(const std::string& out)> args;
+  bool file_output = false;  // --out is one file
+  bool has_inputs = true;
+  bool folder_input = true;  // the dataset folder is an input (plan --method grid reads one file of it)
+};
+
 // A recorded dataset (no handeye marker: a user's data), a handeye result folder, an unrelated
 // folder and file, and a symlink to the dataset, in one scratch tree.
 class OutputSafety : public ::testing::Test {
@@ -58,17 +66,38 @@ class OutputSafety : public ::testing::Test {
     ++runs_;
   }
 
+  // Every --out of the contract for one command case: the dataset under other names, the folders
+  // above it, an unrelated folder, and (by its kind of output) its input files.
+  void ExpectEveryOutRefused(const std::string& name, const CommandCase& c, const std::vector<std::string>& dataset_spellings,
+                             const std::vector<std::string>& ancestors) {
+    std::vector<std::string> outs = dataset_spellings;
+    outs.insert(outs.end(), ancestors.begin(), ancestors.end());
+    outs.push_back(other_);
+    if (c.file_output) {
+      // Its input files, under their own names, through a hard link, and files inside the dataset.
+      for (const std::string& f : {data_ + "/pose_fPe_1.yaml", data_ + "/camera.xml", data_ + "/dataset.yaml",
+                                   root_ + "/hard.yaml", root_ + "/hard.xml", root_ + "/link/camera.xml",
+                                   data_ + "/new.xml", data_ + "/new.yaml", data_ + "/evaluation.json"})
+        outs.push_back(f);
+      if (name == "evaluate") outs.push_back(results_ + "/opencv-park/result.json");  // its input
+    } else if (c.has_inputs) {
+      outs.push_back(data_ + "/pose_fPe_1.yaml");  // an input file where the folder is to go
+      if (c.folder_input) outs.push_back(data_ + "/sub");  // a folder inside the dataset
+    }
+    for (const std::string& out : outs) {
+      ExpectRefused(c.args(out));
+      // --force replaces someone else's folder, never an input or a folder above one.
+      if (out != other_ && (c.has_inputs || out == ancestors.back())) {
+        std::vector<std::string> forced = c.args(out);
+        forced.push_back("--force");
+        ExpectRefused(forced);
+      }
+    }
+  }
+
   std::string root_, parent_, data_, results_, other_;
   std::map<std::string, std::string> before_;
   int runs_ = 0;  // refused runs checked
-};
-
-// How to run each command that has --out, with its inputs in the scratch tree.
-struct CommandCase {
-  std::function<std::vector<std::string>(const std::string& out)> args;
-  bool file_output = false;  // --out is one file
-  bool has_inputs = true;
-  bool folder_input = true;  // the dataset folder is an input (plan reads one file of it)
 };
 
 std::map<std::string, CommandCase> Cases(const std::string& data, const std::string& results) {
@@ -91,6 +120,10 @@ std::map<std::string, CommandCase> Cases(const std::string& data, const std::str
   c["plan"] = {[=](const std::string& o) {
     return std::vector<std::string>{"plan", "--method", "grid", "--start", data + "/pose_fPe_1.yaml", "--out", o};
   }, false, true, false};
+  // plan's other mode: the next poses of a recording, which reads the whole dataset.
+  c["plan --next"] = {[=](const std::string& o) {
+    return std::vector<std::string>{"plan", "--next", "2", "--dataset", data, "--out", o};
+  }};
   // export reads the results folder, not the dataset: the dataset is someone's folder to it
   // (ExportIntoItsResultsIsRefused checks its own input).
   c["export"] = {[=](const std::string& o) { return std::vector<std::string>{"export", "--result", results, "--out", o}; },
@@ -117,31 +150,12 @@ TEST_F(OutputSafety, EveryCommandWithOutLeavesItsInputsAndOtherFoldersUntouched)
   ASSERT_GE(ancestors.size(), 3u);  // parent, root, ..., /
   for (const std::string& name : commands) {
     SCOPED_TRACE(name);
-    const auto it = cases.find(name);
-    ASSERT_NE(it, cases.end()) << "handeye " << name << " takes --out: add it to Cases() with its inputs";
-    const CommandCase& c = it->second;
-    std::vector<std::string> outs = dataset_spellings;
-    outs.insert(outs.end(), ancestors.begin(), ancestors.end());
-    outs.push_back(other_);
-    if (c.file_output) {
-      // Its input files, under their own names, through a hard link, and files inside the dataset.
-      for (const std::string& f : {data_ + "/pose_fPe_1.yaml", data_ + "/camera.xml", data_ + "/dataset.yaml",
-                                   root_ + "/hard.yaml", root_ + "/hard.xml", root_ + "/link/camera.xml",
-                                   data_ + "/new.xml", data_ + "/new.yaml", data_ + "/evaluation.json"})
-        outs.push_back(f);
-      if (name == "evaluate") outs.push_back(results_ + "/opencv-park/result.json");  // its input
-    } else if (c.has_inputs) {
-      outs.push_back(data_ + "/pose_fPe_1.yaml");  // an input file where the folder is to go
-      if (c.folder_input) outs.push_back(data_ + "/sub");  // a folder inside the dataset
-    }
-    for (const std::string& out : outs) {
-      ExpectRefused(c.args(out));
-      // --force replaces someone else's folder, never an input or a folder above one.
-      if (out != other_ && (c.has_inputs || out == ancestors.back())) {
-        std::vector<std::string> forced = c.args(out);
-        forced.push_back("--force");
-        ExpectRefused(forced);
-      }
+    ASSERT_NE(cases.find(name), cases.end()) << "handeye " << name << " takes --out: add it to Cases() with its inputs";
+    // Each mode of the command: the case named after it, and those named "<command> <mode>".
+    for (const auto& [mode, c] : cases) {
+      if (mode != name && mode.rfind(name + " ", 0) != 0) continue;
+      SCOPED_TRACE(mode);
+      ExpectEveryOutRefused(name, c, dataset_spellings, ancestors);
     }
   }
   std::cout << "output safety: " << commands.size() << " commands, " << runs_ << " refused runs checked\n";
