@@ -71,7 +71,7 @@ TEST(Cli, MethodsSaysWhichMethodsReportAnUncertaintyAndTheyDo) {
     EXPECT_EQ(available, !m.uncertainty.empty()) << j.at("uncertainty");
     (available ? with : without) += 1;
   }
-  EXPECT_EQ(with, 3);       // yang2025, method-b, closed-loop
+  EXPECT_EQ(with, 4);       // yang2025, method-b, closed-loop, robot-world
   EXPECT_GE(without, 8);    // the AX = XB methods and method-a
 }
 
@@ -118,7 +118,9 @@ void CheckNoiseFreeRoundTrip(const std::string& setup) {
       const Pose w = test::PoseFromJson(j.at(in_hand ? "base_from_target" : "flange_from_target"));
       EXPECT_TRUE(test::IsNearPose(w, in_hand ? truth.base_from_target : truth.flange_from_target, 1e-9, 1e-9));
       EXPECT_TRUE(test::IsNearPose(io::ReadVispPoseYaml(target_file), w, 1e-12, 1e-12));
-      if (!m.uncertainty.empty()) EXPECT_TRUE(j.at("target_uncertainty").at("available").get<bool>());
+      if (!m.uncertainty.empty()) {
+        EXPECT_TRUE(j.at("target_uncertainty").at("available").get<bool>());
+      }
     } else {
       EXPECT_FALSE(std::filesystem::exists(target_file)) << target_file;
     }
