@@ -18,13 +18,20 @@ struct CornerSample {
   std::string id;                             // pairs image and robot pose; never by index
   Pose base_from_flange = Pose::Identity();   // robot pose
   Pose cam_from_target = Pose::Identity();    // PnP pose of this image (initialisation only)
-  // Measured (distorted) pixel of every model point, in CornerDataset::points_in_target order.
+  // Measured (distorted) pixels of the model points this image saw: corners_px[k] is the pixel of
+  // points_in_target[point_ids[k]], or of points_in_target[k] when point_ids is empty (every point
+  // seen, in model order: chessboards and circle grids).
   std::vector<Eigen::Vector2d> corners_px;
+  std::vector<int> point_ids;
+  // The model point of corners_px[k].
+  std::size_t ModelIndex(std::size_t k) const {
+    return point_ids.empty() ? k : static_cast<std::size_t>(point_ids[k]);
+  }
 };
 
 struct CornerDataset {
   CameraIntrinsics camera;                        // what the pixels refer to
-  std::vector<Eigen::Vector3d> points_in_target;  // model points (BoardSpec::CornersInTarget), m
+  std::vector<Eigen::Vector3d> points_in_target;  // model points (TargetSpec::PointsInTarget), m
   std::vector<CornerSample> samples;
 };
 
