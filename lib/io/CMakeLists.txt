@@ -2,6 +2,6 @@
 # intrinsics (ViSP camera.xml, OpenCV YAML), ground truth, atomic writes. Depends on geometry only (DESIGN.md section 4).
 handeye_add_library(NAME io
   SOURCES src/error.cpp src/file_util.cpp src/io_util.cpp src/pose_yaml.cpp src/camera_files.cpp
-          src/truth.cpp src/manifest.cpp src/points.cpp src/dataset.cpp src/plausibility.cpp
+          src/truth.cpp src/manifest.cpp src/manifest_target.cpp src/points.cpp src/dataset.cpp src/dataset_target.cpp src/plausibility.cpp
   PUBLIC_DEPS handeye::geometry
   PRIVATE_DEPS yaml-cpp ${VISP_LIBRARIES} ${OpenCV_LIBS})

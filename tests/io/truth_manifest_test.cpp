@@ -142,9 +142,9 @@ TEST(Manifest, BadValuesAreNamed) {
   WriteText(dir + "/dataset.yaml", "setup: eye-on-hand\n");
   EXPECT_TRUE(MessageNames(CatchIoError([&] { ReadManifest(dir + "/dataset.yaml"); }), "dataset.yaml", "",
                            "found 'eye-on-hand'"));
-  WriteText(dir + "/dataset.yaml", "target: {type: charuco}\n");
+  WriteText(dir + "/dataset.yaml", "target: {type: hexagons}\n");
   EXPECT_TRUE(MessageNames(CatchIoError([&] { ReadManifest(dir + "/dataset.yaml"); }), "dataset.yaml", "",
-                           "'charuco' is not supported"));
+                           "'hexagons' is not supported"));
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
 #include "handeye/io/pose_yaml.h"
+#include "dataset_internal.h"
 #include "io_util.h"
 
 namespace handeye::io {
@@ -23,11 +24,6 @@ namespace fs = std::filesystem;
 using internal::JoinPath;
 
 const char* const kImageExtensions = "png|jpg|jpeg|bmp|pgm|ppm|tif|tiff";
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::string Trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
@@ -64,53 +60,6 @@ class IdMap {
   std::string dir_, what_;
   std::map<unsigned long long, std::pair<std::string, std::string>> by_value_;
 };
-
-struct BoardMerge {
-  std::optional<int> cols, rows;
-  std::optional<double> square_m;
-  std::string cols_source, square_source;
-};
-
-bool SameSquare(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
-
-// Lower-priority facts fill gaps; disagreements become notes.
-void MergeBoard(BoardMerge* m, const BoardFacts& f, const std::string& source,
-                std::vector<std::string>* notes) {
-  if (f.cols && f.rows) {
-    if (!m->cols) {
-      m->cols = f.cols;
-      m->rows = f.rows;
-      m->cols_source = source;
-    } else if (*m->cols != *f.cols || *m->rows != *f.rows) {
-      notes->push_back(source + " says the board has " + std::to_string(*f.cols) + "x" +
-                       std::to_string(*f.rows) + " inner corners; using " +
-                       std::to_string(*m->cols) + "x" + std::to_string(*m->rows) + " from " +
-                       m->cols_source);
-    }
-  }
-  if (f.square_m) {
-    if (!m->square_m) {
-      m->square_m = f.square_m;
-      m->square_source = source;
-    } else if (!SameSquare(*m->square_m, *f.square_m)) {
-      notes->push_back(source + " says the square size is " + FormatDouble(*f.square_m) +
-                       " m; using " + FormatDouble(*m->square_m) + " m from " + m->square_source);
-    }
-  }
-}
-
-double ParseLength(const std::string& text, const std::string& path, const std::string& what) {
-  static const std::regex re(R"(^\s*([-+0-9.eE]+)\s*(m|mm|cm)\s*$)");
-  std::smatch m;
-  double v = 0;
-  if (!std::regex_match(text, m, re) || !internal::ParseDouble(m[1].str(), &v) || !(v > 0) ||
-      !std::isfinite(v)) {
-    throw IoError(path, "", what + " must be a positive length with a unit (m, cm or mm), found '" +
-                                Trim(text) + "'");
-  }
-  const std::string unit = m[2].str();
-  return unit == "m" ? v : unit == "cm" ? 1e-2 * v : 1e-3 * v;
-}
 
 struct VispFiles {
   std::string prefix;
@@ -252,47 +201,6 @@ std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation
     poses.push_back(MakePose(ProjectToSO3(r), translation_scale_to_m * m.topRightCorner<3, 1>()));
   }
   return poses;
-}
-
-BoardFacts ReadChessboardDataTxt(const std::string& path) {
-  const std::string text = ReadFileToString(path);
-  std::istringstream in(text);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) {
-    if (!Trim(line).empty()) lines.push_back(Trim(line));
-  }
-  if (lines.size() != 3) {
-    throw IoError(path, "", "expected 3 lines ('Chessboard', '<cols> x <rows>', 'square size: <s> m'), found " +
-                                std::to_string(lines.size()));
-  }
-  if (Lower(lines[0]) != "chessboard") {
-    throw IoError(path, "", "line 1: target type '" + lines[0] + "' is not supported (expected Chessboard)");
-  }
-  static const std::regex size_re(R"(^(\d+)\s*[xX]\s*(\d+)$)");
-  std::smatch m;
-  if (!std::regex_match(lines[1], m, size_re)) {
-    throw IoError(path, "", "line 2: expected '<cols> x <rows>' inner corners, found '" + lines[1] + "'");
-  }
-  // At least 2 x 2 inner corners (BoardSpec::IsValid); more than 4 digits is no printed board
-  // (and would overflow std::stoi).
-  for (int k : {1, 2}) {
-    if (m[k].str().size() > 4 || std::stoi(m[k].str()) < 2) {
-      throw IoError(path, "", "line 2: inner corners must be 2 to 9999 per side, found '" + lines[1] + "'");
-    }
-  }
-  BoardFacts f;
-  f.cols = std::stoi(m[1].str());
-  f.rows = std::stoi(m[2].str());
-  static const std::regex sq_re(R"(^square\s*size\s*:\s*(.*)$)", std::regex::icase);
-  if (!std::regex_match(lines[2], m, sq_re)) {
-    throw IoError(path, "", "line 3: expected 'square size: <s> m', found '" + lines[2] + "'");
-  }
-  f.square_m = ParseLength(m[1].str(), path, "line 3: square size");
-  return f;
-}
-
-double ReadSquareSizeTxt(const std::string& path) {
-  return ParseLength(ReadFileToString(path), path, "square size");
 }
 
 Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
@@ -537,69 +445,61 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     return s.image_path.empty() && !s.cam_from_target;
   }) && std::any_of(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& s) { return !s.points.empty(); });
 
-  // ---- Camera: the manifest names it; otherwise the layout's camera.xml, then intrinsics.yaml.
+  // ---- Camera: the manifest names it or writes it inline; otherwise the layout's camera.xml,
+  // then intrinsics.yaml.
   if (!manifest.camera_file.empty()) {
     ds.camera_path = JoinPath(dir, manifest.camera_file);
+  } else if (manifest.camera) {
+    ds.camera_path.clear();
   } else if (ds.camera_path.empty() && file_set.count("intrinsics.yaml")) {
     ds.camera_path = JoinPath(dir, "intrinsics.yaml");
   }
-  if (!ds.camera_path.empty()) {
+  if (manifest.camera) {
+    ds.camera = manifest.camera;
+    ds.camera_path = JoinPath(dir, "dataset.yaml") + " (camera:)";
+  } else if (!ds.camera_path.empty()) {
     ds.camera = ReadCameraFile(ds.camera_path);
   } else if (!point_only) {
     ds.notes.push_back("no camera intrinsics in the folder: calibrate them from the images or add "
                        "'camera:' to dataset.yaml");
   }
 
-  // ---- Board facts, highest priority first: options, manifest, chessboard-data.txt, squaresize.txt.
-  BoardMerge board;
-  if (options.board_cols || options.board_rows) {
-    if (!options.board_cols || !options.board_rows) {
-      throw IoError(dir, "", "give both board columns and rows (inner corners), not just one");
-    }
+  // ---- Target. A target other than a chessboard comes whole from the command line or the
+  // manifest and then overrides every chessboard fact; otherwise the chessboard facts are merged,
+  // highest priority first: options, manifest, chessboard-data.txt, squaresize.txt.
+  if (options.target && (options.board_cols || options.board_rows || options.square_m))
+    throw IoError(dir, "", "give the target or the chessboard inner corners and square size, not both");
+  LoadOptions chess_options = options;
+  std::optional<TargetSpec> other;
+  std::string other_source;
+  if (options.target && options.target->type != TargetType::kChessboard) {
+    other = options.target;
+    other_source = "the command line";
+  } else if (options.target) {
+    chess_options.board_cols = options.target->cols;
+    chess_options.board_rows = options.target->rows;
+    chess_options.square_m = options.target->pitch_m;
+  } else if (manifest.target && !options.board_cols && !options.square_m) {
+    other = manifest.target;
+    other_source = "dataset.yaml";
   }
-  BoardFacts from_options{options.board_cols, options.board_rows, options.square_m};
-  MergeBoard(&board, from_options, "the command line", &ds.notes);
-  if (manifest.board) {
-    BoardFacts f;
-    if (manifest.board->cols > 0) {
-      f.cols = manifest.board->cols;
-      f.rows = manifest.board->rows;
+  if (other) {
+    ds.target = other;
+    ds.target_source = other_source;
+    if (manifest.target && other_source != "dataset.yaml" && manifest.target->ToText() != other->ToText())
+      ds.notes.push_back("dataset.yaml says the target is " + manifest.target->ToText() + "; using " + other->ToText() +
+                         " from " + other_source);
+    if (manifest.board) ds.notes.push_back("dataset.yaml describes a chessboard; using the " + other->ToText() + " target from " + other_source);
+    for (const char* file : {"chessboard-data.txt", "squaresize.txt"})
+      if (file_set.count(file)) ds.notes.push_back(std::string(file) + " describes a chessboard; using the " + other->ToText() + " target from " + other_source);
+  } else {
+    if (manifest.target)
+      ds.notes.push_back("dataset.yaml says the target is " + manifest.target->ToText() + "; using the chessboard from the command line");
+    internal::MergeBoardFacts(dir, file_set, manifest, chess_options, point_only, &ds);
+    if (ds.board && ds.board->IsValid()) {
+      ds.target = TargetSpec::Chessboard(*ds.board);
+      ds.target_source = ds.board_source;
     }
-    if (manifest.board->square_m > 0) f.square_m = manifest.board->square_m;
-    MergeBoard(&board, f, "dataset.yaml", &ds.notes);
-  }
-  if (file_set.count("chessboard-data.txt")) {
-    MergeBoard(&board, ReadChessboardDataTxt(JoinPath(dir, "chessboard-data.txt")), "chessboard-data.txt",
-               &ds.notes);
-  }
-  if (file_set.count("squaresize.txt")) {
-    BoardFacts f;
-    f.square_m = ReadSquareSizeTxt(JoinPath(dir, "squaresize.txt"));
-    MergeBoard(&board, f, "squaresize.txt", &ds.notes);
-  }
-  if (board.cols || board.square_m) {
-    BoardSpec spec;
-    spec.cols = board.cols.value_or(0);
-    spec.rows = board.rows.value_or(0);
-    spec.square_m = board.square_m.value_or(0.0);
-    ds.board = spec;
-    if (board.cols_source == board.square_source) {
-      ds.board_source = board.cols_source;
-    } else {
-      ds.board_source = (board.cols ? "inner corners from " + board.cols_source : "inner corners unknown") +
-                        std::string(", ") +
-                        (board.square_m ? "square size from " + board.square_source : "square size unknown");
-    }
-    if (!board.cols) {
-      ds.notes.push_back("board inner corners unknown: give them on the command line or as "
-                         "target.inner_corners in dataset.yaml");
-    }
-    if (!board.square_m) {
-      ds.notes.push_back("board square size unknown: give it on the command line or as "
-                         "target.square_size_m in dataset.yaml");
-    }
-  } else if (!point_only) {
-    ds.notes.push_back("no board geometry in the folder: give it on the command line or in dataset.yaml");
   }
 
   // ---- Setup.

@@ -6,6 +6,7 @@
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
 #include "io_util.h"
+#include "manifest_target.h"
 
 namespace handeye::io {
 namespace {
@@ -13,14 +14,6 @@ namespace {
 std::string Str(const YAML::Node& n, const std::string& path, const std::string& what) {
   if (!n.IsScalar()) throw IoError(path, "", what + " must be a single value");
   return n.Scalar();
-}
-
-int PositiveInt(const YAML::Node& n, const std::string& path, const std::string& what) {
-  const double v = internal::FiniteNumber(n, path, "", what);
-  if (v < 1 || std::floor(v) != v || v > 100000) {
-    throw IoError(path, "", what + " must be a positive integer, found '" + n.Scalar() + "'");
-  }
-  return static_cast<int>(v);
 }
 
 }  // namespace
@@ -33,42 +26,13 @@ Manifest ReadManifest(const std::string& path) {
                               path, "dataset.yaml");
   if (root["name"]) m.name = Str(root["name"], path, "'name'");
   if (root["description"]) m.description = Str(root["description"], path, "'description'");
-  if (root["camera"]) m.camera_file = Str(root["camera"], path, "'camera'");
+  if (root["camera"]) internal::ReadCameraBlock(root["camera"], path, &m);
   if (root["setup"]) {
     const std::string s = Str(root["setup"], path, "'setup'");
     m.setup = ParseSetup(s);
     if (!m.setup) throw IoError(path, "", "'setup' must be eye-in-hand or eye-to-hand, found '" + s + "'");
   }
-  if (const YAML::Node t = root["target"]) {
-    internal::RejectUnknownKeys(t, {"type", "inner_corners", "square_size_m", "square_size_mm"},
-                                path, "'target'");
-    if (t["type"]) {
-      const std::string type = Str(t["type"], path, "'target.type'");
-      if (type != "chessboard") {
-        throw IoError(path, "", "'target.type' '" + type + "' is not supported (supported: chessboard)");
-      }
-    }
-    BoardSpec board;
-    if (t["inner_corners"]) {
-      const YAML::Node ic = t["inner_corners"];
-      if (!ic.IsSequence() || ic.size() != 2) {
-        throw IoError(path, "", "'target.inner_corners' must be [cols, rows]");
-      }
-      board.cols = PositiveInt(ic[0], path, "'target.inner_corners' cols");
-      board.rows = PositiveInt(ic[1], path, "'target.inner_corners' rows");
-    }
-    if (t["square_size_m"] && t["square_size_mm"]) {
-      throw IoError(path, "", "give 'target.square_size_m' or 'target.square_size_mm', not both");
-    }
-    if (t["square_size_m"]) board.square_m = internal::FiniteNumber(t["square_size_m"], path, "", "'target.square_size_m'");
-    if (t["square_size_mm"]) {
-      board.square_m = 1e-3 * internal::FiniteNumber(t["square_size_mm"], path, "", "'target.square_size_mm'");
-    }
-    if (t["square_size_m"] || t["square_size_mm"]) {
-      if (!(board.square_m > 0)) throw IoError(path, "", "'target' square size must be positive");
-    }
-    m.board = board;
-  }
+  if (const YAML::Node t = root["target"]) internal::ReadTargetBlock(t, path, &m);
   if (const YAML::Node r = root["robot_poses"]) {
     internal::RejectUnknownKeys(r, {"translation_unit", "euler"}, path, "'robot_poses'");
     if (r["translation_unit"]) {
@@ -150,13 +114,7 @@ std::string FormatManifest(const Manifest& m) {
   os << "# handeye dataset manifest (docs/FORMATS.md)\n";
   if (!m.name.empty()) os << "name: " << internal::QuotedYaml(m.name) << "\n";
   if (!m.description.empty()) os << "description: " << internal::QuotedYaml(m.description) << "\n";
-  if (m.board) {
-    os << "target:\n  type: chessboard\n";
-    if (m.board->cols > 0 || m.board->rows > 0) {
-      os << "  inner_corners: [" << m.board->cols << ", " << m.board->rows << "]\n";
-    }
-    if (m.board->square_m > 0) os << "  square_size_m: " << FormatDouble(m.board->square_m) << "\n";
-  }
+  internal::FormatTargetBlock(m, os);
   if (m.setup) os << "setup: " << ToString(*m.setup) << "\n";
   if (m.robot_translation_scale_to_m || m.euler) {
     os << "robot_poses:\n";
@@ -176,7 +134,7 @@ std::string FormatManifest(const Manifest& m) {
     }
     os << "points:\n  unit: " << (s == 1.0 ? "m" : "mm") << "\n";
   }
-  if (!m.camera_file.empty()) os << "camera: " << internal::QuotedYaml(m.camera_file) << "\n";
+  internal::FormatCameraBlock(m, os);
   if (m.depth_scale_m_per_unit) os << "depth:\n  scale_m_per_unit: " << FormatDouble(*m.depth_scale_m_per_unit) << "\n";
   if (!m.image_pattern.empty() || !m.depth_pattern.empty()) {
     os << "files:\n";

@@ -21,6 +21,7 @@
 #include "handeye/geometry/pose.h"
 #include "handeye/geometry/setup.h"
 #include "handeye/geometry/target.h"
+#include "handeye/geometry/target_spec.h"
 #include "handeye/io/manifest.h"
 #include "handeye/io/points.h"
 #include "handeye/io/truth.h"
@@ -50,6 +51,18 @@ struct Dataset {
   // check board->IsValid() before use. RWHE's squaresize.txt gives only the square size.
   std::optional<BoardSpec> board;
   std::string board_source;                  // e.g. "chessboard-data.txt"
+  // The target, complete and valid: the chessboard of `board` when that is valid, or a target of
+  // another type (circle grid, ChArUco, AprilTag) from --target or dataset.yaml `target:` (board
+  // is then unset). Unset when nothing or only part of a chessboard is known.
+  std::optional<TargetSpec> target;
+  std::string target_source;                 // where `target` comes from
+  // `target`, or the chessboard of a valid `board` (a Dataset filled in by hand): what every
+  // consumer uses.
+  std::optional<TargetSpec> Target() const {
+    if (target) return target;
+    if (board && board->IsValid()) return TargetSpec::Chessboard(*board);
+    return std::nullopt;
+  }
   Setup setup = Setup::kEyeInHand;
   std::vector<std::string> notes;            // facts the user should see, never errors
   std::optional<Truth> truth;                // truth.yaml when present
@@ -65,6 +78,8 @@ struct Dataset {
 struct LoadOptions {
   std::optional<int> board_cols, board_rows;
   std::optional<double> square_m;
+  // --target: any target; overrides every file. Not together with the chessboard facts above.
+  std::optional<TargetSpec> target;
   std::optional<Setup> setup;
 };
 

@@ -8,7 +8,9 @@
 
 #include "handeye/geometry/euler.h"
 #include "handeye/geometry/setup.h"
+#include "handeye/geometry/camera.h"
 #include "handeye/geometry/target.h"
+#include "handeye/geometry/target_spec.h"
 
 namespace handeye::io {
 
@@ -24,11 +26,19 @@ struct Manifest {
   // (square_size_mm is accepted instead of square_size_m). board is set when any of it is given;
   // a field the file does not give is 0 (check board->IsValid() before use).
   std::optional<BoardSpec> board;
+  // Any other target (circles, circles-asym, charuco, apriltag), complete: `target:` as a map with
+  // its type's keys or the one-line form ("charuco:DICT_5X5_100:8x11:0.03:0.022", docs/FORMATS.md).
+  // At most one of board and target is set.
+  std::optional<TargetSpec> target;
   std::optional<Setup> setup;                           // setup: eye-in-hand | eye-to-hand
   std::optional<double> robot_translation_scale_to_m;   // robot_poses: {translation_unit: m | mm}
   std::optional<EulerConvention> euler;                 // robot_poses: {euler: zyx}
   std::optional<double> points_scale_to_m;              // points: {unit: m | mm} (points_<i>.txt)
   std::string camera_file;                              // camera: camera.xml (relative to the folder)
+  // camera: {fx: 600, fy: 600, cx: 319.5, cy: 239.5, size: [640, 480], distortion: [k1, k2, p1, p2, k3]}:
+  // the intrinsics written inline (px; OpenCV's pixel convention and distortion order). At most one
+  // of camera_file and camera is set.
+  std::optional<CameraIntrinsics> camera;
   // depth: {scale_m_per_unit: 0.0001}: metres per unit of the 16-bit depth images
   // (<prefix>depth-<i>.png, <prefix>depth-<i>_<k>.png; RealSense's depth scale: D405 0.0001,
   // D415/D435 0.001). Positive and at most 0.01 (1 cm per unit).
