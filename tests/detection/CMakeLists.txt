@@ -6,3 +6,5 @@ handeye_add_test(NAME detection/real_data SOURCES real_data_test.cpp DEPS handey
 handeye_add_test(NAME detection/rwhe_intrinsics SOURCES rwhe_intrinsics_test.cpp
                  DEPS handeye::detection)
 handeye_add_test(NAME detection/harris_depth SOURCES harris_depth_test.cpp DEPS handeye::detection handeye::sim)
+handeye_add_test(NAME detection/target_views SOURCES target_views_test.cpp DEPS handeye::detection handeye::sim)
+handeye_add_test(NAME detection/charuco SOURCES charuco_test.cpp DEPS handeye::detection handeye::sim)

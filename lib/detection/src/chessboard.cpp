@@ -345,6 +345,7 @@ CornerDetection DetectChessboard(const cv::Mat& image, const BoardSpec& board,
   Canonicalise(gray, board, &corners);
   result.corners_px.reserve(corners.size());
   for (const cv::Point2f& p : corners) result.corners_px.emplace_back(p.x, p.y);
+  for (int k = 0; k < board.CornerCount(); ++k) result.point_ids.push_back(k);
   result.found = true;
   return result;
 }

@@ -109,7 +109,7 @@ CornerDetection DetectChessboardHarris(const cv::Mat& image, const BoardSpec& bo
     if (!(best > 0)) {
       std::ostringstream os;
       os << "corner " << k << ": no positive Harris response near (" << c.x() << ", " << c.y() << ")";
-      return CornerDetection{false, "", os.str(), {}, result.grid_irregularity};
+      return CornerDetection{false, "", os.str(), {}, result.grid_irregularity, {}};
     }
     std::string why;
     Eigen::Vector2d refined = peak;
@@ -127,7 +127,7 @@ CornerDetection DetectChessboardHarris(const cv::Mat& image, const BoardSpec& bo
     if (!why.empty()) {
       std::ostringstream os;
       os << "corner " << k << " at (" << peak.x() << ", " << peak.y() << "): " << why;
-      return CornerDetection{false, "", os.str(), {}, result.grid_irregularity};
+      return CornerDetection{false, "", os.str(), {}, result.grid_irregularity, {}};
     }
     c = refined;
   }

@@ -6,21 +6,29 @@
 #include <stdexcept>
 
 #include "handeye/detection/image.h"
+#include "handeye/detection/target_points.h"
 
 namespace handeye::detection {
 
 IntrinsicsResult CalibrateIntrinsics(const std::vector<ImageInput>& images,
                                      const BoardSpec& board, const IntrinsicsOptions& options) {
-  IntrinsicsResult result;
   std::string why;
   if (!board.IsValid(&why)) {
+    IntrinsicsResult result;
     result.message = "invalid board: " + why;
     return result;
   }
-  std::vector<cv::Point3f> board_points;
-  for (const Eigen::Vector3d& p : board.CornersInTarget())
-    board_points.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                              static_cast<float>(p.z()));
+  return CalibrateIntrinsics(images, TargetSpec::Chessboard(board), options);
+}
+
+IntrinsicsResult CalibrateIntrinsics(const std::vector<ImageInput>& images,
+                                     const TargetSpec& target, const IntrinsicsOptions& options) {
+  IntrinsicsResult result;
+  std::string why;
+  if (!target.IsValid(&why)) {
+    result.message = "invalid target: " + why;
+    return result;
+  }
 
   std::vector<std::vector<cv::Point3f>> object_points;
   std::vector<std::vector<cv::Point2f>> image_points;
@@ -40,26 +48,38 @@ IntrinsicsResult CalibrateIntrinsics(const std::vector<ImageInput>& images,
       result.dropped.emplace_back(input.id, os.str());
       continue;
     }
-    const CornerDetection corners = DetectChessboard(image, board, options.detector);
+    const CornerDetection corners = DetectTargetPoints(image, target, options.detector);
     if (!corners.found) {
       result.dropped.emplace_back(input.id, corners.reason);
       continue;
     }
+    if (!target.FullGridOnly() && static_cast<int>(corners.corners_px.size()) < options.min_points_per_view) {
+      result.dropped.emplace_back(input.id, "only " + std::to_string(corners.corners_px.size()) +
+                                                " target points seen, need " + std::to_string(options.min_points_per_view) +
+                                                " for intrinsics calibration");
+      continue;
+    }
     size = image.size();
     std::vector<cv::Point2f> pts;
+    std::vector<cv::Point3f> obj;
     pts.reserve(corners.corners_px.size());
-    for (const Eigen::Vector2d& p : corners.corners_px)
+    for (std::size_t k = 0; k < corners.corners_px.size(); ++k) {
+      const Eigen::Vector2d& p = corners.corners_px[k];
+      const Eigen::Vector3d q = target.Point(corners.point_ids[k]);
       pts.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
+      obj.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()));
+    }
     image_points.push_back(std::move(pts));
-    object_points.push_back(board_points);
+    object_points.push_back(std::move(obj));
     result.used_ids.push_back(input.id);
   }
   const int min_views = std::max(options.min_views, 3);
   if (static_cast<int>(image_points.size()) < min_views) {
     std::ostringstream os;
-    os << "intrinsics calibration needs at least " << min_views << " images with a detected "
-       << board.cols << "x" << board.rows << " board, got " << image_points.size() << " of "
-       << images.size();
+    os << "intrinsics calibration needs at least " << min_views << " images with a detected ";
+    if (target.type == TargetType::kChessboard) os << target.cols << "x" << target.rows << " board";
+    else os << target.ToText() << " target";
+    os << ", got " << image_points.size() << " of " << images.size();
     result.message = os.str();
     return result;
   }

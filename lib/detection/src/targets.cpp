@@ -4,11 +4,19 @@
 #include <stdexcept>
 
 #include "handeye/detection/image.h"
+#include "handeye/detection/target_points.h"
 
 namespace handeye::detection {
 
 std::vector<ImageResult> DetectTargets(const std::vector<ImageInput>& images,
                                        const BoardSpec& board, const CameraIntrinsics& camera,
+                                       const DetectorOptions& options,
+                                       const PoseOptions& pose_options) {
+  return DetectTargets(images, TargetSpec::Chessboard(board), camera, options, pose_options);
+}
+
+std::vector<ImageResult> DetectTargets(const std::vector<ImageInput>& images,
+                                       const TargetSpec& target, const CameraIntrinsics& camera,
                                        const DetectorOptions& options,
                                        const PoseOptions& pose_options) {
   std::vector<ImageResult> results;
@@ -26,7 +34,7 @@ std::vector<ImageResult> DetectTargets(const std::vector<ImageInput>& images,
       results.push_back(std::move(r));
       continue;
     }
-    r.corners = DetectChessboard(image, board, options);
+    r.corners = DetectTargetPoints(image, target, options);
     if (!r.corners.found) {
       r.pose.reason = "no corners";
     } else if (camera.width_px > 0 && camera.height_px > 0 &&
@@ -36,7 +44,7 @@ std::vector<ImageResult> DetectTargets(const std::vector<ImageInput>& images,
          << camera.width_px << "x" << camera.height_px << " px";
       r.pose.reason = os.str();
     } else {
-      r.pose = EstimateTargetPose(r.corners.corners_px, board, camera, pose_options);
+      r.pose = EstimateTargetPose(r.corners.corners_px, r.corners.point_ids, target, camera, pose_options);
     }
     results.push_back(std::move(r));
   }

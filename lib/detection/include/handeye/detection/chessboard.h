@@ -52,6 +52,27 @@ struct DetectorOptions {
   // close to separate here, so those are caught by the PnP residual instead
   // (PoseOptions::max_reprojection_rms_px). 0 disables the check.
   double max_grid_irregularity = 0.15;
+  // Circle grids (circles.h): SimpleBlobDetector keeps blobs of at least this area, px^2. 8 px^2
+  // is a circle of 3.2 px diameter, about the smallest whose centroid is still sub-pixel; OpenCV's
+  // default (25) misses the far circles of a small grid.
+  double circle_min_area_px = 8.0;
+  // ... and at most this fraction of the image area (OpenCV's default of 5000 px^2 misses the
+  // near circles of a high-resolution image).
+  double circle_max_area_fraction = 0.05;
+  // ... on the image smoothed by a Gaussian of this sigma (px; 0 = none). Sensor noise makes
+  // speckles on the paper that SimpleBlobDetector's thresholds near the paper level keep as blobs,
+  // and they break the grid search: on rendered 4x11 grids at 8 DN noise (8-bit, 0.35-0.6 m) it
+  // finds the grid in 12-19 of 20 images without smoothing, in 20 of 20 at 1 px. A symmetric blur
+  // does not move a circle's centroid.
+  double circle_smoothing_px = 1.0;
+  // Refine each blob centre to the intensity-weighted centroid of its circle (circles.h). The
+  // blob detector's centres are centroids of binary contours averaged over its thresholds, off
+  // by 0.04 px RMS (0.09 px at most) on exact renders; measured in docs/DETECTION.md.
+  bool circle_refine = true;
+  // ChArUco boards (charuco.h): a view needs at least this many interpolated corners. Six
+  // corners (12 equations for 6 pose parameters) keep the PnP pose determined with margin; the
+  // corners must also not all lie on one line (checked separately).
+  int min_charuco_corners = 6;
 };
 
 struct CornerDetection {
@@ -67,6 +88,10 @@ struct CornerDetection {
   // Projective irregularity of the grid (see max_grid_irregularity); 0 for an exact perspective
   // view of a planar grid. Set whenever a detector returned corners.
   double grid_irregularity = 0;
+  // Target point id of every entry of corners_px (TargetSpec ids, target_spec.h). Full-grid targets
+  // (chessboards, circle grids) give every id in order 0..N-1; ChArUco and AprilTag grids give the
+  // ids of the points they found, ascending.
+  std::vector<int> point_ids;
 };
 
 // Detects the inner corners of `board` in `image` (1, 3 or 4 channels; 8 or 16 bit, or float).

@@ -9,6 +9,7 @@
 #include "handeye/detection/targets.h"
 #include "handeye/geometry/camera.h"
 #include "handeye/geometry/target.h"
+#include "handeye/geometry/target_spec.h"
 
 namespace handeye::detection {
 
@@ -23,6 +24,9 @@ struct IntrinsicsOptions {
   // Fewer detected views than this give ok = false. 3 is the minimum for which calibrateCamera's
   // 4 + 5 intrinsic unknowns are determined by planar views (Zhang 2000).
   int min_views = 3;
+  // A partial view (ChArUco, AprilTag grids) with fewer points than this is not used: each view
+  // adds 6 pose unknowns, so a view needs well over 3 points to constrain the intrinsics.
+  int min_points_per_view = 8;
   DetectorOptions detector;
 };
 
@@ -41,5 +45,9 @@ struct IntrinsicsResult {
 // image are dropped with the reason. Needs at least options.min_views views.
 IntrinsicsResult CalibrateIntrinsics(const std::vector<ImageInput>& images,
                                      const BoardSpec& board, const IntrinsicsOptions& options = {});
+// Any target (target_points.h): each view contributes the points it saw (a partial ChArUco view
+// its corners; a view needs at least options.min_points_per_view of them).
+IntrinsicsResult CalibrateIntrinsics(const std::vector<ImageInput>& images,
+                                     const TargetSpec& target, const IntrinsicsOptions& options = {});
 
 }  // namespace handeye::detection

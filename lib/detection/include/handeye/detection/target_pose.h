@@ -8,6 +8,7 @@
 #include "handeye/geometry/camera.h"
 #include "handeye/geometry/pose.h"
 #include "handeye/geometry/target.h"
+#include "handeye/geometry/target_spec.h"
 
 namespace handeye::detection {
 
@@ -26,6 +27,15 @@ struct PoseOptions {
   // images of a not quite flat board) and 0.57 px (visp-franka); false SB 7x5 grids on the 9x6
   // panda board give 17-21 px. 0 disables the check.
   double max_reprojection_rms_px = 3.0;
+  // Partial views (ChArUco, AprilTag grids): the points seen must spread across the target, not
+  // lie on one line: the smaller principal spread of their target positions must be at least this
+  // fraction of the larger. 0.05 rejects a single row of corners (ratio 0) and accepts two rows of a
+  // 10-corner-wide view (ratio 0.17).
+  double min_spread_ratio = 0.05;
+  // Circle grids with a known circle diameter (TargetSpec::size_m > 0): subtract each circle's
+  // perspective shift (circles.h CirclePerspectiveShiftPx, from the first pose) from its centre
+  // and solve again; the corrected centres are returned in TargetPoseEstimate::points_px.
+  bool correct_circle_perspective = true;
 };
 
 struct TargetPoseEstimate {
@@ -36,6 +46,9 @@ struct TargetPoseEstimate {
   // calibrateCamera uses for its RMS.
   double reprojection_rms_px = 0;
   std::vector<double> corner_errors_px;  // |projected - detected| per corner, BoardSpec order
+  // Circle grids corrected for perspective (PoseOptions::correct_circle_perspective): the
+  // corrected centres, the pixels the pose and corner_errors_px refer to. Empty otherwise.
+  std::vector<Eigen::Vector2d> points_px;
 };
 
 // Planar PnP: cv::solvePnP(SOLVEPNP_IPPE) for the initial value, then solvePnPRefineLM (unless
@@ -45,6 +58,15 @@ struct TargetPoseEstimate {
 // RMS reprojection error above options.max_reprojection_rms_px.
 TargetPoseEstimate EstimateTargetPose(const std::vector<Eigen::Vector2d>& corners_px,
                                       const BoardSpec& board, const CameraIntrinsics& camera,
+                                      const PoseOptions& options = {});
+
+// Any target (target_spec.h): `points_px[k]` is the pixel of target point `point_ids[k]`. A
+// chessboard with every corner in order takes the function above (the same numbers). Besides its
+// rejections: ids that are not the target's or repeated, a full-grid target (chessboard, circle
+// grid) with points missing, and points that lie on one line (min_spread_ratio).
+// corner_errors_px is in the order of `points_px`.
+TargetPoseEstimate EstimateTargetPose(const std::vector<Eigen::Vector2d>& points_px, const std::vector<int>& point_ids,
+                                      const TargetSpec& target, const CameraIntrinsics& camera,
                                       const PoseOptions& options = {});
 
 }  // namespace handeye::detection
