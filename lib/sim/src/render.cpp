@@ -8,14 +8,12 @@
 #include <vector>
 
 #include "handeye/sim/random.h"
+#include "render_internal.h"
 
 namespace handeye::sim {
-namespace {
+namespace internal {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDepthReferenceM = 0.5;
-
-[[noreturn]] void Fail(const std::string& what) { throw std::runtime_error(what); }
+void Fail(const std::string& what) { throw std::runtime_error(what); }
 
 bool FiniteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 
@@ -29,8 +27,6 @@ void CheckCamera(const CameraIntrinsics& c) {
   for (double d : c.distortion)
     if (!std::isfinite(d)) Fail("render: camera distortion has a non-finite coefficient");
 }
-
-using Polygon = std::vector<Eigen::Vector2d>;
 
 // Sutherland-Hodgman clip of `poly` against the half-plane sign * (p[axis] - bound) <= 0.
 void ClipHalfPlane(const Polygon& in, int axis, double bound, double sign, Polygon* out) {
@@ -118,6 +114,41 @@ int AutoSubdivisions(const CameraIntrinsics& camera, double square_px) {
   const double max_len = std::sqrt(8.0 * 1e-3 / std::max(curvature, 1e-12));
   return std::clamp(static_cast<int>(std::ceil(square_px / max_len)), 1, 64);
 }
+
+cv::Mat Shade(const cv::Mat& albedo, const CameraIntrinsics& camera, const ImageRenderOptions& o) {
+  const int channels = o.colour ? 3 : 1;
+  cv::Mat radiance(camera.height_px, camera.width_px, CV_MAKETYPE(CV_64F, channels));
+  const double cu = 0.5 * (camera.width_px - 1), cv_ = 0.5 * (camera.height_px - 1);
+  for (int v = 0; v < camera.height_px; ++v) {
+    for (int u = 0; u < camera.width_px; ++u) {
+      const double a = albedo.at<double>(v, u);
+      const double shade = o.lighting.gain *
+                           (1.0 + o.lighting.gradient_per_px.x() * (u - cu) +
+                            o.lighting.gradient_per_px.y() * (v - cv_));
+      double* px = radiance.ptr<double>(v) + static_cast<std::ptrdiff_t>(u) * channels;
+      for (int c = 0; c < channels; ++c) {
+        const double tint = o.colour ? o.lighting.channel_gain[static_cast<std::size_t>(c)] : 1.0;
+        px[c] = 255.0 * a * std::max(0.0, shade) * tint + o.lighting.offset_dn;
+      }
+    }
+  }
+  if (o.blur_sigma_px > 0) cv::GaussianBlur(radiance, radiance, cv::Size(0, 0), o.blur_sigma_px);
+  return radiance;
+}
+
+void CheckPose(const Pose& cam_from_target) {
+  std::string why;
+  if (!IsFinite(cam_from_target) || !IsRotation(cam_from_target.linear(), 1e-9, &why))
+    Fail("render: cam_from_target is not a finite rigid transform: " + why);
+}
+
+}  // namespace internal
+namespace {
+
+using namespace internal;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDepthReferenceM = 0.5;
 
 // z of the plane of the board (target z = 0) along the ray through normalised (x, y); 0 if none.
 double PlaneDepth(const Pose& cam_from_target, double x, double y) {
@@ -224,25 +255,14 @@ cv::Mat RenderBoardRadiance(const CameraIntrinsics& camera, const BoardSpec& boa
     }
   }
 
-  const int channels = o.colour ? 3 : 1;
-  cv::Mat radiance(camera.height_px, camera.width_px, CV_MAKETYPE(CV_64F, channels));
-  const double cu = 0.5 * (camera.width_px - 1), cv_ = 0.5 * (camera.height_px - 1);
+  cv::Mat albedo(camera.height_px, camera.width_px, CV_64F);
   for (int v = 0; v < camera.height_px; ++v) {
     for (int u = 0; u < camera.width_px; ++u) {
       const double cov = std::min(1.0, coverage.at<double>(v, u));
-      const double albedo = value.at<double>(v, u) + (1.0 - cov) * o.background_albedo;
-      const double shade = o.lighting.gain *
-                           (1.0 + o.lighting.gradient_per_px.x() * (u - cu) +
-                            o.lighting.gradient_per_px.y() * (v - cv_));
-      double* px = radiance.ptr<double>(v) + static_cast<std::ptrdiff_t>(u) * channels;
-      for (int c = 0; c < channels; ++c) {
-        const double tint = o.colour ? o.lighting.channel_gain[static_cast<std::size_t>(c)] : 1.0;
-        px[c] = 255.0 * albedo * std::max(0.0, shade) * tint + o.lighting.offset_dn;
-      }
+      albedo.at<double>(v, u) = value.at<double>(v, u) + (1.0 - cov) * o.background_albedo;
     }
   }
-  if (o.blur_sigma_px > 0) cv::GaussianBlur(radiance, radiance, cv::Size(0, 0), o.blur_sigma_px);
-  return radiance;
+  return Shade(albedo, camera, o);
 }
 
 cv::Mat QuantiseWithSensorNoise(const cv::Mat& radiance, double noise_sigma_dn, std::mt19937_64& rng) {

@@ -164,6 +164,19 @@ CameraIntrinsics DefaultCamera() {
   return c;
 }
 
+BoardSpec EnvelopeBoard(const TargetSpec& target) {
+  if (target.type == TargetType::kChessboard) return target.AsBoard();
+  Eigen::Vector2d lo, hi;
+  target.PatternExtent(&lo, &hi);
+  // Inner corners from the origin in steps of the pitch, up to the pattern's far corner; the part
+  // of the pattern at negative coordinates (half a circle) is within the scene's image border.
+  BoardSpec b;
+  b.square_m = target.pitch_m;
+  b.cols = std::max(2, static_cast<int>(std::ceil(hi.x() / b.square_m - 1e-9)) + 1);
+  b.rows = std::max(2, static_cast<int>(std::ceil(hi.y() / b.square_m - 1e-9)) + 1);
+  return b;
+}
+
 BoardSpec DefaultBoard() {
   BoardSpec b;
   b.cols = 9;

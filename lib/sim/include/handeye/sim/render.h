@@ -27,6 +27,7 @@
 #include "handeye/geometry/camera.h"
 #include "handeye/geometry/pose.h"
 #include "handeye/geometry/target.h"
+#include "handeye/geometry/target_spec.h"
 
 namespace handeye::sim {
 
@@ -90,6 +91,18 @@ cv::Mat RenderBoardRadiance(const CameraIntrinsics& camera, const BoardSpec& boa
 // Adds iid Gaussian noise of noise_sigma_dn to every pixel and channel of a radiance image and
 // rounds (saturating) to 8 bit. Throws std::runtime_error for another image type or a negative sigma.
 cv::Mat QuantiseWithSensorNoise(const cv::Mat& radiance, double noise_sigma_dn, std::mt19937_64& rng);
+
+// Any target (target_spec.h) by exact area coverage, with the same lighting, blur and noise steps:
+// a chessboard is RenderBoardRadiance; circle grids, ChArUco boards and AprilTags are ink polygons
+// (circles as regular polygons whose chords stay within 1e-3 px of the arc, with the circle's
+// area; squares; the marker and tag code cells) on a paper rectangle margin_squares pitches wider
+// than the pattern. Dark-on-light targets use dark_albedo for the ink and light_albedo for the
+// paper; light-on-dark circle grids the other way round. RenderTargetImage is
+// QuantiseWithSensorNoise(RenderTargetRadiance(...)), as for the chessboard.
+cv::Mat RenderTargetRadiance(const CameraIntrinsics& camera, const TargetSpec& target, const Pose& cam_from_target,
+                             const ImageRenderOptions& options);
+cv::Mat RenderTargetImage(const CameraIntrinsics& camera, const TargetSpec& target, const Pose& cam_from_target,
+                          const ImageRenderOptions& options, std::mt19937_64& rng);
 
 struct DepthRenderOptions {
   // Metres per unit of the 16-bit image. RealSense D415/D435: 0.001; D405: 0.0001 (its default).

@@ -18,6 +18,7 @@
 #include "handeye/geometry/pose.h"
 #include "handeye/geometry/setup.h"
 #include "handeye/geometry/target.h"
+#include "handeye/geometry/target_spec.h"
 
 namespace handeye::sim {
 
@@ -27,6 +28,10 @@ namespace handeye::sim {
 CameraIntrinsics DefaultCamera();
 // 9x6 inner corners, 25 mm squares: the common printed OpenCV/ViSP chessboard.
 BoardSpec DefaultBoard();
+// A chessboard in the frame of `target` (target_spec.h) whose inner corners span the target's
+// printed pattern (PatternExtent, from its min corner clipped at the origin to its max corner):
+// the scene's view constraints then keep the whole target in the image. A chessboard is itself.
+BoardSpec EnvelopeBoard(const TargetSpec& target);
 // A realistic, deliberately non-trivial mount: t = (0.03, -0.05, 0.04) m,
 // R = Rz(90 deg) * Ry(-3 deg) * Rx(5 deg). No axis is aligned and no component is zero, so a solver
 // that transposes or mixes up frames cannot pass by accident.
