@@ -19,7 +19,7 @@ include(HandeyeHelpers)
 
 # Third-party dependencies, all from Debian packages (see scripts/setup.sh).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d aruco)
 find_package(VISP 3 REQUIRED COMPONENTS core vision)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)

@@ -11,3 +11,4 @@ handeye_add_test(NAME cli/reprojection SOURCES reprojection_cli_test.cpp cli_hel
 handeye_add_test(NAME cli/reliability SOURCES reliability_test.cpp cli_helpers.cpp DEPS handeye::cli)
 target_compile_definitions(test_cli_reliability PRIVATE HANDEYE_CLI_BINARY="$<TARGET_FILE:handeye>")
 add_dependencies(test_cli_reliability handeye)
+handeye_add_test(NAME cli/targets SOURCES targets_test.cpp cli_helpers.cpp DEPS handeye::cli)

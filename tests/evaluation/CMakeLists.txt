@@ -10,3 +10,5 @@ handeye_add_test(NAME evaluation/image_observations SOURCES image_observations_t
                  DEPS handeye::evaluation handeye::sim)
 handeye_add_test(NAME evaluation/reprojection_real SOURCES reprojection_real_test.cpp
                  DEPS handeye::evaluation handeye::solvers)
+handeye_add_test(NAME evaluation/target_image_vs_pose SOURCES target_image_vs_pose_test.cpp
+                 DEPS handeye::evaluation handeye::solvers handeye::sim)

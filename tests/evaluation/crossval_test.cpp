@@ -28,7 +28,7 @@ Observations TargetObservations(const sim::Scene& scene) {
 TEST(FixedPointsFromTargetPoses, CornersInTheCameraFrameWithTheirIndex) {
   std::mt19937_64 rng(test::TestSeed());
   const sim::Scene scene = sim::SynthesizeScene({}, rng);
-  const FixedPointObservations fp = FixedPointsFromTargetPoses(TargetObservations(scene), scene.options.board);
+  const FixedPointObservations fp = FixedPointsFromTargetPoses(TargetObservations(scene), TargetSpec::Chessboard(scene.options.board));
   ASSERT_EQ(fp.samples.size(), scene.samples.size());
   ASSERT_EQ(fp.dropped.size(), 1u);
   EXPECT_TRUE(fp.all_have_target_pose);
@@ -46,7 +46,7 @@ TEST(FixedPointsFromTargetPoses, CornersInTheCameraFrameWithTheirIndex) {
   BoardSpec incomplete;
   incomplete.cols = 9;
   incomplete.rows = 6;
-  EXPECT_THROW(FixedPointsFromTargetPoses(TargetObservations(scene), incomplete), ObservationError);
+  EXPECT_THROW(FixedPointsFromTargetPoses(TargetObservations(scene), TargetSpec::Chessboard(incomplete)), ObservationError);
   EXPECT_THROW(FixedPointsFromTargetPoses(TargetObservations(scene), std::nullopt), ObservationError);
 }
 
@@ -72,7 +72,7 @@ TEST(FixedPointSpread, MeanRangeAndStdOfKnownPredictions) {
 TEST(CrossValidate, NoiseFreePredictionsAreExactLabelledAndFailuresAreCounted) {
   std::mt19937_64 rng(test::TestSeed());
   const sim::Scene scene = sim::SynthesizeScene({}, rng);
-  const FixedPointObservations fp = FixedPointsFromTargetPoses(TargetObservations(scene), scene.options.board);
+  const FixedPointObservations fp = FixedPointsFromTargetPoses(TargetObservations(scene), TargetSpec::Chessboard(scene.options.board));
   const MethodInfo* method = nullptr;
   for (const MethodInfo& m : Methods())
     if (m.input == MethodInput::kFixedPoints && !method) method = &m;

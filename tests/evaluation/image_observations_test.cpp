@@ -44,7 +44,7 @@ TEST(SymmetricBoard, TurnedViewsAreBroughtIntoOneTargetFrame) {
   }
   ASSERT_GT(turned_by_detector, 0) << "no view came back turned: the test would prove nothing";
   ASSERT_LT(turned_by_detector, 8);
-  const std::string note = ResolveSymmetricBoard(dataset, o.board, o.camera, detection::PoseOptions{}, &samples);
+  const std::string note = ResolveSymmetricBoard(dataset, TargetSpec::Chessboard(o.board), o.camera, detection::PoseOptions{}, &samples);
   EXPECT_NE(note.find("symmetric"), std::string::npos) << note;
   // The frame of the first view decides; compare every view with the truth in that frame.
   const bool first_turned = (samples[0].corners.corners_px[0] -

@@ -38,9 +38,9 @@ void CheckDataset(const std::string& dir, const Case& c, double margin) {
   obs_options.from_images = true;
   obs_options.calibrate_intrinsics = c.calibrate_intrinsics;
   const evaluation::Observations obs = evaluation::BuildObservations(dataset, obs_options);
-  const evaluation::CornerObservations corners = evaluation::CornersFromImages(obs, dataset.board);
+  const evaluation::CornerObservations corners = evaluation::CornersFromImages(obs, dataset.target);
   const evaluation::FixedPointObservations fp =
-      evaluation::FixedPointsFromTargetPoses(obs, dataset.board);
+      evaluation::FixedPointsFromTargetPoses(obs, dataset.target);
   ASSERT_GE(corners.data.samples.size(), 5u);
   std::map<std::string, const CornerSample*> by_id;
   for (const CornerSample& s : corners.data.samples) by_id[s.id] = &s;

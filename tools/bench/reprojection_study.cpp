@@ -124,8 +124,8 @@ int Study(const std::string& root, const Recording& rec, bool extras) {
   obs_options.from_images = true;
   obs_options.calibrate_intrinsics = rec.calibrate_intrinsics;
   const evaluation::Observations obs = evaluation::BuildObservations(dataset, obs_options);
-  const evaluation::CornerObservations corners = evaluation::CornersFromImages(obs, dataset.board);
-  const evaluation::FixedPointObservations fp = evaluation::FixedPointsFromTargetPoses(obs, dataset.board);
+  const evaluation::CornerObservations corners = evaluation::CornersFromImages(obs, dataset.Target());
+  const evaluation::FixedPointObservations fp = evaluation::FixedPointsFromTargetPoses(obs, dataset.Target());
   std::map<std::string, const CornerSample*> by_id;
   for (const CornerSample& s : corners.data.samples) by_id[s.id] = &s;
   SolverOptions options;

@@ -53,7 +53,7 @@ DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions
     if (need_points) {
       if (point_files) in.points = FixedPointsFromFiles(dataset);
       else if (det.has_depth) in.points = FixedPointsFromDetection(dataset, det);
-      else in.points = FixedPointsFromTargetPoses(*in.poses, dataset.board);
+      else in.points = FixedPointsFromTargetPoses(*in.poses, dataset.Target());
     }
   } else {
     const bool any_target = std::any_of(dataset.samples.begin(), dataset.samples.end(),
@@ -75,7 +75,7 @@ DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions
         in.points = FixedPointsFromFiles(dataset);
       } else if (in.poses) {
         try {
-          in.points = FixedPointsFromTargetPoses(*in.poses, dataset.board);
+          in.points = FixedPointsFromTargetPoses(*in.poses, dataset.Target());
         } catch (const ObservationError& e) {
           in.no_points = e.what();
         }
@@ -86,7 +86,7 @@ DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions
   }
   if (in.poses) {
     try {
-      in.corners = CornersFromImages(*in.poses, dataset.board);
+      in.corners = CornersFromImages(*in.poses, dataset.Target());
     } catch (const ObservationError& e) {
       in.no_corners = e.what();
     }
@@ -167,11 +167,7 @@ DatasetComparison CompareOnDataset(const io::Dataset& dataset,
   if (!true_points.empty() && std::filesystem::is_directory(test_dir)) {
     io::LoadOptions load;
     load.setup = dataset.setup;
-    if (dataset.board && dataset.board->IsValid()) {
-      load.board_cols = dataset.board->cols;
-      load.board_rows = dataset.board->rows;
-      load.square_m = dataset.board->square_m;
-    }
+    load.target = dataset.Target();
     test = BuildFixedPointObservations(io::LoadDataset(test_dir.string(), load), options.observations).samples;
     c.test_source = test_dir.string();
   }

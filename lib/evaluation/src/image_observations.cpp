@@ -6,6 +6,8 @@
 
 #include "handeye/detection/image.h"
 #include "handeye/detection/intrinsics.h"
+#include "handeye/detection/target_points.h"
+#include "handeye/detection/targets.h"
 #include "handeye/io/error.h"
 
 namespace handeye::evaluation {
@@ -21,77 +23,56 @@ cv::Mat ReadImageFile(const std::string& path, const std::string& id) {
 
 std::string SizeText(int w, int h) { return std::to_string(w) + "x" + std::to_string(h) + " px"; }
 
-// The pose a 180-degree turn of the corner order gives: corner k becomes corner N-1-k, i.e. the
-// target frame turned by pi about its z axis around the grid centre.
-Pose TurnedTarget(const BoardSpec& board) {
-  Pose flip = Pose::Identity();
-  flip.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  flip.translation() = Eigen::Vector3d((board.cols - 1) * board.square_m, (board.rows - 1) * board.square_m, 0);
-  return flip;  // x_in_detected = flip * x_in_turned
-}
-
-double MotionAngleMismatchRad(Setup setup, const Pose& c0, const Pose& cj, const Pose& f0, const Pose& fj) {
-  const Pose a = setup == Setup::kEyeInHand ? Pose(c0 * cj.inverse()) : Pose(c0.inverse() * cj);
-  const Pose b = f0.inverse() * fj;
-  return std::abs(RotationDistanceRad(a.linear(), Eigen::Matrix3d::Identity()) -
-                  RotationDistanceRad(b.linear(), Eigen::Matrix3d::Identity()));
-}
-
 }  // namespace
 
-std::string ResolveSymmetricBoard(const io::Dataset& dataset, const BoardSpec& board,
+std::string ResolveSymmetricBoard(const io::Dataset& dataset, const TargetSpec& target,
                                   const CameraIntrinsics& camera, const detection::PoseOptions& pose_options,
                                   std::vector<SampleDetection>* samples) {
-  std::map<std::string, const io::DatasetSample*> by_id;
-  for (const io::DatasetSample& s : dataset.samples) by_id[s.id] = &s;
-  const Pose flip = TurnedTarget(board);
-  SampleDetection* ref = nullptr;
+  std::vector<std::string> ids;
+  std::vector<std::optional<Pose>> poses;
+  for (const SampleDetection& s : *samples) {
+    ids.push_back(s.id);
+    poses.push_back(s.usable() ? std::optional<Pose>(s.pose.cam_from_target) : std::nullopt);
+  }
+  std::string reference;
+  const std::vector<HalfTurnDecision> decisions = DecideHalfTurns(dataset, target, ids, poses, &reference);
   int turned = 0, ambiguous = 0;
-  for (SampleDetection& s : *samples) {
-    if (!s.usable()) continue;
-    if (!ref) {
-      ref = &s;
-      continue;
-    }
-    const Pose& f0 = by_id.at(ref->id)->base_from_flange;
-    const Pose& fj = by_id.at(s.id)->base_from_flange;
-    const double keep = MotionAngleMismatchRad(dataset.setup, ref->pose.cam_from_target, s.pose.cam_from_target, f0, fj);
-    const double turn = MotionAngleMismatchRad(dataset.setup, ref->pose.cam_from_target,
-                                               s.pose.cam_from_target * flip, f0, fj);
-    if (std::abs(keep - turn) < M_PI / 180.0) {
+  for (std::size_t j = 0; j < samples->size(); ++j) {
+    SampleDetection& s = (*samples)[j];
+    if (decisions[j].action == HalfTurnDecision::kAmbiguous) {
       std::ostringstream os;
-      os << "symmetric board: the corner order cannot be told from the robot motion relative to sample "
-         << ref->id << " (rotation-angle mismatch " << keep * 180 / M_PI << " deg as detected, "
-         << turn * 180 / M_PI << " deg turned by 180 deg)";
+      os << "symmetric " << (target.type == TargetType::kChessboard ? "board" : "target")
+         << ": the corner order cannot be told from the robot motion relative to sample " << reference
+         << " (rotation-angle mismatch " << decisions[j].keep_mismatch_deg << " deg as detected, "
+         << decisions[j].turn_mismatch_deg << " deg turned by 180 deg)";
       s.reason = os.str();
       ++ambiguous;
-      continue;
-    }
-    if (turn < keep) {
+    } else if (decisions[j].action == HalfTurnDecision::kTurn) {
       std::reverse(s.corners.corners_px.begin(), s.corners.corners_px.end());
-      s.pose = detection::EstimateTargetPose(s.corners.corners_px, board, camera, pose_options);
+      s.pose = detection::EstimateTargetPose(s.corners.corners_px, s.corners.point_ids, target, camera, pose_options);
       s.flipped = true;
       ++turned;
       if (!s.pose.ok) s.reason = "image " + s.image_path + ": " + s.pose.reason;
     }
   }
   std::ostringstream os;
-  os << "board " << board.cols << "x" << board.rows
-     << " is symmetric under a 180-degree turn: corner order resolved from the robot motion (reference sample "
-     << (ref ? ref->id : std::string("none")) << "); " << turned << " samples turned, " << ambiguous
-     << " ambiguous (dropped)";
+  if (target.type == TargetType::kChessboard) os << "board " << target.cols << "x" << target.rows;
+  else os << "target " << target.ToText();
+  os << " is symmetric under a 180-degree turn: corner order resolved from the robot motion (reference sample "
+     << reference << "); " << turned << " samples turned, " << ambiguous << " ambiguous (dropped)";
   return os.str();
 }
 
 DatasetDetection DetectDataset(const io::Dataset& dataset, const ImageDetectionOptions& o) {
   DatasetDetection out;
   std::string why;
-  if (!dataset.board || !dataset.board->IsValid(&why)) {
+  if (!dataset.Target()) {
     throw ObservationError("the target size is unknown for " + dataset.dir +
-                           ": pass --board COLSxROWS --square LENGTH (inner corners) or add a dataset.yaml" +
-                           (dataset.board ? " (" + why + ")" : std::string()));
+                           ": pass --board COLSxROWS --square LENGTH (inner corners), --target (e.g. "
+                           "circles-asym:4x11:0.02) or add a dataset.yaml" +
+                           (dataset.board && !dataset.board->IsValid(&why) ? " (" + why + ")" : std::string()));
   }
-  out.board = *dataset.board;
+  out.target = *dataset.Target();
   std::vector<detection::ImageInput> images;
   for (const io::DatasetSample& s : dataset.samples)
     if (!s.image_path.empty()) images.push_back({s.id, s.image_path});
@@ -109,7 +90,7 @@ DatasetDetection DetectDataset(const io::Dataset& dataset, const ImageDetectionO
   } else if (o.calibrate_intrinsics) {
     detection::IntrinsicsOptions io;
     io.detector = o.detector;
-    const detection::IntrinsicsResult intr = detection::CalibrateIntrinsics(images, out.board, io);
+    const detection::IntrinsicsResult intr = detection::CalibrateIntrinsics(images, out.target, io);
     if (!intr.ok) throw ObservationError("intrinsics calibration from the images of " + dataset.dir + " failed: " + intr.message);
     out.camera = intr.camera;
     out.camera_source = "calibrated from " + std::to_string(intr.used_ids.size()) + " images";
@@ -138,11 +119,13 @@ DatasetDetection DetectDataset(const io::Dataset& dataset, const ImageDetectionO
   }
   std::vector<int> ids = o.point_ids;
   if (ids.empty())
-    for (int k = 0; k < out.board.CornerCount(); ++k) ids.push_back(k);
+    for (int k = 0; k < out.target.PointCount(); ++k) ids.push_back(k);
   for (int id : ids)
-    if (id < 0 || id >= out.board.CornerCount())
-      throw ObservationError("point id " + std::to_string(id) + " is not a corner of the " +
-                             std::to_string(out.board.cols) + "x" + std::to_string(out.board.rows) + " board");
+    if (id < 0 || id >= out.target.PointCount())
+      throw ObservationError("point id " + std::to_string(id) + " is not a " +
+                             (out.target.type == TargetType::kChessboard
+                                  ? "corner of the " + std::to_string(out.target.cols) + "x" + std::to_string(out.target.rows) + " board"
+                                  : "point of the " + out.target.ToText() + " target"));
 
   for (const io::DatasetSample& s : dataset.samples) {
     SampleDetection d;
@@ -155,19 +138,21 @@ DatasetDetection DetectDataset(const io::Dataset& dataset, const ImageDetectionO
       continue;
     }
     const cv::Mat& image = loaded[s.id];
-    d.corners = o.harris ? detection::DetectChessboardHarris(image, out.board, o.detector, o.harris_options)
-                         : detection::DetectChessboard(image, out.board, o.detector);
+    // The Harris path is the chessboard's (saddle points); other targets keep their detector's points.
+    d.corners = o.harris && out.target.type == TargetType::kChessboard
+                    ? detection::DetectChessboardHarris(image, out.target.AsBoard(), o.detector, o.harris_options)
+                    : detection::DetectTargetPoints(image, out.target, o.detector);
     if (!d.corners.found) {
       d.reason = "image " + s.image_path + ": " + d.corners.reason;
       out.samples.push_back(std::move(d));
       continue;
     }
-    d.pose = detection::EstimateTargetPose(d.corners.corners_px, out.board, out.camera, o.pose);
+    d.pose = detection::EstimateTargetPose(d.corners.corners_px, d.corners.point_ids, out.target, out.camera, o.pose);
     if (!d.pose.ok) d.reason = "image " + s.image_path + ": " + d.pose.reason;
     out.samples.push_back(std::move(d));
   }
-  if ((out.board.cols + out.board.rows) % 2 == 0)
-    out.orientation_note = ResolveSymmetricBoard(dataset, out.board, out.camera, o.pose, &out.samples);
+  if (out.target.HalfTurnSymmetric())
+    out.orientation_note = ResolveSymmetricBoard(dataset, out.target, out.camera, o.pose, &out.samples);
 
   // Depth: after the corner order is final.
   for (std::size_t i = 0; i < out.samples.size(); ++i) {
@@ -188,8 +173,12 @@ DatasetDetection DetectDataset(const io::Dataset& dataset, const ImageDetectionO
       frames.push_back(std::move(f));
     }
     double std_sum = 0;
+    std::map<int, std::size_t> seen;  // point id -> index of its pixel
+    for (std::size_t k = 0; k < d.corners.point_ids.size(); ++k) seen[d.corners.point_ids[k]] = k;
     for (int id : ids) {
-      const Eigen::Vector2d& c = d.corners.corners_px[static_cast<std::size_t>(id)];
+      const auto at = seen.find(id);
+      if (at == seen.end()) continue;  // not in this view (partial views)
+      const Eigen::Vector2d& c = detection::PointPixels(d.corners, d.pose)[at->second];
       const detection::AveragedDepth z =
           detection::AverageDepthAt(frames, out.depth_scale_m_per_unit, c, o.min_depth_frames, o.depth);
       if (!z.ok) {

@@ -14,12 +14,13 @@ std::map<int, Eigen::Vector3d> TruePointsOf(const io::Dataset& dataset, bool poi
   if (!dataset.truth->points_in_base.empty()) {
     for (const auto& p : dataset.truth->points_in_base) points[p.id] = p.position_m;
     *source = "truth.yaml points_in_base";
-  } else if (dataset.board && dataset.board->IsValid() && !point_files) {
+  } else if (dataset.Target() && !point_files) {
     const Pose& mount = dataset.setup == Setup::kEyeInHand ? dataset.truth->base_from_target
                                                            : dataset.truth->flange_from_target;
-    const auto corners = dataset.board->CornersInTarget();
+    const auto corners = dataset.Target()->PointsInTarget();
     for (std::size_t k = 0; k < corners.size(); ++k) points[static_cast<int>(k)] = mount * corners[k];
-    *source = "truth.yaml target pose and the board corners";
+    *source = dataset.Target()->type == TargetType::kChessboard ? "truth.yaml target pose and the board corners"
+                                                              : "truth.yaml target pose and the target points";
   }
   return points;
 }

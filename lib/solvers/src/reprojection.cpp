@@ -242,8 +242,8 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
       cross_p.setZero();
       cross_i.setZero();
     }
-    for (std::size_t k = 0; k < data.points_in_target.size(); ++k) {
-      const CornerJacobian c = CornerModel(s.camera, hand, s.x, s.w, data.points_in_target[k]);
+    for (std::size_t k = 0; k < sample.corners_px.size(); ++k) {
+      const CornerJacobian c = CornerModel(s.camera, hand, s.x, s.w, data.points_in_target[sample.ModelIndex(k)]);
       if (!c.in_front) {
         ev.ok = false;
         return ev;
@@ -421,12 +421,27 @@ InputCheck CheckCorners(const CornerDataset& data, const std::vector<PoseSample>
     }
   }
   for (const CornerSample& s : data.samples) {
-    if (s.corners_px.size() != data.points_in_target.size()) {
+    if (s.point_ids.empty() && s.corners_px.size() != data.points_in_target.size()) {
       check.status = SolveStatus::kInvalidInput;
       check.message = "sample " + s.id + ": " + std::to_string(s.corners_px.size()) +
                       " corner pixels for " + std::to_string(data.points_in_target.size()) +
-                      " model points (every corner must be detected, in model order)";
+                      " model points (without point ids every corner must be given, in model order)";
       return check;
+    }
+    if (!s.point_ids.empty() && s.point_ids.size() != s.corners_px.size()) {
+      check.status = SolveStatus::kInvalidInput;
+      check.message = "sample " + s.id + ": " + std::to_string(s.corners_px.size()) + " corner pixels for " +
+                      std::to_string(s.point_ids.size()) + " point ids";
+      return check;
+    }
+    std::vector<bool> seen(data.points_in_target.size(), false);
+    for (int id : s.point_ids) {
+      if (id < 0 || static_cast<std::size_t>(id) >= data.points_in_target.size() || seen[static_cast<std::size_t>(id)]) {
+        check.status = SolveStatus::kInvalidInput;
+        check.message = "sample " + s.id + ": point id " + std::to_string(id) + " is not a model point or is given twice";
+        return check;
+      }
+      seen[static_cast<std::size_t>(id)] = true;
     }
     for (std::size_t k = 0; k < s.corners_px.size(); ++k) {
       if (!s.corners_px[k].allFinite()) {
@@ -524,7 +539,8 @@ Eigen::Matrix<double, 12, 12> ReprojectionNormalMatrix(const CornerDataset& data
   for (const CornerSample& s : data.samples) {
     const Pose world_from_hand =
         setup == Setup::kEyeInHand ? s.base_from_flange : s.base_from_flange.inverse();
-    for (const Eigen::Vector3d& q : data.points_in_target) {
+    for (std::size_t k = 0; k < (s.point_ids.empty() ? data.points_in_target.size() : s.point_ids.size()); ++k) {
+      const Eigen::Vector3d& q = data.points_in_target[s.ModelIndex(k)];
       const Eigen::Matrix<double, 2, 12> j =
           CornerModel(data.camera, world_from_hand, hand_from_cam, world_from_target, q).d_pose;
       normal.noalias() += j.transpose() * j;

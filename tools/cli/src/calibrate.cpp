@@ -36,17 +36,19 @@ struct CalibrateArgs {
   ReprojectionFlags reprojection;
 };
 
-nlohmann::json DetectionsJson(const evaluation::Observations& obs) {
+nlohmann::json DetectionsJson(const evaluation::Observations& obs, const std::optional<TargetSpec>& target) {
   nlohmann::json images = nlohmann::json::array();
   for (const detection::ImageResult& r : obs.images) {
     nlohmann::json j = {{"id", r.id}, {"image", r.path}, {"found", r.corners.found},
                         {"detector", r.corners.detector}, {"pose_ok", r.pose.ok}};
+    if (r.corners.found) j["point_ids"] = r.corners.point_ids;
     if (!r.corners.found) j["reason"] = r.corners.reason;
     else if (!r.pose.ok) j["reason"] = r.pose.reason;
     else j["reprojection_rms_px"] = r.pose.reprojection_rms_px;
     images.push_back(j);
   }
   nlohmann::json j = {{"target_source", obs.target_source}, {"images", images}};
+  if (target) j["target"] = target->ToText();
   if (obs.camera) {
     const CameraIntrinsics& c = *obs.camera;
     j["camera"] = {{"source", obs.camera_source}, {"width_px", c.width_px},
@@ -111,6 +113,8 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   if (fp) head << ", " << fp->samples.size() << " with fixed points (" << fp->point_source << ")";
   head << "\n";
   if (obs && obs->camera) head << "intrinsics: " << obs->camera_source << "\n";
+  if (dataset.Target() && dataset.Target()->type != TargetType::kChessboard)
+    head << "target: " << dataset.Target()->ToText() << " (" << dataset.target_source << ")\n";
   for (const std::string& note : dataset.notes) head << "note: " << note << "\n";
   const std::vector<RejectedSample>& dropped = obs ? obs->dropped : fp ? fp->dropped : std::vector<RejectedSample>{};
   for (const RejectedSample& d : dropped) head << "dropped sample " << d.id << ": " << d.reason << "\n";
@@ -203,7 +207,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   }
   if (obs && !obs->images.empty())
     io::WriteFileAtomic((fs::path(staged.path()) / "detections.json").string(),
-                        DetectionsJson(*obs).dump(2) + "\n");
+                        DetectionsJson(*obs, dataset.Target()).dump(2) + "\n");
   io::WriteFileAtomic((fs::path(staged.path()) / "summary.txt").string(), head.str() + table.str());
   staged.Commit();
 

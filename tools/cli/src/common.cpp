@@ -45,8 +45,20 @@ Setup ParseSetupFlag(const std::string& text) {
   return *setup;
 }
 
+TargetSpec ParseTargetFlag(const std::string& text, const std::string& flag) {
+  TargetSpec t;
+  std::string why;
+  if (!ParseTargetSpec(text, &t, &why)) throw InputError(flag + ": " + why);
+  return t;
+}
+
 io::LoadOptions DatasetFlags::ToLoadOptions() const {
   io::LoadOptions o;
+  if (!target.empty()) {
+    if (!board.empty() || !square.empty())
+      throw InputError("--target describes the whole target: give it or --board/--square, not both (--target " + target + ")");
+    o.target = ParseTargetFlag(target);
+  }
   if (!board.empty()) {
     int c = 0, r = 0;
     ParseBoardFlag(board, &c, &r);
@@ -102,6 +114,10 @@ void DatasetFlags::Register(CLI::App* sub) {
   sub->add_option("--setup", setup, "eye-in-hand | eye-to-hand (default: dataset.yaml, else eye-in-hand)");
   sub->add_option("--board", board, "Chessboard inner corners COLSxROWS, e.g. 9x6");
   sub->add_option("--square", square, "Chessboard square size, metres (0.0262) or with unit (26.2mm)");
+  sub->add_option("--target", target,
+                  "Any target in one line, instead of --board/--square: chessboard:9x6:0.025, circles:7x5:0.03, "
+                  "circles-asym:4x11:0.02[:light-on-dark], charuco:DICT_5X5_100:8x11:0.03:0.022, apriltag:tag36h11:0.05, "
+                  "apriltag:tag36h11:6x6:0.04:0.012 (docs/DETECTION.md)");
 }
 
 void PointNoiseFlags::Register(CLI::App* sub) {

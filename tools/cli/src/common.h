@@ -9,6 +9,7 @@
 #include "handeye/detection/chessboard.h"
 #include "handeye/geometry/camera.h"
 #include "handeye/geometry/setup.h"
+#include "handeye/geometry/target_spec.h"
 #include "handeye/io/dataset.h"
 #include "handeye/solvers/registry.h"
 
@@ -31,6 +32,8 @@ void ParseBoardFlag(const std::string& text, int* cols, int* rows);
 // "0.0262", "0.0262m", "26.2mm" -> metres. Throws InputError.
 double ParseLengthFlag(const std::string& text, const std::string& flag);
 Setup ParseSetupFlag(const std::string& text);
+// --target TEXT (geometry/target_spec.h ParseTargetSpec). Throws InputError naming the flag.
+TargetSpec ParseTargetFlag(const std::string& text, const std::string& flag = "--target");
 // "auto" | "classic" | "sb" (--detector). Throws InputError.
 detection::Detector ParseDetectorFlag(const std::string& name);
 
@@ -40,8 +43,10 @@ struct DatasetFlags {
   std::string board;   // "9x6"
   std::string square;  // "0.0262" or "26.2mm"
   std::string setup;   // eye-in-hand | eye-to-hand
+  std::string target;  // "circles-asym:4x11:0.02" (geometry/target_spec.h); not with board/square
   io::LoadOptions ToLoadOptions() const;
-  // --setup, --board and --square (--dataset is each command's own: its help says what it reads).
+  // --setup, --board, --square and --target (--dataset is each command's own: its help says what
+  // it reads).
   void Register(CLI::App* sub);
 };
 

@@ -26,7 +26,7 @@ struct CompareArgs {
   std::vector<std::string> datasets;
   std::string methods = "all";
   std::string out;
-  std::string board, square, setup;
+  std::string board, square, target, setup;
   bool from_images = false, calibrate_intrinsics = false;
   int folds = 5;
   PointNoiseFlags noise;
@@ -84,6 +84,7 @@ DatasetSpec ParseDatasetSpec(const std::string& text, const CompareArgs& a) {
   DatasetSpec spec;
   spec.flags.board = a.board;
   spec.flags.square = a.square;
+  spec.flags.target = a.target;
   spec.flags.setup = a.setup;
   spec.from_images = a.from_images;
   spec.calibrate_intrinsics = a.calibrate_intrinsics;
@@ -101,11 +102,17 @@ DatasetSpec ParseDatasetSpec(const std::string& text, const CompareArgs& a) {
     const std::size_t eq = item.find('=');
     const std::string key = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
     const bool has_value = eq != std::string::npos && !value.empty();
-    if ((key == "board" || key == "square" || key == "setup" || key == "skip") && !has_value)
+    if ((key == "board" || key == "square" || key == "setup" || key == "skip" || key == "target") && !has_value)
       throw InputError(where + "'" + key + "' needs a value (" + key + "=...)");
-    if (key == "board") spec.flags.board = value;
-    else if (key == "square") spec.flags.square = value;
-    else if (key == "setup") spec.flags.setup = value;
+    // A dataset's own target replaces the command-line one, chessboard facts or one line.
+    if (key == "board" || key == "square") {
+      (key == "board" ? spec.flags.board : spec.flags.square) = value;
+      spec.flags.target.clear();
+    } else if (key == "target") {
+      spec.flags.target = value;
+      spec.flags.board.clear();
+      spec.flags.square.clear();
+    } else if (key == "setup") spec.flags.setup = value;
     else if (key == "calibrate-intrinsics" && eq == std::string::npos) spec.calibrate_intrinsics = true;
     else if (key == "from-images" && eq == std::string::npos) spec.from_images = true;
     else if (key == "skip") {
@@ -113,7 +120,7 @@ DatasetSpec ParseDatasetSpec(const std::string& text, const CompareArgs& a) {
       spec.skip[value] = "skipped on this dataset by the command line (--dataset ...,skip=" + value + ")";
     } else {
       throw InputError(where + "unknown dataset option '" + item +
-                       "' (known: board=COLSxROWS, square=LENGTH, setup=eye-in-hand|eye-to-hand, calibrate-intrinsics, "
+                       "' (known: board=COLSxROWS, square=LENGTH, target=TARGET, setup=eye-in-hand|eye-to-hand, calibrate-intrinsics, "
                        "from-images, skip=METHOD)");
     }
   }
@@ -233,12 +240,13 @@ Runner AddCompare(CLI::App& app) {
   auto args = std::make_shared<CompareArgs>();
   CLI::App* sub = app.add_subcommand("compare", "Compare every method on datasets and/or a Monte Carlo scenario: HTML report");
   sub->add_option("--dataset", args->datasets,
-                  "Dataset folder (repeatable); DIR,board=9x6,square=26.2mm,setup=...,calibrate-intrinsics,from-images,"
+                  "Dataset folder (repeatable); DIR,board=9x6,square=26.2mm,target=...,setup=...,calibrate-intrinsics,from-images,"
                   "skip=METHOD sets options for that dataset only");
   sub->add_option("--out", args->out, "Report folder: index.html, report.md, summary.json, CSV, plots/")->required();
   sub->add_option("--methods,--method", args->methods, "Comma-separated method names or 'all' (default)");
   sub->add_option("--board", args->board, "Chessboard inner corners COLSxROWS for every dataset, e.g. 9x6");
   sub->add_option("--square", args->square, "Chessboard square size for every dataset, metres or with unit");
+  sub->add_option("--target", args->target, "Any target for every dataset, in one line (docs/DETECTION.md), instead of --board/--square");
   sub->add_option("--setup", args->setup, "eye-in-hand | eye-to-hand for every dataset");
   sub->add_flag("--from-images", args->from_images, "Detect the target in the images even where pose_cPo files exist");
   sub->add_flag("--calibrate-intrinsics", args->calibrate_intrinsics,

@@ -1,5 +1,6 @@
 // handeye detect: images (and aligned depth images) in, observations out, in a dataset folder that
 // `handeye calibrate` reads back (docs/IMAGES_AND_DEPTH.md, docs/CLI.md).
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "common.h"
 #include "handeye/cli/cli.h"
 #include "handeye/detection/image.h"
+#include "handeye/detection/targets.h"
 #include "handeye/evaluation/image_observations.h"
 #include "handeye/io/camera_files.h"
 #include "handeye/io/file_util.h"
@@ -41,19 +43,24 @@ struct DetectArgs {
 
 std::string CornersText(const evaluation::SampleDetection& d) {
   std::ostringstream os;
+  const std::vector<Eigen::Vector2d>& px = detection::PointPixels(d.corners, d.pose);
   os << "# id u v [px], OpenCV pixel convention (centre of the top-left pixel = (0, 0)); detector "
-     << d.corners.detector << "\n";
-  for (std::size_t k = 0; k < d.corners.corners_px.size(); ++k)
-    os << k << " " << io::FormatDouble(d.corners.corners_px[k].x()) << " "
-       << io::FormatDouble(d.corners.corners_px[k].y()) << "\n";
+     << d.corners.detector << (d.pose.points_px.empty() ? "" : ", circle centres corrected for perspective") << "\n";
+  for (std::size_t k = 0; k < px.size(); ++k)
+    os << d.corners.point_ids[k] << " " << io::FormatDouble(px[k].x()) << " " << io::FormatDouble(px[k].y()) << "\n";
   return os.str();
 }
 
-nlohmann::json SampleJson(const evaluation::SampleDetection& d, bool has_depth, std::size_t point_count) {
+// `asked`: the point ids read from depth (empty: every point the view saw).
+nlohmann::json SampleJson(const evaluation::SampleDetection& d, bool has_depth, const std::vector<int>& asked) {
+  std::size_t points_asked = asked.empty() ? d.corners.point_ids.size() : 0;
+  for (int id : asked)
+    points_asked += std::count(d.corners.point_ids.begin(), d.corners.point_ids.end(), id) > 0 ? 1 : 0;
   nlohmann::json j = {{"id", d.id}, {"image", d.image_path}, {"usable", d.usable()},
                       {"corners_found", d.corners.found}};
   if (d.corners.found) {
     j["detector"] = d.corners.detector;
+    j["point_ids"] = d.corners.point_ids;
     j["grid_irregularity"] = d.corners.grid_irregularity;
     if (d.flipped) j["corner_order_turned_180_deg"] = true;
   }
@@ -63,7 +70,8 @@ nlohmann::json SampleJson(const evaluation::SampleDetection& d, bool has_depth, 
     nlohmann::json invalid = nlohmann::json::array();
     for (const auto& [id, why] : d.invalid_points) invalid.push_back({{"point_id", id}, {"reason", why}});
     j["depth"] = {{"frames", d.depth_paths.size()}, {"points_valid", d.points.size()},
-                  {"points_asked", d.corners.found ? point_count : 0}, {"invalid_points", invalid},
+                  {"points_asked", d.corners.found ? points_asked : 0},
+                  {"invalid_points", invalid},
                   {"mean_frame_std_m", d.mean_frame_std_m}};
   }
   return j;
@@ -71,7 +79,7 @@ nlohmann::json SampleJson(const evaluation::SampleDetection& d, bool has_depth, 
 
 // The image with the detected corners (OpenCV's coloured grid), corner 0 (seed 000's P) circled,
 // and the sample's status written on it.
-cv::Mat Annotate(const cv::Mat& image, const evaluation::SampleDetection& d, const BoardSpec& board) {
+cv::Mat Annotate(const cv::Mat& image, const evaluation::SampleDetection& d, const TargetSpec& target) {
   cv::Mat out;
   if (image.channels() == 1) cv::cvtColor(image, out, cv::COLOR_GRAY2BGR);
   else if (image.channels() == 4) cv::cvtColor(image, out, cv::COLOR_BGRA2BGR);
@@ -81,9 +89,19 @@ cv::Mat Annotate(const cv::Mat& image, const evaluation::SampleDetection& d, con
   if (d.corners.found) {
     std::vector<cv::Point2f> pts;
     for (const Eigen::Vector2d& p : d.corners.corners_px) pts.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()));
-    cv::drawChessboardCorners(out, cv::Size(board.cols, board.rows), pts, true);
+    if (target.FullGridOnly() && target.type != TargetType::kCirclesAsymmetric) {
+      cv::drawChessboardCorners(out, cv::Size(target.cols, target.rows), pts, true);
+    } else {
+      for (std::size_t k = 0; k < pts.size(); ++k) {
+        cv::circle(out, pts[k], 3, cv::Scalar(0, 160, 255), 1);
+        cv::putText(out, std::to_string(d.corners.point_ids[k]), pts[k] + cv::Point2f(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.3,
+                    cv::Scalar(0, 160, 255), 1);
+      }
+    }
+    // The first point seen (corner 0, seed 000's P, on a full grid).
     cv::circle(out, pts.front(), 8, cv::Scalar(0, 0, 255), 2);
-    cv::putText(out, "P (0)", pts.front() + cv::Point2f(10, -10), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 255), 1);
+    cv::putText(out, "P (" + std::to_string(d.corners.point_ids.front()) + ")", pts.front() + cv::Point2f(10, -10),
+                cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 255), 1);
   }
   if (d.usable()) {
     std::ostringstream os;
@@ -120,7 +138,7 @@ int Run(const DetectArgs& args, std::ostream& out) {
   } catch (const evaluation::ObservationError& e) {
     throw InputError(e.what());
   }
-  const std::size_t point_count = o.point_ids.empty() ? static_cast<std::size_t>(det.board.CornerCount()) : o.point_ids.size();
+  const std::size_t point_count = o.point_ids.empty() ? static_cast<std::size_t>(det.target.PointCount()) : o.point_ids.size();
 
   std::ostringstream report;
   report << "dataset " << dataset.dir << " (" << dataset.layout << "): " << dataset.samples.size()
@@ -177,10 +195,10 @@ int Run(const DetectArgs& args, std::ostream& out) {
   nlohmann::json samples = nlohmann::json::array();
   if (args.annotate) fs::create_directories(dir / "annotated");
   for (const evaluation::SampleDetection& d : det.samples) {
-    samples.push_back(SampleJson(d, det.has_depth, point_count));
+    samples.push_back(SampleJson(d, det.has_depth, o.point_ids));
     if (args.annotate && !d.image_path.empty()) {
       const cv::Mat image = detection::LoadImage(d.image_path);
-      if (!cv::imwrite((dir / "annotated" / ("image-" + d.id + ".png")).string(), Annotate(image, d, det.board)))
+      if (!cv::imwrite((dir / "annotated" / ("image-" + d.id + ".png")).string(), Annotate(image, d, det.target)))
         throw std::runtime_error("cannot write the annotated image of sample " + d.id);
     }
     if (!d.usable()) continue;
@@ -197,7 +215,8 @@ int Run(const DetectArgs& args, std::ostream& out) {
   io::Manifest manifest;
   manifest.name = fs::path(args.out).filename().string();
   manifest.description = "observations made by: " + command;
-  manifest.board = det.board;
+  if (det.target.type == TargetType::kChessboard) manifest.board = det.target.AsBoard();
+  else manifest.target = det.target;
   manifest.setup = dataset.setup;
   const bool k1_only = det.camera.distortion[1] == 0 && det.camera.distortion[2] == 0 &&
                        det.camera.distortion[3] == 0 && det.camera.distortion[4] == 0;
@@ -209,7 +228,10 @@ int Run(const DetectArgs& args, std::ostream& out) {
   if (dataset.truth) io::WriteTruthYaml((dir / "truth.yaml").string(), *dataset.truth);
   const nlohmann::json summary = {
       {"dataset", dataset.dir}, {"layout", dataset.layout}, {"command", command},
-      {"camera_source", det.camera_source}, {"board", {{"cols", det.board.cols}, {"rows", det.board.rows}, {"square_m", det.board.square_m}}},
+      {"camera_source", det.camera_source}, {"target", det.target.ToText()},
+      {"board", det.target.type == TargetType::kChessboard
+                    ? nlohmann::json{{"cols", det.target.cols}, {"rows", det.target.rows}, {"square_m", det.target.pitch_m}}
+                    : nlohmann::json()},
       {"has_depth", det.has_depth}, {"depth_scale_m_per_unit", det.depth_scale_m_per_unit},
       {"orientation", det.orientation_note}, {"images", images}, {"usable", usable},
       {"with_points", with_points}, {"samples", samples}, {"tool_version", Version()}};
@@ -224,7 +246,7 @@ int Run(const DetectArgs& args, std::ostream& out) {
 
 Runner AddDetect(CLI::App& app) {
   auto args = std::make_shared<DetectArgs>();
-  CLI::App* sub = app.add_subcommand("detect", "Detect the chessboard (and read depth) in every image; write observations");
+  CLI::App* sub = app.add_subcommand("detect", "Detect the target (and read depth) in every image; write observations");
   sub->add_option("--dataset", args->data.dataset, "Dataset folder with images (and depth-<i>[_<k>].png depth images)")->required();
   sub->add_option("--out", args->out, "Output folder: pose_fPe/pose_cPo/corners/points files, detections.json, camera, dataset.yaml")->required();
   args->data.Register(sub);

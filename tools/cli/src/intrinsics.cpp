@@ -25,17 +25,16 @@ int Run(const IntrinsicsArgs& args, std::ostream& out) {
   if (!xml && ext != ".yaml" && ext != ".yml")
     throw InputError("--out must end in .xml (ViSP camera.xml) or .yaml/.yml (OpenCV); got '" + args.out + "'");
   const io::Dataset dataset = io::LoadDataset(args.data.dataset, args.data.ToLoadOptions());
-  std::string why;
-  if (!dataset.board || !dataset.board->IsValid(&why))
+  if (!dataset.Target())
     throw InputError("the target size is unknown for " + dataset.dir +
-                     ": pass --board COLSxROWS --square LENGTH (inner corners)");
+                     ": pass --board COLSxROWS --square LENGTH (inner corners) or --target (docs/DETECTION.md)");
   std::vector<detection::ImageInput> images;
   for (const io::DatasetSample& s : dataset.samples)
     if (!s.image_path.empty()) images.push_back({s.id, s.image_path});
   detection::IntrinsicsOptions options;
   options.fix_k3 = args.fix_k3;
   options.zero_tangential = args.zero_tangential;
-  const detection::IntrinsicsResult r = detection::CalibrateIntrinsics(images, *dataset.board, options);
+  const detection::IntrinsicsResult r = detection::CalibrateIntrinsics(images, *dataset.Target(), options);
   for (const auto& [id, reason] : r.dropped) out << "dropped image " << id << ": " << reason << "\n";
   if (!r.ok) throw InputError("intrinsics calibration of " + dataset.dir + " failed: " + r.message);
   const CameraIntrinsics& c = r.camera;
@@ -56,11 +55,12 @@ int Run(const IntrinsicsArgs& args, std::ostream& out) {
 
 Runner AddIntrinsics(CLI::App& app) {
   auto args = std::make_shared<IntrinsicsArgs>();
-  CLI::App* sub = app.add_subcommand("intrinsics", "Calibrate camera intrinsics from a dataset's chessboard images");
+  CLI::App* sub = app.add_subcommand("intrinsics", "Calibrate camera intrinsics from a dataset's target images");
   sub->add_option("--dataset", args->data.dataset, "Dataset folder")->required();
   sub->add_option("--out", args->out, "Output: camera.xml (ViSP, k1 only) or .yaml (OpenCV, full model)")->required();
   sub->add_option("--board", args->data.board, "Chessboard inner corners COLSxROWS, e.g. 28x17");
   sub->add_option("--square", args->data.square, "Square size, metres or with unit (20mm)");
+  sub->add_option("--target", args->data.target, "Any target in one line instead of --board/--square (e.g. charuco:DICT_5X5_100:8x11:0.03:0.022)");
   sub->add_flag("--fix-k3", args->fix_k3, "Fix k3 = 0 (narrow lenses, few views)");
   sub->add_flag("--zero-tangential", args->zero_tangential, "Fix p1 = p2 = 0");
   return [args](std::ostream& out, std::ostream&) { return Run(*args, out); };

@@ -53,6 +53,7 @@ struct SimulateArgs {
   bool lighting = false;
   double image_scale = 1.0;
   double k1 = 0.0;
+  std::string target;  // --target (plain scene): the rendered target, one-line form
 };
 
 // Rendering settings of --images, and what they mean for dataset.yaml.
@@ -88,11 +89,11 @@ void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
 
 // image-<id>.png and depth-<id>_<k>.png (k = 1..frames) of one sample, rendered at the true pose.
 void RenderSample(const std::filesystem::path& dir, const std::string& id, const CameraIntrinsics& camera,
-                  const BoardSpec& board, const Pose& cam_from_target, const RenderPlan& plan,
+                  const TargetSpec& target, const Pose& cam_from_target, const RenderPlan& plan,
                   std::mt19937_64& rng) {
   sim::ImageRenderOptions image = plan.image;
   if (plan.lighting) image.lighting = sim::DrawLighting(sim::LightingRange{}, rng);
-  WritePng(dir / ("image-" + id + ".png"), sim::RenderBoardImage(camera, board, cam_from_target, image, rng));
+  WritePng(dir / ("image-" + id + ".png"), sim::RenderTargetImage(camera, target, cam_from_target, image, rng));
   for (int k = 1; k <= plan.depth_frames; ++k)
     WritePng(dir / ("depth-" + id + "_" + std::to_string(k) + ".png"),
              sim::RenderDepthImage(camera, cam_from_target, plan.depth, rng));
@@ -136,6 +137,7 @@ std::string CommandLine(const SimulateArgs& a) {
   if (a.target_noise_deg > 0) os << " --target-noise-deg " << a.target_noise_deg;
   if (a.target_noise_mm > 0) os << " --target-noise-mm " << a.target_noise_mm;
   if (a.outliers > 0) os << " --outliers " << a.outliers;
+  if (!a.target.empty()) os << " --target " << a.target;
   return os.str();
 }
 
@@ -152,7 +154,7 @@ void WritePointSamples(const std::filesystem::path& dir, const std::vector<Fixed
     const std::string id = s.id.front() == 't' ? s.id.substr(1) : s.id;
     io::WriteVispPoseYaml((dir / ("pose_fPe_" + id + ".yaml")).string(), s.base_from_flange);
     if (plan) {
-      RenderSample(dir, id, camera, *board, *(*truth)[i].cam_from_target, *plan, *rng);
+      RenderSample(dir, id, camera, TargetSpec::Chessboard(*board), *(*truth)[i].cam_from_target, *plan, *rng);
       continue;
     }
     if (s.cam_from_target) io::WriteVispPoseYaml((dir / ("pose_cPo_" + id + ".yaml")).string(), *s.cam_from_target);
@@ -242,6 +244,8 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   namespace fs = std::filesystem;
   if (fs::exists(args.out) && !fs::is_empty(args.out) && !args.force)
     throw InputError("output " + args.out + " exists and is not empty; pass --force to replace it");
+  if (!args.scenario.empty() && !args.target.empty())
+    throw InputError("--target is for the plain scene; --scenario " + args.scenario + " has its own chessboard");
   if (args.scenario == "yang2025") return RunYang2025(args, out);
   if (args.scenario == "jia2024") {
     if (!args.images)
@@ -258,7 +262,7 @@ int Run(const SimulateArgs& args, std::ostream& out) {
     images.scale_camera = [&](const CameraIntrinsics& c) { return ScaledCamera(c, args); };
     images.render = [&](const std::string& dir, const std::string& id, const CameraIntrinsics& camera,
                         const BoardSpec& board, const Pose& cam_from_target) {
-      RenderSample(dir, id, camera, board, cam_from_target, plan, render_rng);
+      RenderSample(dir, id, camera, TargetSpec::Chessboard(board), cam_from_target, plan, render_rng);
     };
     images.flags = RenderFlags(args, plan, /*depth=*/false);
     return RunSimulateJia2024(args.out, args.seed, -1.0, args.force, out, &images);
@@ -275,6 +279,15 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   sim::SceneOptions scene_options;
   scene_options.setup = ParseSetupFlag(args.setup);
   scene_options.samples = args.samples;
+  // --target: the scene places the views around a chessboard as large as the target's pattern
+  // (sim::EnvelopeBoard), in the target's own frame; the images show the target.
+  const TargetSpec target = args.target.empty() ? TargetSpec::Chessboard(scene_options.board) : ParseTargetFlag(args.target);
+  if (!args.target.empty()) {
+    scene_options.board = sim::EnvelopeBoard(target);
+    if (target.type != TargetType::kChessboard && args.noise_px > 0)
+      throw InputError("--noise-px models chessboard corners; with --target " + args.target +
+                       " render the images (--images) and let the noise come from them");
+  }
   std::optional<RenderPlan> plan;
   if (args.images) {
     plan = MakeRenderPlan(args, 0, 1e-3);
@@ -306,7 +319,7 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   for (const sim::SimSample& s : scene.samples) {
     io::WriteVispPoseYaml((dir / ("pose_fPe_" + s.id + ".yaml")).string(), s.base_from_flange);
     if (plan) {
-      RenderSample(dir, s.id, scene.options.camera, scene.options.board, s.cam_from_target_true, *plan, render_rng);
+      RenderSample(dir, s.id, scene.options.camera, target, s.cam_from_target_true, *plan, render_rng);
       continue;
     }
     // With pixel noise the target pose is what a user would get: PnP on the noisy corners.
@@ -325,7 +338,8 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   io::Manifest manifest;
   manifest.name = fs::path(args.out).filename().string();
   manifest.description = "made by: " + CommandLine(args) + (plan ? RenderFlags(args, *plan) : std::string());
-  manifest.board = scene.options.board;
+  if (target.type == TargetType::kChessboard) manifest.board = target.AsBoard();
+  else manifest.target = target;
   manifest.setup = scene.options.setup;
   manifest.camera_file = "camera.xml";
   if (plan && plan->depth_frames > 0) manifest.depth_scale_m_per_unit = plan->depth.scale_m_per_unit;
@@ -373,6 +387,9 @@ Runner AddSimulate(CLI::App& app) {
   sub->add_flag("--lighting", args->lighting, "--images: random gain, offset, gradient and tint per image");
   sub->add_option("--image-scale", args->image_scale, "--images: resize the camera (e.g. 0.5: D405 1280x720 -> 640x360)");
   sub->add_option("--k1", args->k1, "--images: radial distortion k1 of the rendered camera (plain scene)");
+  sub->add_option("--target", args->target,
+                  "Plain scene: the target, one line (circles-asym:4x11:0.02, charuco:DICT_5X5_100:8x11:0.03:0.022, ...; "
+                  "docs/DETECTION.md); default chessboard:9x6:0.025");
   return [args, sub](std::ostream& out, std::ostream&) {
     args->noise_px_given = sub->count("--noise-px") > 0;
     args->outliers_given = sub->count("--outliers") > 0;

@@ -26,18 +26,18 @@
 namespace handeye::evaluation {
 
 struct ImageDetectionOptions {
-  // Corner detector for the ids and the canonical order (chessboard.h).
+  // Detector options for the ids and the canonical order (chessboard.h, target_points.h).
   detection::DetectorOptions detector;
-  // Seed 000's path: Harris maximum + saddle-point refinement of every corner (harris.h). Off:
-  // the OpenCV detector's own subpixel corners are used.
+  // Chessboards: seed 000's path, Harris maximum + saddle-point refinement of every corner
+  // (harris.h). Off, and for every other target: the detector's own subpixel points are used.
   bool harris = true;
   detection::HarrisOptions harris_options;
   detection::PoseOptions pose;
   detection::DepthReadOptions depth;
   // A corner needs a depth reading in at least this many frames (of those the sample has).
   int min_depth_frames = 1;
-  // Corner ids deprojected with depth. Empty: every inner corner (the multi-point extension);
-  // {0}: seed 000's single point P.
+  // Point ids deprojected with depth (those a view saw). Empty: every target point (the
+  // multi-point extension); {0}: seed 000's single point P.
   std::vector<int> point_ids;
   // Intrinsics to use instead of the dataset's; or calibrate them from the images first.
   std::optional<CameraIntrinsics> camera;
@@ -54,7 +54,7 @@ struct SampleDetection {
   std::vector<PointObservation> points;
   std::vector<std::pair<int, std::string>> invalid_points;
   double mean_frame_std_m = 0;        // mean over points of the std of the per-frame depths
-  bool flipped = false;               // corner order turned by 180 degrees (symmetric boards)
+  bool flipped = false;               // point order turned by 180 degrees (symmetric targets)
   std::string reason;                 // why the sample gave no target pose; empty when usable
   bool usable() const { return reason.empty(); }
 };
@@ -63,23 +63,22 @@ struct DatasetDetection {
   std::vector<SampleDetection> samples;  // every sample of the dataset, in dataset order
   CameraIntrinsics camera;
   std::string camera_source;
-  BoardSpec board;
+  TargetSpec target;
   bool has_depth = false;
   double depth_scale_m_per_unit = 0;
-  // Symmetric boards (cols + rows even): how the 180-degree ambiguity was resolved.
+  // Half-turn-symmetric targets: how the 180-degree ambiguity was resolved.
   std::string orientation_note;
 };
 
-// ObservationError when the board or the intrinsics are unknown; io::IoError for file problems.
+// ObservationError when the target or the intrinsics are unknown; io::IoError for file problems.
 DatasetDetection DetectDataset(const io::Dataset& dataset, const ImageDetectionOptions& options = {});
 
-// Symmetric boards: a 180-degree turn maps the board onto itself, so the detected corner order
-// may differ between views. The rotation angle of every relative camera motion must equal that of
-// the robot motion (AX = XB, eye-in-hand: angle(C_0 C_j^-1) = angle(F_0^-1 F_j); eye-to-hand:
-// angle(C_0^-1 C_j)); per sample j the order (as detected or turned) that matches the first
-// usable sample better is kept. Returns the note (how many turned; ambiguous samples, whose two
-// mismatches differ by less than 1 degree, are dropped with a reason).
-std::string ResolveSymmetricBoard(const io::Dataset& dataset, const BoardSpec& board,
+// Targets that a half turn maps onto themselves (symmetric boards, cols + rows even; symmetric
+// circle grids; asymmetric circle grids with an even number of rows): the detected point order may
+// differ between views; DecideHalfTurns (observations.h) keeps, per sample, the order that matches
+// the robot motion. Returns the note (how many turned; ambiguous samples, whose two mismatches
+// differ by less than 1 degree, are dropped with a reason).
+std::string ResolveSymmetricBoard(const io::Dataset& dataset, const TargetSpec& target,
                                   const CameraIntrinsics& camera, const detection::PoseOptions& pose,
                                   std::vector<SampleDetection>* samples);
 

@@ -12,6 +12,7 @@
 #include "handeye/io/dataset.h"
 #include "handeye/geometry/corner_types.h"
 #include "handeye/geometry/fixed_point_types.h"
+#include "handeye/geometry/target_spec.h"
 #include "handeye/solvers/types.h"
 
 namespace handeye::evaluation {
@@ -66,12 +67,14 @@ struct FixedPointObservations {
 // by id.
 FixedPointObservations FixedPointsFromFiles(const io::Dataset& dataset);
 
-// Chessboard datasets: the inner corners in the camera frame, p_in_cam = cam_from_target *
-// corner_in_target, point_id = corner index (BoardSpec::CornersInTarget order), for every sample
-// of `target` (its dropped samples are carried over). The methods choose which ids they use (the
-// paper's single point P is corner 0). ObservationError when the board geometry is incomplete.
+// Target datasets: the target points in the camera frame, p_in_cam = cam_from_target *
+// point_in_target, point_id = the target's id (TargetSpec::Point; a chessboard's corner index),
+// for every sample of `target` (its dropped samples are carried over): the points its image showed
+// (every point of a full-grid target; the corners a partial ChArUco view saw), or every point when
+// the pose came from a pose_cPo file. The methods choose which ids they use (the paper's single
+// point P is point 0). ObservationError when the target is unknown.
 FixedPointObservations FixedPointsFromTargetPoses(const Observations& target,
-                                                  const std::optional<BoardSpec>& board);
+                                                  const std::optional<TargetSpec>& spec);
 
 // Either of the two above: point files when the dataset has them, else the board corners of
 // BuildObservations(dataset, options).
@@ -79,16 +82,32 @@ FixedPointObservations BuildFixedPointObservations(const io::Dataset& dataset,
                                                    const ObservationOptions& options = {});
 
 // Input of the reprojection method (MethodInput::kCorners): every usable sample of `target` whose
-// target was detected in an image, with its corners in BoardSpec order, its PnP pose and robot
-// pose; the intrinsics the images were detected with and the board corners. Samples whose target
+// target was detected in an image, with the points it saw (pixels and ids), its PnP pose and robot
+// pose; the intrinsics the images were detected with and the target's points. Samples whose target
 // pose came from a pose_cPo file carry no pixels: they are dropped by id, as are the samples
-// `target` dropped. ObservationError when no image was processed (no intrinsics) or the board is
+// `target` dropped. ObservationError when no image was processed (no intrinsics) or the target is
 // unknown.
 struct CornerObservations {
   CornerDataset data;
   std::vector<RejectedSample> dropped;
 };
 CornerObservations CornersFromImages(const Observations& target,
-                                     const std::optional<BoardSpec>& board);
+                                     const std::optional<TargetSpec>& spec);
+
+// Targets that a half turn maps onto themselves (TargetSpec::HalfTurnSymmetric): the detected
+// point order may differ between views. The rotation angle of every relative camera motion must
+// equal that of the robot motion (AX = XB; eye-in-hand: angle(C_0 C_j^-1) = angle(F_0^-1 F_j);
+// eye-to-hand: angle(C_0^-1 C_j)); per sample j the order (as detected or turned, cam_from_target *
+// HalfTurn()) that matches the first usable sample better is kept. `cam_from_target[j]` is the
+// pose of sample `ids[j]` (nullopt: not usable, left alone).
+struct HalfTurnDecision {
+  enum Action { kKeep, kTurn, kAmbiguous, kReference, kUnusable } action = kUnusable;
+  double keep_mismatch_deg = 0;  // rotation-angle mismatch as detected
+  double turn_mismatch_deg = 0;  // ... and turned; kAmbiguous when they differ by under 1 degree
+};
+std::vector<HalfTurnDecision> DecideHalfTurns(const io::Dataset& dataset, const TargetSpec& target,
+                                              const std::vector<std::string>& ids,
+                                              const std::vector<std::optional<Pose>>& cam_from_target,
+                                              std::string* reference_id);
 
 }  // namespace handeye::evaluation

@@ -1,0 +1,133 @@
+// Every target type through the command line: handeye simulate --images --target renders it,
+// handeye detect and calibrate read it from dataset.yaml (or --target), detections.json records the
+// point ids per image, and bad target descriptions are usage errors (docs/DETECTION.md, CLI.md).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_helpers.h"
+#include "handeye/test/datasets.h"
+
+namespace handeye {
+namespace {
+
+namespace fs = std::filesystem;
+using test::RunCli;
+
+nlohmann::json Result(const std::string& out, const std::string& method) {
+  return test::ReadJson(out + "/" + method + "/result.json");
+}
+
+void ExpectNearTruth(const std::string& out, const std::string& method, double deg, double m) {
+  SCOPED_TRACE(method);
+  const nlohmann::json j = Result(out, method);
+  ASSERT_TRUE(j.at("usable").get<bool>()) << j.at("message");
+  EXPECT_LT(j.at("error_vs_truth").at("rotation_deg").get<double>(), deg);
+  EXPECT_LT(j.at("error_vs_truth").at("translation_m").get<double>(), m);
+}
+
+TEST(TargetsCli, AsymmetricCircleGridFromImagesToCalibration) {
+  const std::string root = test::ScratchDir("targets_circles_asym");
+  const test::CliRun sim = RunCli({"simulate", "--images", "--target", "circles-asym:4x11:0.02", "--samples", "8",
+                                   "--seed", "3", "--image-noise-dn", "2", "--out", root + "/sim"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  EXPECT_NE(test::ReadText(root + "/sim/dataset.yaml").find("type: circles-asym"), std::string::npos);
+  const test::CliRun det = RunCli({"detect", "--dataset", root + "/sim", "--out", root + "/obs", "--annotate"});
+  ASSERT_EQ(det.code, 0) << det.err;
+  EXPECT_NE(det.out.find("8 of 8 images give a target pose"), std::string::npos) << det.out;
+  const nlohmann::json d = test::ReadJson(root + "/obs/detections.json");
+  EXPECT_EQ(d.at("target").get<std::string>(), "circles-asym:4x11:0.02");
+  for (const auto& s : d.at("samples")) {
+    ASSERT_TRUE(s.at("usable").get<bool>()) << s;
+    ASSERT_EQ(s.at("point_ids").size(), 44u);
+    EXPECT_EQ(s.at("point_ids").back().get<int>(), 43);
+  }
+  EXPECT_NE(test::ReadText(root + "/obs/corners_1.txt").find("\n43 "), std::string::npos);
+  // Straight from the images (the target from dataset.yaml), and from detect's output.
+  const test::CliRun cal = RunCli({"calibrate", "--dataset", root + "/sim", "--method", "opencv-park,closed-loop,reprojection",
+                                   "--out", root + "/res"});
+  ASSERT_EQ(cal.code, 0) << cal.err;
+  EXPECT_NE(cal.out.find("target: circles-asym:4x11:0.02 (dataset.yaml)"), std::string::npos) << cal.out;
+  const nlohmann::json images = test::ReadJson(root + "/res/detections.json");
+  EXPECT_EQ(images.at("images").size(), 8u);
+  EXPECT_EQ(images.at("images").at(0).at("point_ids").size(), 44u);
+  // The PnP residuals of these views are 0.008-0.010 px RMS (detections.json). Recorded run (seed
+  // 3): park 0.0079 deg / 0.13 mm, closed-loop and reprojection 0.0024 deg / 0.10 mm; the bounds
+  // keep about 3x (the chessboard's CLI test: 0.05 deg / 0.5 mm at 0.03 px).
+  for (const char* m : {"opencv-park", "closed-loop", "reprojection"}) ExpectNearTruth(root + "/res", m, 0.025, 4e-4);
+  const test::CliRun cal2 = RunCli({"calibrate", "--dataset", root + "/obs", "--method", "opencv-park", "--out", root + "/res2"});
+  ASSERT_EQ(cal2.code, 0) << cal2.err;
+  ExpectNearTruth(root + "/res2", "opencv-park", 0.025, 4e-4);
+}
+
+TEST(TargetsCli, SymmetricLightOnDarkGridWithDepthResolvesTheHalfTurn) {
+  // A symmetric grid looks the same turned by 180 degrees: detect keeps, per view, the order that
+  // matches the robot motion; the depth frames give every circle centre as a fixed point.
+  const std::string root = test::ScratchDir("targets_circles_sym");
+  const test::CliRun sim = RunCli({"simulate", "--images", "--target", "circles:7x5:0.03:light-on-dark", "--samples", "8",
+                                   "--seed", "4", "--depth-frames", "2", "--out", root + "/sim"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const test::CliRun det = RunCli({"detect", "--dataset", root + "/sim", "--out", root + "/obs"});
+  ASSERT_EQ(det.code, 0) << det.err;
+  EXPECT_NE(det.out.find("is symmetric under a 180-degree turn"), std::string::npos) << det.out;
+  EXPECT_NE(det.out.find("8 of 8 images give a target pose, 8 give fixed points from depth"), std::string::npos) << det.out;
+  const test::CliRun cal = RunCli({"calibrate", "--dataset", root + "/obs", "--method", "opencv-park,closed-loop", "--out",
+                                   root + "/res"});
+  ASSERT_EQ(cal.code, 0) << cal.err;
+  // Recorded run (seed 4): park 0.0051 deg / 0.17 mm from the PnP poses; closed-loop 0.0082 deg /
+  // 0.15 mm from the depth points (2.5 mm at 0.5 m per pixel, 2 frames, 35 centres in 8 views).
+  // Bounds about 3x.
+  ExpectNearTruth(root + "/res", "opencv-park", 0.02, 5e-4);
+  ExpectNearTruth(root + "/res", "closed-loop", 0.025, 5e-4);
+}
+
+TEST(TargetsCli, TargetFlagOverridesTheManifestAndIntrinsicsTakeAnyTarget) {
+  const std::string root = test::ScratchDir("targets_flag");
+  const test::CliRun sim = RunCli({"simulate", "--images", "--target", "circles-asym:4x11:0.02", "--samples", "6",
+                                   "--seed", "5", "--out", root + "/sim"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  // The same target given on the command line; a wrong one finds nothing.
+  const test::CliRun ok = RunCli({"calibrate", "--dataset", root + "/sim", "--target", "circles-asym:4x11:20mm", "--method",
+                                  "opencv-park", "--out", root + "/res"});
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const test::CliRun wrong = RunCli({"calibrate", "--dataset", root + "/sim", "--target", "circles:7x5:0.03", "--method",
+                                     "opencv-park", "--out", root + "/wrong"});
+  EXPECT_EQ(wrong.code, 2);
+  EXPECT_NE(wrong.err.find("no 7x5 symmetric circle grid (dark-on-light) found"), std::string::npos) << wrong.err;
+  EXPECT_NE(wrong.err.find("dataset.yaml says the target is circles-asym:4x11:0.02; using circles:7x5:0.03"), std::string::npos)
+      << wrong.err;
+  const test::CliRun intr = RunCli({"intrinsics", "--dataset", root + "/sim", "--out", root + "/K.yaml"});
+  ASSERT_EQ(intr.code, 0) << intr.err;
+  EXPECT_NE(intr.out.find("calibrated 640x480 camera from 6 images"), std::string::npos) << intr.out;
+}
+
+TEST(TargetsCli, BadTargetDescriptionsAreUsageErrors) {
+  const std::string root = test::ScratchDir("targets_bad");
+  const test::CliRun sim = RunCli({"simulate", "--samples", "4", "--out", root + "/sim"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const Case cases[] = {
+      {{"--target", "circles-asym:4x11:0.02", "--board", "9x6"}, "give it or --board/--square, not both"},
+      {{"--target", "circles-asym:4x11"}, "--target: target 'circles-asym:4x11': circles-asym takes 2 or 3 fields"},
+      {{"--target", "charuco:DICT_5X5_100:8x11:0.03:0.04"}, "marker size must be positive and smaller than the square"},
+      {{"--target", "dots:4x11:0.02"}, "unknown type 'dots'"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.says);
+    std::vector<std::string> args = {"calibrate", "--dataset", root + "/sim", "--out", root + "/res"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const test::CliRun r = RunCli(args);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(root + "/res"));
+  }
+  const test::CliRun scenario = RunCli({"simulate", "--scenario", "yang2025", "--target", "circles:7x5:0.03", "--out", root + "/y"});
+  EXPECT_EQ(scenario.code, 2);
+  EXPECT_NE(scenario.err.find("--target is for the plain scene"), std::string::npos) << scenario.err;
+}
+
+}  // namespace
+}  // namespace handeye

@@ -1,0 +1,251 @@
+// Render -> detect -> calibrate against the pose-level simulation, for the targets other than the
+// chessboard (the chessboard's is image_vs_pose_test.cpp, whose design this follows): the same
+// eye-in-hand scene, each view rendered once (its crop of the camera) and observed K times with
+// fresh sensor noise, detected by DetectTargetPoints, PnP on the points found, Park-Martin; the
+// pose level draws iid Gaussian pixel noise of each view's measured sigma on the true
+// projections of the same points, the same PnP and solver, M trials. The RMS errors of X must
+// agree within 20 % (image_vs_pose_stats.h: the standard error of the ratio is asserted below 8 %,
+// so the bound is 2.5 standard errors), and the detector's noise-free bias must raise the expected
+// RMS by less than 10 %. ChArUco views are partial by design (part of the board outside the image):
+// both levels use exactly the corners each view saw.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <random>
+#include <string>
+#include <tuple>
+
+#include "handeye/detection/target_points.h"
+#include "handeye/detection/target_pose.h"
+#include "handeye/detection/targets.h"
+#include "handeye/sim/random.h"
+#include "handeye/sim/render.h"
+#include "handeye/sim/scene.h"
+#include "handeye/solvers/registry.h"
+#include "image_vs_pose_stats.h"
+#include "image_vs_pose_views.h"
+
+namespace handeye {
+namespace {
+
+using test::XErrors;
+
+struct TargetView {
+  Pose cam_from_target;
+  cv::Rect roi;
+  cv::Mat radiance;
+};
+
+// The target's crop of the camera: its pattern grown by `margin_m` on every side (sampled edges).
+cv::Rect TargetRoi(const CameraIntrinsics& camera, const TargetSpec& t, const Pose& pose, double margin_m) {
+  Eigen::Vector2d lo, hi;
+  t.PatternExtent(&lo, &hi);
+  lo -= Eigen::Vector2d::Constant(margin_m);
+  hi += Eigen::Vector2d::Constant(margin_m);
+  double u0 = 1e300, v0 = 1e300, u1 = -1e300, v1 = -1e300;
+  for (int k = 0; k <= 64; ++k) {
+    const double a = k / 64.0;
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(lo.x() + a * (hi.x() - lo.x()), lo.y(), 0),
+                                     Eigen::Vector3d(lo.x() + a * (hi.x() - lo.x()), hi.y(), 0),
+                                     Eigen::Vector3d(lo.x(), lo.y() + a * (hi.y() - lo.y()), 0),
+                                     Eigen::Vector3d(hi.x(), lo.y() + a * (hi.y() - lo.y()), 0)}) {
+      const Eigen::Vector3d q = pose * p;
+      if (q.z() <= 0) continue;
+      const Eigen::Vector2d uv = camera.Project(q);
+      u0 = std::min(u0, uv.x());
+      u1 = std::max(u1, uv.x());
+      v0 = std::min(v0, uv.y());
+      v1 = std::max(v1, uv.y());
+    }
+  }
+  const int x0 = std::clamp(static_cast<int>(std::floor(u0)) - 2, 0, camera.width_px - 1);
+  const int y0 = std::clamp(static_cast<int>(std::floor(v0)) - 2, 0, camera.height_px - 1);
+  const int x1 = std::clamp(static_cast<int>(std::ceil(u1)) + 3, x0 + 1, camera.width_px);
+  const int y1 = std::clamp(static_cast<int>(std::ceil(v1)) + 3, y0 + 1, camera.height_px);
+  return cv::Rect(x0, y0, x1 - x0, y1 - y0);
+}
+
+// Detection with fresh noise, in full-image pixels. A target that a half turn maps onto itself may
+// come back turned; the order is then taken from the truth (the pipeline takes it from the robot
+// motion: DecideHalfTurns, tested in cli/targets), as the chessboard's jia2024 test does.
+detection::CornerDetection Detect(const TargetView& v, const TargetSpec& t, const CameraIntrinsics& camera, double noise_dn,
+                                  std::mt19937_64& rng) {
+  detection::CornerDetection d = detection::DetectTargetPoints(sim::QuantiseWithSensorNoise(v.radiance, noise_dn, rng), t);
+  for (Eigen::Vector2d& c : d.corners_px) c += Eigen::Vector2d(v.roi.x, v.roi.y);
+  if (d.found && t.HalfTurnSymmetric()) {
+    double as_is = 0, turned = 0;
+    const std::size_t n = d.corners_px.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Eigen::Vector2d p = camera.Project(v.cam_from_target * t.Point(static_cast<int>(k)));
+      as_is += (d.corners_px[k] - p).norm();
+      turned += (d.corners_px[n - 1 - k] - p).norm();
+    }
+    if (turned < as_is) std::reverse(d.corners_px.begin(), d.corners_px.end());
+  }
+  return d;
+}
+
+struct Scenario {
+  const char* target;
+  double noise_dn;
+  int image_trials, image_trials_sanitized;
+  // The scene keeps this chessboard (in the target's frame) in view; smaller than the target, it
+  // lets the rest of a ChArUco board leave the image: partial views. Empty: the whole target.
+  std::optional<BoardSpec> in_view;
+  int min_partial_views = 0;
+  double circle_diameter_m = 0;  // circle grids: 0 = TargetSpec's default (half the spacing)
+};
+
+void RunScenario(const Scenario& sc, std::uint64_t seed) {
+  TargetSpec target;
+  std::string why;
+  ASSERT_TRUE(ParseTargetSpec(sc.target, &target, &why)) << why;
+  target.size_m = sc.circle_diameter_m > 0 ? sc.circle_diameter_m : target.size_m;
+  ASSERT_TRUE(target.IsValid(&why)) << why;
+  const int kImageTrials = test::Trials(sc.image_trials, sc.image_trials_sanitized), kPoseTrials = 10 * kImageTrials;
+  sim::SceneOptions o;
+  o.samples = 8;
+  o.board = sc.in_view ? *sc.in_view : sim::EnvelopeBoard(target);
+  std::mt19937_64 rng(seed);
+  const sim::Scene scene = sim::SynthesizeScene(o, rng);
+  const MethodInfo* method = FindMethod("opencv-park");
+  ASSERT_NE(method, nullptr);
+  sim::ImageRenderOptions image;
+  image.colour = false;
+  std::vector<TargetView> views;
+  for (const sim::SimSample& s : scene.samples) {
+    TargetView v;
+    v.cam_from_target = s.cam_from_target_true;
+    v.roi = TargetRoi(o.camera, target, v.cam_from_target, 1.5 * target.pitch_m);
+    v.radiance = sim::RenderTargetRadiance(test::Crop(o.camera, v.roi), target, v.cam_from_target, image);
+    views.push_back(std::move(v));
+  }
+  // Noise-free detections: the ids each view shows, and the bias that every trial shares.
+  std::vector<std::vector<int>> ids(views.size());
+  std::vector<std::vector<Eigen::Vector2d>> truth_px(views.size()), bias(views.size());
+  double ss_bias = 0;
+  long n_bias = 0;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    const detection::CornerDetection det = Detect(views[v], target, o.camera, 0.0, rng);
+    ASSERT_TRUE(det.found) << "view " << v << ": " << det.reason;
+    const detection::TargetPoseEstimate est = detection::EstimateTargetPose(det.corners_px, det.point_ids, target, o.camera);
+    ASSERT_TRUE(est.ok) << "view " << v << ": " << est.reason;
+    const std::vector<Eigen::Vector2d>& px = detection::PointPixels(det, est);  // circles: corrected
+    ids[v] = det.point_ids;
+    for (std::size_t k = 0; k < px.size(); ++k) {
+      truth_px[v].push_back(o.camera.Project(views[v].cam_from_target * target.Point(ids[v][k])));
+      bias[v].push_back(px[k] - truth_px[v][k]);
+      ss_bias += bias[v].back().squaredNorm();
+      n_bias += 2;
+    }
+  }
+  int partial = 0;
+  for (const std::vector<int>& v : ids) partial += static_cast<int>(v.size()) < target.PointCount() ? 1 : 0;
+  ::testing::Test::RecordProperty("partial_views", std::to_string(partial));
+  EXPECT_GE(partial, sc.min_partial_views);
+  XErrors img;
+  test::ViewNoise pixel(views.size());
+  std::vector<std::vector<std::vector<int>>> trial_ids(static_cast<std::size_t>(kImageTrials));
+  for (int t = 0; t < kImageTrials; ++t) {
+    std::vector<PoseSample> samples;
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      const detection::CornerDetection det = Detect(views[v], target, o.camera, sc.noise_dn, rng);
+      ASSERT_TRUE(det.found) << "view " << v << " (" << ids[v].size() << " points noise-free): " << det.reason;
+      ASSERT_GE(det.point_ids.size(), 6u) << "view " << v;
+      // A partial view's corners at the image edge come and go with the noise: the pose level
+      // replays each trial's corners (trial_ids), so both levels solve the same problems.
+      trial_ids[static_cast<std::size_t>(t)].push_back(det.point_ids);
+      const detection::TargetPoseEstimate est = detection::EstimateTargetPose(det.corners_px, det.point_ids, target, o.camera);
+      ASSERT_TRUE(est.ok) << "view " << v << " (" << det.point_ids.size() << " points): " << est.reason;
+      // The noise: each point (as the pose used it) against its noise-free detection (the bias is
+      // the same in every trial and is weighed separately below).
+      const std::vector<Eigen::Vector2d>& px = detection::PointPixels(det, est);
+      for (std::size_t k = 0; k < px.size(); ++k) {
+        const auto it = std::find(ids[v].begin(), ids[v].end(), det.point_ids[k]);
+        if (it == ids[v].end()) continue;
+        const std::size_t j = static_cast<std::size_t>(it - ids[v].begin());
+        pixel.Add(v, (px[k] - truth_px[v][j] - bias[v][j]).squaredNorm(), 2);
+      }
+      samples.push_back({scene.samples[v].id, scene.samples[v].base_from_flange, est.cam_from_target});
+    }
+    const HandEyeResult r = method->solve(samples, SolverOptions{});
+    ASSERT_TRUE(r.usable()) << r.message;
+    img.Add(r.flange_from_cam, scene.flange_from_cam);
+  }
+  ::testing::Test::RecordProperty("effective_pixel_sigma_px", std::to_string(pixel.Pooled()));
+  ::testing::Test::RecordProperty("effective_pixel_sigma_px_views", std::to_string(pixel.Min()) + "-" + std::to_string(pixel.Max()));
+  ::testing::Test::RecordProperty("noise_free_rms_px", std::to_string(std::sqrt(ss_bias / static_cast<double>(n_bias))));
+
+  // Pose level: iid Gaussian noise of each view's effective sigma on the true projections of the
+  // corners image trial t % K saw (the noise-free detection's for the bias alone).
+  auto pose_level = [&](bool with_bias, bool with_noise) {
+    XErrors e;
+    const int trials = with_noise ? kPoseTrials : 1;
+    for (int t = 0; t < trials; ++t) {
+      std::vector<PoseSample> samples;
+      for (std::size_t v = 0; v < views.size(); ++v) {
+        const std::vector<int>& seen = with_noise ? trial_ids[static_cast<std::size_t>(t % kImageTrials)][v] : ids[v];
+        std::vector<Eigen::Vector2d> px;
+        for (std::size_t k = 0; k < seen.size(); ++k) {
+          px.push_back(o.camera.Project(views[v].cam_from_target * target.Point(seen[k])));
+          if (with_bias) px.back() += bias[v][k];  // `seen` is ids[v] here
+          if (!with_noise) continue;
+          const double nu = sim::StandardNormal(rng), nv = sim::StandardNormal(rng);  // sequenced draws
+          px.back() += pixel.Sigma(v) * Eigen::Vector2d(nu, nv);
+        }
+        // The true projections of the centres carry no perspective shift: nothing to correct.
+        detection::PoseOptions exact;
+        exact.correct_circle_perspective = false;
+        const detection::TargetPoseEstimate est = detection::EstimateTargetPose(px, seen, target, o.camera, exact);
+        EXPECT_TRUE(est.ok) << est.reason;
+        samples.push_back({scene.samples[v].id, scene.samples[v].base_from_flange, est.cam_from_target});
+      }
+      e.Add(method->solve(samples, SolverOptions{}).flange_from_cam, scene.flange_from_cam);
+    }
+    return e;
+  };
+  const XErrors pose = pose_level(false, true);
+  const XErrors bias_x = pose_level(true, false);
+  for (const auto& [name, a, b, c] : {std::make_tuple("rotation", &img.rot_deg, &pose.rot_deg, &bias_x.rot_deg),
+                                      std::make_tuple("translation", &img.trans_mm, &pose.trans_mm, &bias_x.trans_mm)}) {
+    const double ratio = test::Rms(*a) / test::Rms(*b);
+    const double se = test::RatioStandardError(*a, *b);
+    const double inflation = std::sqrt(1.0 + std::pow(test::Rms(*c) / test::Rms(*b), 2));
+    ::testing::Test::RecordProperty(std::string(name) + "_image", std::to_string(test::Rms(*a)));
+    ::testing::Test::RecordProperty(std::string(name) + "_pose", std::to_string(test::Rms(*b)));
+    ::testing::Test::RecordProperty(std::string(name) + "_ratio", std::to_string(ratio));
+    ::testing::Test::RecordProperty(std::string(name) + "_ratio_standard_error", std::to_string(se));
+    ::testing::Test::RecordProperty(std::string(name) + "_bias_inflation", std::to_string(inflation));
+    if (!test::kSanitized) {
+      EXPECT_LT(se, 0.2 / 2.5) << name << ": too few trials for the 20 % bound to mean anything";
+    }
+    EXPECT_NEAR(ratio, 1.0, test::AgreementBound(se)) << name << ": image level " << test::Rms(*a) << ", pose level "
+                                                      << test::Rms(*b) << " (deg or mm)";
+    EXPECT_LT(inflation, 1.1) << name << ": the noise-free error of X is " << test::Rms(*c);
+  }
+}
+
+// Circle grids: a circle's image centroid is not the image of its centre under perspective (0.04-
+// 0.09 px for 15 mm circles at 0.4-0.6 m, docs/DETECTION.md); with the diameter given, the pose
+// estimate corrects it (target_pose.h correct_circle_perspective), and the inflation bound below
+// checks that what is left is small against the noise.
+TEST(TargetImageVsPose, AsymmetricCircleGridPark) {
+  // 4x11 asymmetric grid, 20 mm unit (centres 28 mm apart diagonally, 14 mm circles), 640x480,
+  // f = 600 px: circles of 14-28 px diameter. K = 90, M = 10 K.
+  RunScenario({"circles-asym:4x11:0.02", 8.0, 90, 18, std::nullopt, 0, 0.014}, 31);
+}
+
+TEST(TargetImageVsPose, SymmetricLightOnDarkCircleGridPark) {
+  RunScenario({"circles:7x5:0.03:light-on-dark", 8.0, 90, 18, std::nullopt, 0, 0.015}, 32);
+}
+
+TEST(TargetImageVsPose, CharucoPartialViewsPark) {
+  // A 12x9 ChArUco board of 30 mm squares (0.36 x 0.27 m) of which the scene keeps only the
+  // 0.15 x 0.12 m around its first corners in view: most views show part of the board.
+  RunScenario({"charuco:DICT_5X5_250:12x9:0.03:0.022", 8.0, 90, 18, BoardSpec{6, 5, 0.03}, 4, 0}, 33);
+}
+
+}  // namespace
+}  // namespace handeye
