@@ -81,6 +81,86 @@ TEST(TargetsCli, SymmetricLightOnDarkGridWithDepthResolvesTheHalfTurn) {
   ExpectNearTruth(root + "/res", "closed-loop", 0.025, 5e-4);
 }
 
+// ChArUco boards and AprilTag grids: rendered, detected with their ids, calibrated by the pose
+// and the corner methods.
+void MarkerTargetRoundTrip(const std::string& name, const std::string& target, std::size_t points, double deg, double m) {
+  const std::string root = test::ScratchDir(name);
+  const test::CliRun sim = RunCli({"simulate", "--images", "--target", target, "--samples", "8", "--seed", "6",
+                                   "--image-noise-dn", "2", "--out", root + "/sim"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const test::CliRun det = RunCli({"detect", "--dataset", root + "/sim", "--out", root + "/obs"});
+  ASSERT_EQ(det.code, 0) << det.err;
+  const nlohmann::json d = test::ReadJson(root + "/obs/detections.json");
+  EXPECT_EQ(d.at("target").get<std::string>(), target);
+  std::size_t seen = 0;
+  for (const auto& s : d.at("samples")) {
+    ASSERT_TRUE(s.at("usable").get<bool>()) << s;
+    ASSERT_LE(s.at("point_ids").size(), points);
+    seen += s.at("point_ids").size();
+  }
+  RecordProperty("points_seen", static_cast<int>(seen));
+  const test::CliRun cal = RunCli({"calibrate", "--dataset", root + "/sim", "--method", "opencv-park,reprojection", "--out",
+                                   root + "/res"});
+  ASSERT_EQ(cal.code, 0) << cal.err;
+  EXPECT_NE(cal.out.find("target: " + target + " (dataset.yaml)"), std::string::npos) << cal.out;
+  for (const char* method : {"opencv-park", "reprojection"}) ExpectNearTruth(root + "/res", method, deg, m);
+}
+
+// Recorded runs (seed 6, 2 DN of sensor noise): ChArUco park 0.0063 deg / 0.07 mm, reprojection
+// 0.0019 deg / 0.04 mm; AprilTag grid park 0.0125 deg / 0.17 mm, reprojection 0.0048 deg / 0.10
+// mm. Bounds about 3x.
+TEST(TargetsCli, CharucoBoardFromImagesToCalibration) {
+  MarkerTargetRoundTrip("targets_charuco", "charuco:DICT_5X5_100:7x5:0.04:0.03", 24, 0.025, 4e-4);
+}
+
+TEST(TargetsCli, AprilTagGridFromImagesToCalibration) {
+  MarkerTargetRoundTrip("targets_apriltag", "apriltag:tag36h11:4x3:0.04:0.012", 48, 0.04, 6e-4);
+}
+
+// Float depth maps and XYZ clouds (32-bit float TIFF, NaN = no data, in mm) give the same fixed
+// points as 16-bit depth: closed-loop calibrates from them, and image and depth agree on the
+// target.
+TEST(TargetsCli, FloatTiffDepthAndXyzCloudsGiveTheFixedPoints) {
+  for (const char* format : {"tiff", "xyz"}) {
+    SCOPED_TRACE(format);
+    const std::string root = test::ScratchDir(std::string("targets_depth_") + format);
+    const test::CliRun sim = RunCli({"simulate", "--images", "--target", "circles-asym:4x11:0.02", "--samples", "8", "--seed",
+                                     "7", "--depth-frames", "2", "--depth-format", format, "--depth-unit", "mm", "--out",
+                                     root + "/sim"});
+    ASSERT_EQ(sim.code, 0) << sim.err;
+    ASSERT_TRUE(fs::exists(root + "/sim/depth-1_1.tif"));
+    EXPECT_NE(test::ReadText(root + "/sim/dataset.yaml").find("unit: mm"), std::string::npos);
+    const test::CliRun det = RunCli({"detect", "--dataset", root + "/sim", "--out", root + "/obs"});
+    ASSERT_EQ(det.code, 0) << det.err;
+    EXPECT_NE(det.out.find("8 of 8 images give a target pose, 8 give fixed points from depth"), std::string::npos) << det.out;
+    EXPECT_NE(det.out.find("image and depth agree on the target (8 views)"), std::string::npos) << det.out;
+    const nlohmann::json g = test::ReadJson(root + "/obs/detections.json").at("target_geometry");
+    EXPECT_FALSE(g.at("disagrees").get<bool>()) << g.at("summary");
+    const test::CliRun cal = RunCli({"calibrate", "--dataset", root + "/sim", "--method", "closed-loop", "--out", root + "/res"});
+    ASSERT_EQ(cal.code, 0) << cal.err;
+    EXPECT_NE(cal.out.find("image and depth agree on the target"), std::string::npos) << cal.out;
+    // Recorded run (seed 7): closed-loop 0.010 deg / 0.16 mm (tiff), the same for xyz; bounds about 3x.
+    ExpectNearTruth(root + "/res", "closed-loop", 0.03, 5e-4);
+  }
+}
+
+TEST(TargetsCli, FloatDepthWithoutItsUnitIsAnErrorNamingTheFile) {
+  const std::string root = test::ScratchDir("targets_depth_unit");
+  const test::CliRun sim = RunCli({"simulate", "--images", "--target", "circles-asym:4x11:0.02", "--samples", "4", "--seed", "8",
+                                   "--depth-frames", "1", "--depth-format", "tiff", "--out", root + "/sim"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  std::string yaml = test::ReadText(root + "/sim/dataset.yaml");
+  const std::size_t at = yaml.find("depth:\n  unit: m\n");
+  ASSERT_NE(at, std::string::npos) << yaml;
+  yaml.erase(at, std::string("depth:\n  unit: m\n").size());
+  test::WriteText(root + "/sim/dataset.yaml", yaml);
+  const test::CliRun det = RunCli({"detect", "--dataset", root + "/sim", "--out", root + "/obs"});
+  EXPECT_EQ(det.code, 2);
+  EXPECT_NE(det.err.find("depth-1_1.tif"), std::string::npos) << det.err;
+  EXPECT_NE(det.err.find("float depth image without a unit: add 'depth: {unit: m}'"), std::string::npos) << det.err;
+  EXPECT_FALSE(fs::exists(root + "/obs"));
+}
+
 TEST(TargetsCli, TargetFlagOverridesTheManifestAndIntrinsicsTakeAnyTarget) {
   const std::string root = test::ScratchDir("targets_flag");
   const test::CliRun sim = RunCli({"simulate", "--images", "--target", "circles-asym:4x11:0.02", "--samples", "6",

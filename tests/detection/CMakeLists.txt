@@ -13,3 +13,4 @@ handeye_add_test(NAME detection/harris_depth TIER fast SOURCES harris_depth_test
                  STATISTICAL DepthRead.AveragingNFramesShrinksTheErrorAsOneOverSqrtN)
 handeye_add_test(NAME detection/target_views TIER fast SOURCES target_views_test.cpp DEPS handeye::detection handeye::sim)
 handeye_add_test(NAME detection/charuco TIER fast SOURCES charuco_test.cpp DEPS handeye::detection handeye::sim)
+handeye_add_test(NAME detection/float_depth TIER fast SOURCES float_depth_test.cpp DEPS handeye::detection)

@@ -88,6 +88,9 @@ const Case kCases[] = {
     {"circles-asym:5x8:0.018", 0.12},  // even rows: OpenCV returns its rows out of order
     {"charuco:DICT_5X5_100:7x5:0.03:0.022", 0.2},
     {"charuco:DICT_4X4_50:9x6:0.025:0.018", 0.2},
+    {"apriltag:tag36h11:0.1", 0.2},
+    {"apriltag:tag36h11:4x3:0.04:0.012", 0.2},
+    {"apriltag:tag25h9:3x3:0.045:0.015", 0.2},
 };
 
 INSTANTIATE_TEST_SUITE_P(

@@ -40,13 +40,36 @@ bool FitInversePlane(const std::vector<WindowPixel>& px, const std::vector<bool>
   return abc->allFinite();
 }
 
+// Depth in metres of pixel (u, v), false for no data: 16-bit 0, float 0, NaN or infinity.
+bool DepthValue(const cv::Mat& depth, int u, int v, double scale, double* z) {
+  double raw = 0;
+  switch (depth.type()) {
+    case CV_16UC1:
+      raw = depth.ptr<std::uint16_t>(v)[u];
+      break;
+    case CV_32FC1:
+      raw = depth.ptr<float>(v)[u];
+      break;
+    case CV_32FC3:  // cv::imread's order for a TIFF of samples X, Y, Z: Z, Y, X
+      raw = depth.ptr<cv::Vec3f>(v)[u][0];
+      break;
+    default:
+      return false;
+  }
+  if (!std::isfinite(raw) || raw == 0) return false;
+  *z = raw * scale;
+  return true;
+}
+
 }  // namespace
 
-DepthReading ReadDepthAt(const cv::Mat& depth16, double scale, const Eigen::Vector2d& corner,
+bool IsDepthImageType(int type) { return type == CV_16UC1 || type == CV_32FC1 || type == CV_32FC3; }
+
+DepthReading ReadDepthAt(const cv::Mat& depth, double scale, const Eigen::Vector2d& corner,
                          const DepthReadOptions& o) {
   DepthReading r;
-  if (depth16.empty() || depth16.type() != CV_16UC1) {
-    r.reason = "depth image is not 16-bit single-channel";
+  if (depth.empty() || !IsDepthImageType(depth.type())) {
+    r.reason = "depth image is not 16-bit or 32-bit float single-channel, nor a 3-channel float XYZ image";
     return r;
   }
   if (!(scale > 0) || !std::isfinite(scale)) {
@@ -59,17 +82,16 @@ DepthReading ReadDepthAt(const cv::Mat& depth16, double scale, const Eigen::Vect
   }
   const int cu = static_cast<int>(std::lround(corner.x())), cv_ = static_cast<int>(std::lround(corner.y()));
   const int h = std::max(1, o.half_window_px);
-  if (cu - h < 0 || cv_ - h < 0 || cu + h >= depth16.cols || cv_ + h >= depth16.rows) {
+  if (cu - h < 0 || cv_ - h < 0 || cu + h >= depth.cols || cv_ + h >= depth.rows) {
     r.reason = "depth window leaves the image";
     return r;
   }
   std::vector<WindowPixel> px;
   std::vector<double> zs;
   for (int v = cv_ - h; v <= cv_ + h; ++v) {
-    const std::uint16_t* row = depth16.ptr<std::uint16_t>(v);
     for (int u = cu - h; u <= cu + h; ++u) {
-      if (row[u] == 0) continue;
-      const double z = row[u] * scale;
+      double z = 0;
+      if (!DepthValue(depth, u, v, scale, &z)) continue;
       px.push_back({u - corner.x(), v - corner.y(), z});
       zs.push_back(z);
     }
@@ -104,8 +126,10 @@ DepthReading ReadDepthAt(const cv::Mat& depth16, double scale, const Eigen::Vect
   std::vector<double> abs_res(res.size());
   for (std::size_t i = 0; i < res.size(); ++i) abs_res[i] = std::abs(res[i]);
   const double sigma = 1.4826 * Percentile(abs_res, 0.5);
-  // The quantisation step is the smallest meaningful residual scale.
-  const double limit = o.outlier_sigmas * std::max(sigma, scale);
+  // The quantisation step of 16-bit depth is the smallest meaningful residual scale; float depth
+  // has none (1e-9 of the range keeps noise-free depth from dropping pixels by rounding).
+  const double quantum = depth.type() == CV_16UC1 ? scale : 1e-9 * median;
+  const double limit = o.outlier_sigmas * std::max(sigma, quantum);
   int inliers = 0;
   for (std::size_t i = 0; i < px.size(); ++i) {
     keep[i] = std::abs(res[i]) <= limit;

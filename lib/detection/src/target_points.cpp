@@ -1,5 +1,6 @@
 #include "handeye/detection/target_points.h"
 
+#include "handeye/detection/apriltag.h"
 #include "handeye/detection/charuco.h"
 #include "handeye/detection/circles.h"
 
@@ -15,7 +16,7 @@ CornerDetection DetectTargetPoints(const cv::Mat& image, const TargetSpec& targe
     case TargetType::kCharuco:
       return DetectCharuco(image, target, options);
     case TargetType::kAprilTag:
-      break;
+      return DetectAprilTags(image, target, options);
   }
   CornerDetection r;
   r.reason = std::string("no detector for ") + ToString(target.type) + " targets";

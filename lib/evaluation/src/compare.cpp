@@ -6,6 +6,7 @@
 #include <set>
 
 #include "handeye/evaluation/image_observations.h"
+#include "handeye/evaluation/target_geometry.h"
 
 namespace handeye::evaluation {
 namespace {
@@ -53,6 +54,10 @@ DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions
     if (need_points) {
       if (point_files) in.points = FixedPointsFromFiles(dataset);
       else if (det.has_depth) in.points = FixedPointsFromDetection(dataset, det);
+      if (!point_files && det.has_depth) {
+        const TargetGeometryReport g = CompareTargetGeometry(det);
+        in.target_geometry = (g.Disagrees() ? "warning: " : "") + g.summary;
+      }
       else in.points = FixedPointsFromTargetPoses(*in.poses, dataset.Target());
     }
   } else {

@@ -23,6 +23,32 @@ cv::Mat ReadImageFile(const std::string& path, const std::string& id) {
 
 std::string SizeText(int w, int h) { return std::to_string(w) + "x" + std::to_string(h) + " px"; }
 
+// Metres per value of one depth frame: the depth scale of 16-bit images, the unit of float depth
+// maps and XYZ clouds, as dataset.yaml declares them. IoError naming the file when the type is not
+// a depth image or its unit is not declared.
+double DepthFrameScale(const cv::Mat& f, const std::string& path, const std::string& id, const std::string& dir,
+                       const DatasetDetection& det) {
+  if (!detection::IsDepthImageType(f.type()))
+    throw io::IoError(path, id,
+                      "depth image must be 16-bit single-channel (aligned RealSense depth), 32-bit float single-channel "
+                      "(depth map) or 32-bit float 3-channel (organized XYZ cloud), found " +
+                          std::to_string(f.channels()) + " channel(s) of " +
+                          (f.depth() == CV_8U ? "8-bit" : f.depth() == CV_16U ? "16-bit" : f.depth() == CV_32F ? "float" : "other") +
+                          " values");
+  if (f.type() == CV_16UC1) {
+    if (!(det.depth_scale_m_per_unit > 0))
+      throw io::IoError(path, id,
+                        "16-bit depth image without a depth scale: add 'depth: {scale_m_per_unit: 0.001}' to " + dir +
+                            "/dataset.yaml (RealSense D415/D435: 0.001, D405: 0.0001)");
+    return det.depth_scale_m_per_unit;
+  }
+  if (!(det.depth_float_unit_m > 0))
+    throw io::IoError(path, id,
+                      std::string(f.channels() == 3 ? "XYZ image" : "float depth image") +
+                          " without a unit: add 'depth: {unit: m}' (or mm) to " + dir + "/dataset.yaml");
+  return det.depth_float_unit_m;
+}
+
 }  // namespace
 
 std::string ResolveSymmetricBoard(const io::Dataset& dataset, const TargetSpec& target,
@@ -107,15 +133,8 @@ DatasetDetection DetectDataset(const io::Dataset& dataset, const ImageDetectionO
   }
   out.has_depth = dataset.samples_with_depth > 0;
   if (out.has_depth) {
-    const io::DatasetSample* first = nullptr;
-    for (const io::DatasetSample& s : dataset.samples)
-      if (!s.depth_paths.empty() && !first) first = &s;
-    if (!dataset.depth_scale_m_per_unit) {
-      throw io::IoError(first->depth_paths.front(), first->id,
-                        "depth image without a depth scale: add 'depth: {scale_m_per_unit: 0.001}' to " +
-                            dataset.dir + "/dataset.yaml (RealSense D415/D435: 0.001, D405: 0.0001)");
-    }
-    out.depth_scale_m_per_unit = *dataset.depth_scale_m_per_unit;
+    out.depth_scale_m_per_unit = dataset.depth_scale_m_per_unit.value_or(0.0);
+    out.depth_float_unit_m = dataset.depth_float_unit_m.value_or(0.0);
   }
   std::vector<int> ids = o.point_ids;
   if (ids.empty())
@@ -160,12 +179,13 @@ DatasetDetection DetectDataset(const io::Dataset& dataset, const ImageDetectionO
     if (d.depth_paths.empty() || !d.corners.found) continue;
     std::vector<cv::Mat> frames;
     const cv::Mat& image = loaded[d.id];
+    double scale = 0;
     for (const std::string& path : d.depth_paths) {
       cv::Mat f = ReadImageFile(path, d.id);
-      if (f.type() != CV_16UC1)
-        throw io::IoError(path, d.id, "depth image must be 16-bit single-channel (" + std::string("aligned RealSense depth") +
-                                          "), found " + std::to_string(f.channels()) + " channel(s) of " +
-                                          (f.depth() == CV_8U ? "8" : f.depth() == CV_16U ? "16" : "other") + " bit");
+      const double frame_scale = DepthFrameScale(f, path, d.id, dataset.dir, out);
+      if (scale != 0 && frame_scale != scale)
+        throw io::IoError(path, d.id, "depth frames of one sample mix 16-bit and float images");
+      scale = frame_scale;
       if (f.cols != image.cols || f.rows != image.rows)
         throw io::IoError(path, d.id,
                           "depth image is " + SizeText(f.cols, f.rows) + ", the colour image " + d.image_path +
@@ -180,7 +200,7 @@ DatasetDetection DetectDataset(const io::Dataset& dataset, const ImageDetectionO
       if (at == seen.end()) continue;  // not in this view (partial views)
       const Eigen::Vector2d& c = detection::PointPixels(d.corners, d.pose)[at->second];
       const detection::AveragedDepth z =
-          detection::AverageDepthAt(frames, out.depth_scale_m_per_unit, c, o.min_depth_frames, o.depth);
+          detection::AverageDepthAt(frames, scale, c, o.min_depth_frames, o.depth);
       if (!z.ok) {
         d.invalid_points.emplace_back(id, z.reason);
         continue;

@@ -28,7 +28,7 @@ constexpr DictionaryInfo kArucoDictionaries[] = {
     {"DICT_7X7_50", 7, 50, 12},        {"DICT_7X7_100", 7, 100, 13},     {"DICT_7X7_250", 7, 250, 14},
     {"DICT_7X7_1000", 7, 1000, 15},    {"DICT_ARUCO_ORIGINAL", 5, 1024, 16}};
 constexpr DictionaryInfo kAprilTagFamilies[] = {
-    {"tag16h5", 4, 30, 17}, {"tag25h9", 5, 35, 19}, {"tag36h11", 6, 587, 20}};
+    {"tag16h5", 4, 30, 17}, {"tag25h9", 5, 35, 18}, {"tag36h11", 6, 587, 20}};
 
 const DictionaryInfo* FindDictionary(TargetType type, const std::string& name) {
   if (type == TargetType::kCharuco) {

@@ -380,7 +380,7 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     const std::regex cpo_re("^" + qprefix + "pose_cPo_(\\d+)\\.yaml$");
     const std::regex image_re("^" + qprefix + "image-(\\d+)\\.(" + image_ext + ")$", std::regex::icase);
     const std::regex points_re("^" + qprefix + "points_(\\d+)\\.txt$");
-    const std::regex depth_re("^" + qprefix + "depth-(\\d+)(_(\\d+))?\\.png$", std::regex::icase);
+    const std::regex depth_re("^" + qprefix + "depth-(\\d+)(_(\\d+))?\\.(png|tif|tiff)$", std::regex::icase);
     IdMap point_files(dir, "point file");
     // sample id value -> (frame index, file); a single depth-<i>.png is frame 0.
     std::map<unsigned long long, std::map<unsigned long long, std::string>> depth_files;
@@ -569,10 +569,11 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
   for (const DatasetSample& s : ds.samples) ds.samples_with_points += s.points.empty() ? 0 : 1;
   for (const DatasetSample& s : ds.samples) ds.samples_with_depth += s.depth_paths.empty() ? 0 : 1;
   ds.depth_scale_m_per_unit = manifest.depth_scale_m_per_unit;
-  if (ds.samples_with_depth > 0 && !ds.depth_scale_m_per_unit) {
+  ds.depth_float_unit_m = manifest.depth_float_unit_m;
+  if (ds.samples_with_depth > 0 && !ds.depth_scale_m_per_unit && !ds.depth_float_unit_m) {
     ds.notes.push_back(std::to_string(ds.samples_with_depth) +
-                       " samples have depth images but dataset.yaml gives no depth.scale_m_per_unit: "
-                       "the depth images cannot be read until it does");
+                       " samples have depth images but dataset.yaml gives no depth.scale_m_per_unit (16-bit "
+                       "images) nor depth.unit (float images): the depth images cannot be read until it does");
   }
   std::stable_sort(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& a, const DatasetSample& b) {
     return IdValue(a.id) < IdValue(b.id);

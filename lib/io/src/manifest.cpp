@@ -56,7 +56,13 @@ Manifest ReadManifest(const std::string& path) {
     }
   }
   if (const YAML::Node d = root["depth"]) {
-    internal::RejectUnknownKeys(d, {"scale_m_per_unit"}, path, "'depth'");
+    internal::RejectUnknownKeys(d, {"scale_m_per_unit", "unit"}, path, "'depth'");
+    if (d["unit"]) {
+      const std::string u = d["unit"].IsScalar() ? d["unit"].Scalar() : "";
+      if (u != "m" && u != "mm")
+        throw IoError(path, "", "'depth.unit' (of 32-bit float depth and XYZ images) must be m or mm, found '" + u + "'");
+      m.depth_float_unit_m = u == "m" ? 1.0 : 0.001;
+    }
     if (d["scale_m_per_unit"]) {
       const double v = internal::FiniteNumber(d["scale_m_per_unit"], path, "", "'depth.scale_m_per_unit'");
       if (!(v > 0) || v > 0.01) {
@@ -130,7 +136,9 @@ std::string FormatManifest(const Manifest& m) {
     os << "points:\n  unit: " << (s == 1.0 ? "m" : "mm") << "\n";
   }
   internal::FormatCameraBlock(m, os);
-  if (m.depth_scale_m_per_unit) os << "depth:\n  scale_m_per_unit: " << FormatDouble(*m.depth_scale_m_per_unit) << "\n";
+  if (m.depth_scale_m_per_unit || m.depth_float_unit_m) os << "depth:\n";
+  if (m.depth_scale_m_per_unit) os << "  scale_m_per_unit: " << FormatDouble(*m.depth_scale_m_per_unit) << "\n";
+  if (m.depth_float_unit_m) os << "  unit: " << (*m.depth_float_unit_m == 1.0 ? "m" : "mm") << "\n";
   if (!m.image_pattern.empty() || !m.depth_pattern.empty()) {
     os << "files:\n";
     if (!m.image_pattern.empty()) os << "  image: " << internal::QuotedYaml(m.image_pattern) << "\n";

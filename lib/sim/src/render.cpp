@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
@@ -197,8 +198,9 @@ void ValidateDepthOptions(const DepthRenderOptions& o) {
   if (!(o.hole_fraction >= 0 && o.hole_fraction < 1)) Fail("render: depth hole_fraction must be in [0, 1)");
   if (!(o.min_range_m >= 0) || !(o.max_range_m > o.min_range_m) || !std::isfinite(o.max_range_m))
     Fail("render: depth range must satisfy 0 <= min_range_m < max_range_m");
-  if (o.max_range_m / o.scale_m_per_unit > 65535.0)
+  if (o.format == DepthRenderOptions::Format::kUint16 && o.max_range_m / o.scale_m_per_unit > 65535.0)
     Fail("render: max_range_m does not fit 16 bit at this depth scale");
+  if (!(o.float_unit_m > 0) || !std::isfinite(o.float_unit_m)) Fail("render: depth float_unit_m must be positive");
 }
 
 double DepthSigmaM(const DepthRenderOptions& o, double z_m) {
@@ -335,23 +337,47 @@ cv::Mat RenderDepthFrame(const cv::Mat& true_depth_m, const DepthRenderOptions& 
     const double sum_sq_1d = k1.dot(k1);  // separable: sum of squares of the 2D kernel = (sum k1^2)^2
     field /= sum_sq_1d;                   // std of the smoothed field is sum_sq_1d
   }
-  cv::Mat depth(h, w, CV_16U);
+  const bool as_float = o.format == DepthRenderOptions::Format::kFloat32;
+  cv::Mat depth(h, w, as_float ? CV_32F : CV_16U);
   for (int v = 0; v < h; ++v) {
     const double* nrow = field.ptr<double>(v);
-    std::uint16_t* out = depth.ptr<std::uint16_t>(v);
     const double* zrow = true_depth_m.ptr<double>(v);
     for (int u = 0; u < w; ++u) {
       const double z_true = zrow[u];
       const bool hole = Uniform01(rng) < o.hole_fraction;
       const double z = z_true + DepthSigmaM(o, z_true) * nrow[u];
-      if (hole || z_true <= 0 || z < o.min_range_m || z > o.max_range_m) {
-        out[u] = 0;
-        continue;
-      }
-      out[u] = static_cast<std::uint16_t>(std::clamp(std::lround(z / o.scale_m_per_unit), 1L, 65535L));
+      const bool none = hole || z_true <= 0 || z < o.min_range_m || z > o.max_range_m;
+      if (as_float)
+        depth.ptr<float>(v)[u] = none ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(z / o.float_unit_m);
+      else
+        depth.ptr<std::uint16_t>(v)[u] =
+            none ? 0 : static_cast<std::uint16_t>(std::clamp(std::lround(z / o.scale_m_per_unit), 1L, 65535L));
     }
   }
   return depth;
+}
+
+cv::Mat DepthToXyz(const CameraIntrinsics& camera, const cv::Mat& depth) {
+  CheckCamera(camera);
+  if (depth.type() != CV_32FC1 || depth.cols != camera.width_px || depth.rows != camera.height_px)
+    Fail("render: DepthToXyz needs a CV_32FC1 depth map of the camera's size");
+  std::vector<Eigen::Vector2d> pixels;
+  pixels.reserve(depth.total());
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) pixels.emplace_back(u, v);
+  const std::vector<Eigen::Vector2d> xy = camera.Undistort(pixels);
+  cv::Mat xyz(depth.size(), CV_32FC3);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = 0; u < depth.cols; ++u) {
+      const float z = depth.ptr<float>(v)[u];
+      const Eigen::Vector2d& p = xy[static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.cols) + static_cast<std::size_t>(u)];
+      xyz.ptr<cv::Vec3f>(v)[u] = std::isfinite(z) && z != 0
+                                     ? cv::Vec3f(z, static_cast<float>(p.y() * z), static_cast<float>(p.x() * z))
+                                     : cv::Vec3f(nan, nan, nan);
+    }
+  }
+  return xyz;
 }
 
 }  // namespace handeye::sim

@@ -38,6 +38,19 @@ void PrintCharuco(const TargetSpec& t, TargetPrint* print) {
   }
 }
 
+// Tag k of the grid (row-major) carries id first_id + k; its cell (0, 0) (the black border's
+// top-left cell as OpenCV draws the code) at the tag's corner 0 (target_spec.h).
+void PrintAprilTags(const TargetSpec& t, TargetPrint* print) {
+  const cv::Ptr<cv::aruco::Dictionary> dictionary = cv::aruco::getPredefinedDictionary(t.OpenCvDictionaryId());
+  const int bits = dictionary->markerSize;
+  const double s = t.pitch_m, cell = s / (bits + 2);
+  for (int k = 0; k < t.cols * t.rows; ++k) {
+    cv::Mat code;
+    cv::aruco::drawMarker(dictionary, t.first_id + k, bits + 2, code, 1);
+    AddCells(code, (k % t.cols) * (s + t.size_m), (k / t.cols) * (s + t.size_m), cell, print);
+  }
+}
+
 }  // namespace
 
 TargetPrint PrintTarget(const TargetSpec& t, int margin_cells) {
@@ -57,8 +70,10 @@ TargetPrint PrintTarget(const TargetSpec& t, int margin_cells) {
     case TargetType::kCharuco:
       PrintCharuco(t, &print);
       break;
-    case TargetType::kChessboard:
     case TargetType::kAprilTag:
+      PrintAprilTags(t, &print);
+      break;
+    case TargetType::kChessboard:
       throw std::logic_error("PrintTarget: no print for this target type");
   }
   const Eigen::Vector2d margin = Eigen::Vector2d::Constant(margin_cells * t.pitch_m);

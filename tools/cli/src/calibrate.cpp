@@ -126,6 +126,7 @@ int Run(const CalibrateArgs& args, std::ostream& out, std::ostream& /*err*/) {
   if (dataset.Target() && dataset.Target()->type != TargetType::kChessboard)
     head << "target: " << dataset.Target()->ToText() << " (" << dataset.target_source << ")\n";
   for (const std::string& note : dataset.notes) head << "note: " << note << "\n";
+  if (!inputs.target_geometry.empty()) head << inputs.target_geometry << "\n";
   head << ConventionCheckSummary(check) << "\n";
   const std::vector<RejectedSample>& dropped = obs ? obs->dropped : fp ? fp->dropped : std::vector<RejectedSample>{};
   for (const RejectedSample& d : dropped) head << "dropped sample " << d.id << ": " << d.reason << "\n";

@@ -1,6 +1,7 @@
 // handeye detect: images (and aligned depth images) in, observations out, in a dataset folder that
 // `handeye calibrate` reads back (docs/IMAGES_AND_DEPTH.md, docs/CLI.md).
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "handeye/detection/image.h"
 #include "handeye/detection/targets.h"
 #include "handeye/evaluation/image_observations.h"
+#include "handeye/evaluation/target_geometry.h"
 #include "handeye/io/camera_files.h"
 #include "handeye/io/file_util.h"
 #include "handeye/io/manifest.h"
@@ -117,6 +119,20 @@ cv::Mat Annotate(const cv::Mat& image, const evaluation::SampleDetection& d, con
   return out;
 }
 
+// detections.json "target_geometry": the image against the depth of every view with both.
+nlohmann::json GeometryJson(const evaluation::TargetGeometryReport& g) {
+  auto vec = [](const Eigen::Vector3d& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
+  nlohmann::json views = nlohmann::json::array();
+  for (const evaluation::ViewGeometry& v : g.views)
+    views.push_back({{"id", v.id}, {"points", v.points}, {"tilt_rad", vec(v.tilt_rad)}, {"tilt_deg", v.tilt_rad.norm() * 180.0 / M_PI},
+                     {"offset_m", v.offset_m}, {"scale", v.scale}, {"residual_rms_m", v.residual_rms_m}});
+  return {{"summary", g.summary}, {"compared", g.enough}, {"disagrees", g.Disagrees()},
+          {"tilt_rad", vec(g.mean_tilt_rad)}, {"tilt_se_rad", vec(g.tilt_se_rad)},
+          {"offset_m", g.mean_offset_m}, {"offset_se_m", g.offset_se_m}, {"scale", g.mean_scale}, {"scale_se", g.scale_se},
+          {"tilt_differs", g.tilt_differs}, {"offset_differs", g.offset_differs}, {"scale_differs", g.scale_differs},
+          {"views_skipped", g.views_skipped}, {"views", views}};
+}
+
 int Run(const DetectArgs& args, std::ostream& out) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -143,7 +159,8 @@ int Run(const DetectArgs& args, std::ostream& out) {
   std::ostringstream report;
   report << "dataset " << dataset.dir << " (" << dataset.layout << "): " << dataset.samples.size()
          << " samples, intrinsics " << det.camera_source;
-  if (det.has_depth) report << ", depth scale " << det.depth_scale_m_per_unit << " m/unit";
+  if (det.depth_scale_m_per_unit > 0) report << ", depth scale " << det.depth_scale_m_per_unit << " m/unit";
+  if (det.depth_float_unit_m > 0) report << ", float depth in " << (det.depth_float_unit_m == 1.0 ? "m" : "mm");
   report << "\n";
   for (const std::string& note : dataset.notes) report << "note: " << note << "\n";
   if (!det.orientation_note.empty()) report << "note: " << det.orientation_note << "\n";
@@ -176,6 +193,8 @@ int Run(const DetectArgs& args, std::ostream& out) {
   report << usable << " of " << images << " images give a target pose";
   if (det.has_depth) report << ", " << with_points << " give fixed points from depth";
   report << "\n";
+  const evaluation::TargetGeometryReport geometry = evaluation::CompareTargetGeometry(det);
+  if (with_points > 0) report << (geometry.Disagrees() ? "warning: " : "") << geometry.summary << "\n";
   if (args.strict && !problems.empty()) {
     std::string list;
     for (const std::string& p : problems) list += "\n  " + p;
@@ -226,7 +245,7 @@ int Run(const DetectArgs& args, std::ostream& out) {
   if (with_points > 0) manifest.points_scale_to_m = 1.0;
   io::WriteFileAtomic((dir / "dataset.yaml").string(), io::FormatManifest(manifest));
   if (dataset.truth) io::WriteTruthYaml((dir / "truth.yaml").string(), *dataset.truth);
-  const nlohmann::json summary = {
+  nlohmann::json summary = {
       {"dataset", dataset.dir}, {"layout", dataset.layout}, {"command", command},
       {"camera_source", det.camera_source}, {"target", det.target.ToText()},
       {"board", det.target.type == TargetType::kChessboard
@@ -235,6 +254,8 @@ int Run(const DetectArgs& args, std::ostream& out) {
       {"has_depth", det.has_depth}, {"depth_scale_m_per_unit", det.depth_scale_m_per_unit},
       {"orientation", det.orientation_note}, {"images", images}, {"usable", usable},
       {"with_points", with_points}, {"samples", samples}, {"tool_version", Version()}};
+  if (with_points > 0) summary["target_geometry"] = GeometryJson(geometry);
+  if (det.depth_float_unit_m > 0) summary["depth_float_unit_m"] = det.depth_float_unit_m;
   io::WriteFileAtomic((dir / "detections.json").string(), summary.dump(2) + "\n");
   staged.Commit();
   out << report.str() << "observations written to " << fs::absolute(args.out).lexically_normal().string()

@@ -48,6 +48,8 @@ struct SimulateArgs {
   int depth_frames = -1;         // -1: scenario default (yang2025 5, seed 000; plain 0)
   double depth_scale = -1;       // -1: scenario default (yang2025 0.0001 = D405; plain 0.001)
   double depth_holes = 0.01;
+  std::string depth_format = "png16";  // png16 | tiff (float depth map) | xyz (float XYZ cloud)
+  std::string depth_unit = "m";        // tiff, xyz: m | mm
   double image_noise_dn = 0.0;
   double blur_px = 0.0;
   bool lighting = false;
@@ -62,6 +64,7 @@ struct RenderPlan {
   sim::DepthRenderOptions depth;
   int depth_frames = 0;
   bool lighting = false;
+  bool xyz = false;  // float depth frames written as organized XYZ clouds
 };
 
 RenderPlan MakeRenderPlan(const SimulateArgs& a, int default_frames, double default_scale) {
@@ -74,6 +77,14 @@ RenderPlan MakeRenderPlan(const SimulateArgs& a, int default_frames, double defa
   p.image.blur_sigma_px = a.blur_px;
   p.lighting = a.lighting;
   if (p.depth_frames < 0 || p.depth_frames > 100) throw InputError("--depth-frames must be 0..100");
+  if (a.depth_format != "png16" && a.depth_format != "tiff" && a.depth_format != "xyz")
+    throw InputError("--depth-format must be png16, tiff or xyz, got '" + a.depth_format + "'");
+  if (a.depth_unit != "m" && a.depth_unit != "mm") throw InputError("--depth-unit must be m or mm, got '" + a.depth_unit + "'");
+  if (a.depth_format != "png16") {
+    p.depth.format = sim::DepthRenderOptions::Format::kFloat32;
+    p.depth.float_unit_m = a.depth_unit == "m" ? 1.0 : 0.001;
+    p.xyz = a.depth_format == "xyz";
+  }
   try {
     sim::ValidateRenderOptions(p.image);
     sim::ValidateDepthOptions(p.depth);
@@ -87,16 +98,33 @@ void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
   if (!cv::imwrite(path.string(), image)) throw std::runtime_error("cannot write " + path.string());
 }
 
-// image-<id>.png and depth-<id>_<k>.png (k = 1..frames) of one sample, rendered at the true pose.
+// Float TIFF, LZW (lossless; OpenCV's default for 3-channel float TIFF is the lossy SGILOG).
+void WriteFloatTiff(const std::filesystem::path& path, const cv::Mat& image) {
+  if (!cv::imwrite(path.string(), image, {cv::IMWRITE_TIFF_COMPRESSION, 5}))
+    throw std::runtime_error("cannot write " + path.string());
+}
+
+// image-<id>.png and depth-<id>_<k>.png (k = 1..frames; .tif for float depth and XYZ frames) of
+// one sample, rendered at the true pose.
 void RenderSample(const std::filesystem::path& dir, const std::string& id, const CameraIntrinsics& camera,
                   const TargetSpec& target, const Pose& cam_from_target, const RenderPlan& plan,
                   std::mt19937_64& rng) {
   sim::ImageRenderOptions image = plan.image;
   if (plan.lighting) image.lighting = sim::DrawLighting(sim::LightingRange{}, rng);
   WritePng(dir / ("image-" + id + ".png"), sim::RenderTargetImage(camera, target, cam_from_target, image, rng));
-  for (int k = 1; k <= plan.depth_frames; ++k)
-    WritePng(dir / ("depth-" + id + "_" + std::to_string(k) + ".png"),
-             sim::RenderDepthImage(camera, cam_from_target, plan.depth, rng));
+  const bool as_float = plan.depth.format == sim::DepthRenderOptions::Format::kFloat32;
+  for (int k = 1; k <= plan.depth_frames; ++k) {
+    const cv::Mat depth = sim::RenderDepthImage(camera, cam_from_target, plan.depth, rng);
+    const std::filesystem::path path = dir / ("depth-" + id + "_" + std::to_string(k) + (as_float ? ".tif" : ".png"));
+    if (as_float) WriteFloatTiff(path, plan.xyz ? sim::DepthToXyz(camera, depth) : depth);
+    else WritePng(path, depth);
+  }
+}
+
+// depth: of dataset.yaml for the frames of `plan`: the 16-bit scale or the float unit.
+void SetDepthUnit(const RenderPlan& plan, io::Manifest* manifest) {
+  if (plan.depth.format == sim::DepthRenderOptions::Format::kFloat32) manifest->depth_float_unit_m = plan.depth.float_unit_m;
+  else manifest->depth_scale_m_per_unit = plan.depth.scale_m_per_unit;
 }
 
 // The rendering draws from its own generator, so a dataset with --images has exactly the poses of
@@ -109,6 +137,7 @@ std::string RenderFlags(const SimulateArgs& a, const RenderPlan& p, bool depth =
   if (depth)
     os << " --depth-frames " << p.depth_frames << " --depth-scale " << p.depth.scale_m_per_unit
        << " --depth-holes " << p.depth.hole_fraction << " --depth-noise " << p.depth.noise_fraction_at_half_m;
+  if (depth && a.depth_format != "png16") os << " --depth-format " << a.depth_format << " --depth-unit " << a.depth_unit;
   if (a.image_noise_dn > 0) os << " --image-noise-dn " << a.image_noise_dn;
   if (a.blur_px > 0) os << " --blur-px " << a.blur_px;
   if (a.lighting) os << " --lighting";
@@ -208,7 +237,7 @@ int RunYang2025(const SimulateArgs& args, std::ostream& out) {
   manifest.camera_file = "camera.xml";
   if (plan) {
     manifest.points_scale_to_m.reset();
-    manifest.depth_scale_m_per_unit = plan->depth.scale_m_per_unit;
+    SetDepthUnit(*plan, &manifest);
   }
   io::Truth truth;
   truth.setup = Setup::kEyeInHand;
@@ -342,7 +371,7 @@ int Run(const SimulateArgs& args, std::ostream& out) {
   else manifest.target = target;
   manifest.setup = scene.options.setup;
   manifest.camera_file = "camera.xml";
-  if (plan && plan->depth_frames > 0) manifest.depth_scale_m_per_unit = plan->depth.scale_m_per_unit;
+  if (plan && plan->depth_frames > 0) SetDepthUnit(*plan, &manifest);
   io::WriteFileAtomic((dir / "dataset.yaml").string(), io::FormatManifest(manifest));
   io::Truth truth;
   truth.setup = scene.options.setup;
@@ -382,6 +411,10 @@ Runner AddSimulate(CLI::App& app) {
   sub->add_option("--depth-frames", args->depth_frames, "--images: depth frames per sample (yang2025 default 5, plain scene 0)");
   sub->add_option("--depth-scale", args->depth_scale, "--images: metres per depth unit (yang2025 default 0.0001 = D405, plain 0.001)");
   sub->add_option("--depth-holes", args->depth_holes, "--images: fraction of depth pixels without a measurement (default 0.01)");
+  sub->add_option("--depth-format", args->depth_format,
+                  "--images: png16 (16-bit PNG, default), tiff (32-bit float depth map, NaN = no data) or xyz "
+                  "(organized XYZ cloud, 3-channel float TIFF)");
+  sub->add_option("--depth-unit", args->depth_unit, "--depth-format tiff or xyz: m (default) or mm");
   sub->add_option("--image-noise-dn", args->image_noise_dn, "--images: sensor noise sigma, 8-bit units (default 0)");
   sub->add_option("--blur-px", args->blur_px, "--images: Gaussian blur sigma [px] (default 0)");
   sub->add_flag("--lighting", args->lighting, "--images: random gain, offset, gradient and tint per image");

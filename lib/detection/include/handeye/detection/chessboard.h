@@ -69,7 +69,8 @@ struct DetectorOptions {
   // blob detector's centres are centroids of binary contours averaged over its thresholds, off
   // by 0.04 px RMS (0.09 px at most) on exact renders; measured in docs/DETECTION.md.
   bool circle_refine = true;
-  // ChArUco boards (charuco.h): a view needs at least this many interpolated corners. Six
+  // ChArUco boards (charuco.h) and AprilTag grids (apriltag.h; a single tag needs its four
+  // corners): a view needs at least this many corners. Six
   // corners (12 equations for 6 pose parameters) keep the PnP pose determined with margin; the
   // corners must also not all lie on one line (checked separately).
   int min_charuco_corners = 6;

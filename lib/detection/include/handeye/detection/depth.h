@@ -1,6 +1,7 @@
 // Depth at a detected corner and its deprojection to p_in_cam (seed 000 eq. 2, with the lens
-// distortion removed first), from aligned 16-bit depth images (RealSense convention: the value
-// times the depth scale is z, the distance along the optical axis; 0 = no measurement).
+// distortion removed first), from aligned depth images: 16-bit (RealSense convention: the value
+// times the depth scale is z, the distance along the optical axis; 0 = no measurement), 32-bit
+// float depth maps and organized XYZ clouds (IsDepthImageType).
 // User guide: docs/IMAGES_AND_DEPTH.md.
 #pragma once
 
@@ -38,9 +39,16 @@ struct DepthReading {
   int inliers = 0;                  // pixels kept by the plane fit
 };
 
-// Reads the depth at subpixel `corner_px` of one CV_16UC1 frame. The image must be aligned with
-// the colour image in which the corner was found.
-DepthReading ReadDepthAt(const cv::Mat& depth16, double scale_m_per_unit,
+// The depth images ReadDepthAt reads: CV_16UC1 (RealSense-style 16-bit PNG, 0 = no data),
+// CV_32FC1 (32-bit float TIFF depth map; 0, NaN or infinity = no data) and CV_32FC3 (organized
+// XYZ point cloud, a 3-channel float TIFF whose samples are X, Y, Z: cv::imread returns them as
+// channels Z, Y, X, and channel 0, Z, is read; same no-data values).
+bool IsDepthImageType(int cv_type);
+
+// Reads the depth at subpixel `corner_px` of one frame (IsDepthImageType): z = value times
+// `scale_m_per_unit` (16-bit: the depth scale; float: 1 for metres, 0.001 for millimetres). The
+// image must be aligned with the colour image in which the corner was found.
+DepthReading ReadDepthAt(const cv::Mat& depth, double scale_m_per_unit,
                          const Eigen::Vector2d& corner_px, const DepthReadOptions& options = {});
 
 struct AveragedDepth {

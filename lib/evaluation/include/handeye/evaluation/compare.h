@@ -44,6 +44,10 @@ struct DatasetInputs {
   std::string no_corners;  // why `corners` is empty
   // One line: layout, setup, how many samples have what.
   std::string summary;
+  // Fixed points read from depth at the image points: the image against the depth geometry of
+  // the target (target_geometry.h), its one-line summary ("warning: " first when they disagree);
+  // empty otherwise.
+  std::string target_geometry;
 };
 
 // Builds the target poses when `need_poses` (or when the points come from the board corners), the

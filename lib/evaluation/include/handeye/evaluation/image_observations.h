@@ -65,7 +65,8 @@ struct DatasetDetection {
   std::string camera_source;
   TargetSpec target;
   bool has_depth = false;
-  double depth_scale_m_per_unit = 0;
+  double depth_scale_m_per_unit = 0;  // 16-bit depth images (0: not declared)
+  double depth_float_unit_m = 0;      // float depth and XYZ images (0: not declared)
   // Half-turn-symmetric targets: how the 180-degree ambiguity was resolved.
   std::string orientation_note;
 };

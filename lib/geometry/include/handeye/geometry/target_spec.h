@@ -50,7 +50,7 @@ struct TargetSpec {
   // circles: the circle diameter (0 = half the smallest centre distance; used by the renderer).
   double size_m = 0.0;
   // charuco: OpenCV dictionary name (DICT_4X4_50 ... DICT_7X7_1000, DICT_ARUCO_ORIGINAL);
-  // apriltag: tag family (tag36h11, tag25h9, tag16h5, tagStandard41h12, tagCircle21h7).
+  // apriltag: tag family (tag36h11, tag25h9, tag16h5: OpenCV's DICT_APRILTAG_* codes).
   std::string dictionary;
   Polarity polarity = Polarity::kDarkOnLight;  // circle grids
   int first_id = 0;  // apriltag: id of the first tag; tag k (row-major) has id first_id + k

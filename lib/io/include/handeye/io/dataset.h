@@ -38,8 +38,9 @@ struct DatasetSample {
   std::string pose_source;               // "…/pose_fPe_3.yaml" or "…/RobotPosesVec.txt row 10"
   std::vector<PointRecord> points;       // fixed points seen by the camera (metres); may be empty
   std::string points_path;               // file of `points`, empty when there are none
-  // Aligned 16-bit depth images of the sample (ViSP layouts: <prefix>depth-<i>.png, or several
-  // frames <prefix>depth-<i>_<k>.png, sorted by k); empty when there are none.
+  // Aligned depth images of the sample (ViSP layouts: <prefix>depth-<i>.png, or several frames
+  // <prefix>depth-<i>_<k>.png, sorted by k; .tif/.tiff for float depth and XYZ images); empty when
+  // there are none.
   std::vector<std::string> depth_paths;
   // The numbers the robot pose was read from, as written (Dataset::robot_reading turned them into
   // base_from_flange); the convention check tries other readings on them.
@@ -77,8 +78,9 @@ struct Dataset {
   std::optional<Manifest> manifest;          // dataset.yaml when present
   int samples_with_points = 0;               // samples with fixed-point observations
   int samples_with_depth = 0;                // samples with depth images
-  // Metres per depth unit (dataset.yaml depth.scale_m_per_unit); unset when not given.
-  std::optional<double> depth_scale_m_per_unit;
+  // Metres per depth unit (dataset.yaml depth.scale_m_per_unit) of 16-bit depth images, and per
+  // value of float depth and XYZ images (depth.unit); unset when not given.
+  std::optional<double> depth_scale_m_per_unit, depth_float_unit_m;
   // How the robot pose values read (pose_reading.h): the layout's own convention (ViSP: theta-u
   // in m; RWHE: row-major 4x4; jin3d: Euler angles) or what dataset.yaml robot_poses says, and
   // where that comes from ("the visp layout", "dataset.yaml robot_poses (line 3)").

@@ -48,6 +48,9 @@ struct Manifest {
   // (<prefix>depth-<i>.png, <prefix>depth-<i>_<k>.png; RealSense's depth scale: D405 0.0001,
   // D415/D435 0.001). Positive and at most 0.01 (1 cm per unit).
   std::optional<double> depth_scale_m_per_unit;
+  // depth: {unit: m | mm}: the unit of 32-bit float depth maps and organized XYZ clouds (float
+  // TIFF, <prefix>depth-<i>.tif[f]): 1 for m, 0.001 for mm.
+  std::optional<double> depth_float_unit_m;
   // files: {image: "color/{id}.png", depth: "depth/{id}_{frame}.png"}: where a recording keeps
   // its colour and depth images, relative to the folder, for any layout with robot poses (ViSP,
   // ViSP 2025, RWHE). {id} (digits) is the sample id, matched by value ("007" is sample 7);

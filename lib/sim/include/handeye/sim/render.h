@@ -121,10 +121,17 @@ struct DepthRenderOptions {
   // Ranges the sensor measures; outside them the value is 0. D405: from 7 cm.
   double min_range_m = 0.07;
   double max_range_m = 4.0;
+  // Output of RenderDepthFrame / RenderDepthImage: 16-bit units of scale_m_per_unit (0 = no data,
+  // RealSense-style PNG), or 32-bit float values in units of float_unit_m (NaN = no data, as
+  // industrial 3D cameras export their TIFF depth maps). DepthToXyz turns the float map into an
+  // organized XYZ cloud.
+  enum class Format { kUint16, kFloat32 };
+  Format format = Format::kUint16;
+  double float_unit_m = 1.0;  // 1: metres, 0.001: millimetres
 };
 
-// 16-bit depth image (CV_16UC1) aligned with the colour image of the same camera. Each call is
-// one independent frame (fresh noise and holes).
+// Depth image (CV_16UC1, or CV_32FC1 for Format::kFloat32) aligned with the colour image of the
+// same camera. Each call is one independent frame (fresh noise and holes).
 cv::Mat RenderDepthImage(const CameraIntrinsics& camera, const Pose& cam_from_target,
                          const DepthRenderOptions& options, std::mt19937_64& rng);
 
@@ -132,10 +139,19 @@ cv::Mat RenderDepthImage(const CameraIntrinsics& camera, const Pose& cam_from_ta
 // is, bit for bit and with the same draws, RenderDepthFrame(RenderTrueDepth(c, p), o, rng).
 // RenderTrueDepth: the noise-free z (metres, CV_64FC1) of the plane through every pixel centre,
 // 0 where the ray misses it. RenderDepthFrame: one frame of that view (noise, holes, range limits,
-// 16-bit rounding); throws std::runtime_error for an empty or non-CV_64FC1 input.
+// 16-bit rounding or float values); throws std::runtime_error for an empty or non-CV_64FC1 input.
+// The noise and hole draws do not depend on the format.
 cv::Mat RenderTrueDepth(const CameraIntrinsics& camera, const Pose& cam_from_target);
 cv::Mat RenderDepthFrame(const cv::Mat& true_depth_m, const DepthRenderOptions& options,
                          std::mt19937_64& rng);
+
+// Organized XYZ cloud (CV_32FC3, the camera frame, same unit as the input) of a CV_32FC1 depth
+// map of `camera`: X = x_n z, Y = y_n z, Z = z with (x_n, y_n) the undistorted normalised
+// coordinates of the pixel centre; NaN where the map has no data (0 or NaN). The channels are Z,
+// Y, X: the order cv::imread returns for a TIFF whose samples are X, Y, Z, and the order
+// cv::imwrite writes as X, Y, Z (detection/depth.h). Throws std::runtime_error for another input
+// type or a size that is not the camera's.
+cv::Mat DepthToXyz(const CameraIntrinsics& camera, const cv::Mat& depth_float);
 
 // True z (metres) of the board plane seen through the centre of pixel (u, v) (distorted pixel
 // coordinates, undistorted exactly); 0 when the ray misses the plane in front of the camera.
