@@ -98,7 +98,7 @@ void MarkerTargetRoundTrip(const std::string& name, const std::string& target, s
     ASSERT_LE(s.at("point_ids").size(), points);
     seen += s.at("point_ids").size();
   }
-  RecordProperty("points_seen", static_cast<int>(seen));
+  ::testing::Test::RecordProperty("points_seen", static_cast<int>(seen));
   const test::CliRun cal = RunCli({"calibrate", "--dataset", root + "/sim", "--method", "opencv-park,reprojection", "--out",
                                    root + "/res"});
   ASSERT_EQ(cal.code, 0) << cal.err;

@@ -75,7 +75,7 @@ TEST(TargetGeometry, ExactSimilarityIsRecoveredToRounding) {
   ASSERT_EQ(r.views.size(), 10u);
   for (std::size_t i = 0; i < r.views.size(); ++i) {
     const ViewGeometry& v = r.views[i];
-    const Eigen::Vector3d n = r.views.size() == 10 ? normals[i] : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d& n = normals[i];
     EXPECT_NEAR(v.tilt_rad.norm(), std::acos(std::clamp(n.dot(TiltOf(b) * n), -1.0, 1.0)), 1e-12);
     EXPECT_NEAR(v.offset_m, b.offset_m, 1e-12);
     EXPECT_NEAR(v.scale, b.scale, 1e-12);

@@ -247,5 +247,10 @@ TEST(TargetImageVsPose, CharucoPartialViewsPark) {
   RunScenario({"charuco:DICT_5X5_250:12x9:0.03:0.022", 8.0, 90, 18, BoardSpec{6, 5, 0.03}, 4, 0}, 33);
 }
 
+TEST(TargetImageVsPose, AprilTagGridPark) {
+  // 4x3 tag36h11 tags of 40 mm, 12 mm apart (0.196 x 0.144 m): 48 corners per view.
+  RunScenario({"apriltag:tag36h11:4x3:0.04:0.012", 8.0, 90, 18, std::nullopt, 0, 0}, 34);
+}
+
 }  // namespace
 }  // namespace handeye

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <cmath>
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -91,7 +92,8 @@ bool CompareViewGeometry(const std::vector<Eigen::Vector3d>& image_points, const
   const Eigen::Vector3d ni = image_normal.normalized();
   const Eigen::Vector3d nd = (sr / view->scale) * ni;
   const Eigen::Vector3d c = ni.cross(nd);
-  view->tilt_rad = c.norm() > 0 ? std::atan2(c.norm(), ni.dot(nd)) * c.normalized() : Eigen::Vector3d::Zero();
+  view->tilt_rad = Eigen::Vector3d::Zero();
+  if (c.norm() > 0) view->tilt_rad = std::atan2(c.norm(), ni.dot(nd)) * c.normalized();
   view->offset_m = ni.dot(dst.rowwise().mean() - src.rowwise().mean());
   const Eigen::Matrix3Xd residual = dst - ((sr * src).colwise() + t.topRightCorner<3, 1>());
   view->residual_rms_m = std::sqrt(residual.squaredNorm() / static_cast<double>(n));

@@ -12,10 +12,14 @@
 
 namespace handeye::detection {
 
-// cv::aruco::detectMarkers with the family's dictionary, then cornerSubPix on every corner in a
-// window that stays inside the tag's black border cell and the white margin around it (0.8 of
-// the smaller of the two in pixels, from the tag's size in the image, clamped to [2, 15];
-// options.subpix_window_px overrides it). Tags whose id is not one of the grid's
+// cv::aruco::detectMarkers with the family's dictionary, then each corner refined to the
+// intersection of the tag's two outer edges through it: along the middle 70 % of every edge, the
+// edge position on normal profiles (the centroid of the intensity gradient, within 0.45 of the
+// code cell or of half the gap between tags, at least 1.5 px) and a total-least-squares line
+// through them; twice, and a corner stays as detected when the refinement would move it further
+// than that reach. Straight edges are assumed (lens distortion bends them: a bias that grows with
+// the distortion at the tag). options.subpix_window_px > 0 uses cornerSubPix with that window
+// instead. Tags whose id is not one of the grid's
 // (first_id .. first_id + cols * rows - 1) are ignored. corners_px and point_ids are sorted by
 // id; detector "apriltag". found = false with the reason when fewer than
 // options.min_charuco_corners corners (a single tag: its 4) are seen, for an invalid target or an empty image. Never
