@@ -127,7 +127,8 @@ TEST(TargetsCli, CharucoBoardFromImagesToCalibration) {
   MarkerTargetRoundTrip("targets_charuco", "charuco:DICT_5X5_100:7x5:0.04:0.03", 24, 0.1, 1e-3);
 }
 
-// Recorded run (seed 6): park 0.036 deg / 0.31 mm ... filled from the run of this build.
+// The pose method's bounds are the ChArUco board's (48 tag corners per view against 24 ChArUco
+// corners, both refined to a few tenths of a pixel: detection/target_views).
 TEST(TargetsCli, AprilTagGridFromImagesToCalibration) {
   MarkerTargetRoundTrip("targets_apriltag", "apriltag:tag36h11:4x3:0.04:0.012", 48, 0.1, 1e-3);
 }
