@@ -44,10 +44,10 @@ bool FitEdge(const cv::Mat& img, const Eigen::Vector2d& a, const Eigen::Vector2d
     }
     if (!inside) continue;
     // Gradients below a fifth of the profile's largest are noise on the flat paper and ink.
-    const double floor = 0.2 * *std::max_element(gradients.begin(), gradients.end());
+    const double noise_floor = 0.2 * *std::max_element(gradients.begin(), gradients.end());
     double wsum = 0, ssum = 0;
     for (std::size_t k = 0; k < offsets.size(); ++k) {
-      const double w = std::max(0.0, gradients[k] - floor);
+      const double w = std::max(0.0, gradients[k] - noise_floor);
       wsum += w;
       ssum += w * offsets[k];
     }
