@@ -17,6 +17,9 @@
 #include <filesystem>
 
 #include "cli_helpers.h"
+#include "handeye/solvers/fixed_point_options.h"
+#include "handeye/solvers/motion_pairs.h"
+#include "handeye/solvers/reprojection_options.h"
 #include "handeye/evaluation/compare.h"
 #include "handeye/evaluation/crossval.h"
 #include "handeye/io/dataset.h"
@@ -96,6 +99,11 @@ TEST(Jin3d, PointMethodsMatchTheReferenceRotationAndReportTheirSpread) {
   // at most the one whose statistic stands out.
   const nlohmann::json cl = test::ReadJson(out + "/closed-loop/result.json");
   EXPECT_GE(cl.at("residuals").size(), 28u) << cl.at("message");  // one per accepted sample
+  // Its point test removes single corners under the configured levels (recorded run: 6 of
+  // samples 25 and 44), and re-admits every one under the weighting chosen for the data: no
+  // observation of a kept sample is lost.
+  ASSERT_TRUE(cl.contains("rejected_observations")) << cl.at("message");
+  EXPECT_TRUE(cl.at("rejected_observations").empty()) << cl.at("rejected_observations");
   // The configured (D405-like) proportions do not fit this D415 recording: the likelihood-ratio
   // test rejects them (recorded run: 378 against 13.8) and closed-loop fits the levels to the data.
   const nlohmann::json nm = cl.at("noise_model");
@@ -119,7 +127,7 @@ TEST(Jin3d, PointMethodsMatchTheReferenceRotationAndReportTheirSpread) {
   ASSERT_TRUE(in.points.has_value()) << in.no_points;
   SolverOptions options;
   options.setup = dataset.setup;
-  options.fixed_point.focal_px = dataset.camera ? dataset.camera->fx_px : options.fixed_point.focal_px;
+  options.fixed_point->focal_px = dataset.camera ? dataset.camera->fx_px : options.fixed_point->focal_px;
   const evaluation::CrossValidationResult cv_cl =
       evaluation::CrossValidate(in.points->samples, FindMethod("closed-loop")->solve_points, options);
   const evaluation::CrossValidationResult cv_yang =

@@ -6,17 +6,19 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include "handeye/io/camera_files.h"
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
+#include "handeye/io/input_file.h"
 #include "handeye/io/pose_yaml.h"
 #include "dataset_internal.h"
+#include "handeye/io/text_scan.h"
 #include "dataset_poses.h"
 #include "io_util.h"
+#include "lookalike.h"
 
 namespace handeye::io {
 namespace {
@@ -24,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 using internal::JoinPath;
 
-const char* const kImageExtensions = "png|jpg|jpeg|bmp|pgm|ppm|tif|tiff";
+const std::vector<std::string> kImageExtensions = {"png", "jpg", "jpeg", "bmp", "pgm", "ppm", "tif", "tiff"};
 
 std::string Trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
@@ -62,6 +64,20 @@ class IdMap {
   std::map<unsigned long long, std::pair<std::string, std::string>> by_value_;
 };
 
+// <prefix>depth-<i>.<ext> or <prefix>depth-<i>_<k>.<ext>, ext png (16-bit) or tif / tiff (float
+// depth or XYZ), ignoring case; *frame is "" without _<k>.
+bool MatchDepthName(const std::string& f, const std::string& prefix, std::string* id, std::string* frame) {
+  for (const char* ext : {".png", ".tif", ".tiff"}) {
+    frame->clear();
+    if (MatchNumbered(f, prefix + "depth-", ext, id, /*icase=*/true)) return true;
+    const std::size_t us = f.rfind('_');
+    if (us != std::string::npos && MatchNumbered(f.substr(0, us), prefix + "depth-", "", id, true) &&
+        MatchNumbered(f.substr(us), "_", ext, frame, true))
+      return true;
+  }
+  return false;
+}
+
 struct VispFiles {
   std::string prefix;
   std::string pose_tag;  // "fPe" or "rPe"
@@ -84,37 +100,22 @@ void ApplyFilePatterns(const std::string& dir, const Manifest& manifest, Dataset
     const std::size_t slash = pattern.rfind('/');
     const std::string folder = slash == std::string::npos ? "" : pattern.substr(0, slash);
     const std::string name = slash == std::string::npos ? pattern : pattern.substr(slash + 1);
-    std::string re;
-    int id_group = 0, frame_group = 0, groups = 0;
-    for (std::size_t i = 0; i < name.size();) {
-      if (name.compare(i, 4, "{id}") == 0) {
-        re += "(\\d+)";
-        id_group = ++groups;
-        i += 4;
-      } else if (name.compare(i, 7, "{frame}") == 0) {
-        re += "(\\d+)";
-        frame_group = ++groups;
-        i += 7;
-      } else {
-        if (std::string(".^$|()[]{}*+?\\").find(name[i]) != std::string::npos) re += '\\';
-        re += name[i++];
-      }
-    }
-    const std::regex name_re("^" + re + "$");
+    const NamePattern name_pattern(name);
+    const bool frame_group = name.find("{frame}") != std::string::npos;
     const std::string folder_path = folder.empty() ? dir : JoinPath(dir, folder);
     std::error_code ec;
     if (!fs::is_directory(folder_path, ec))
       throw IoError(manifest_path, "", "'" + key + "' '" + pattern + "': folder " + folder_path + " does not exist");
     std::vector<std::string> names;
     for (const auto& e : fs::directory_iterator(folder_path, ec)) names.push_back(e.path().filename().string());
+    RecordInputFolder(folder_path);
     std::sort(names.begin(), names.end());
     std::map<unsigned long long, std::map<unsigned long long, std::string>> found;
     for (const std::string& f : names) {
-      std::smatch m;
-      if (!std::regex_match(f, m, name_re)) continue;
+      std::string id, frame;
+      if (!name_pattern.Match(f, &id, &frame)) continue;
       const std::string rel = folder.empty() ? f : folder + "/" + f;
-      const std::string id = m[id_group].str();
-      const std::string frame = frame_group ? m[frame_group].str() : "0";
+      if (!frame_group) frame = "0";
       if (id.size() > 18 || frame.size() > 18) throw IoError(JoinPath(dir, rel), id, "id or frame number has too many digits");
       if (!by_value.count(IdValue(id)))
         throw IoError(JoinPath(dir, rel), id, rel + " (dataset.yaml " + key + ") has no robot pose: no sample " + id);
@@ -156,7 +157,7 @@ void ApplyFilePatterns(const std::string& dir, const Manifest& manifest, Dataset
 
 std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation_scale_to_m,
                                      std::vector<std::vector<double>>* rows) {
-  const std::string text = ReadFileToString(path);
+  const std::string text = ReadInputFile(path, InputKind::kPoseTable);
   std::vector<std::string> lines;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
@@ -218,20 +219,24 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
   if (ec) throw IoError(dir, "", "cannot list dataset folder: " + ec.message());
   for (const auto& entry : it) files.push_back(entry.path().filename().string());
   std::sort(files.begin(), files.end());
+  RecordInputFolder(dir);
   const std::set<std::string> file_set(files.begin(), files.end());
 
   Dataset ds;
   ds.dir = dir;
+  std::set<std::string> read_names;  // files of `dir` the layout reads, for the look-alike note
+  std::string expected_names;        // the layout's sample file names, for that note
   if (file_set.count("dataset.yaml")) ds.manifest = ReadManifest(JoinPath(dir, "dataset.yaml"));
   const Manifest manifest = ds.manifest.value_or(Manifest{});
   const double robot_scale = manifest.robot_translation_scale_to_m.value_or(1.0);
 
   // ---- Layout detection.
-  static const std::regex visp_pose_re(R"(^(.*)pose_(fPe|rPe)_(\d+)\.yaml$)");
   std::map<std::string, std::string> visp_prefixes;  // prefix + tag -> example file
   for (const auto& f : files) {
-    std::smatch m;
-    if (std::regex_match(f, m, visp_pose_re)) visp_prefixes.emplace(m[1].str() + "|" + m[2].str(), f);
+    std::string prefix, id;
+    for (const char* tag : {"fPe", "rPe"})
+      if (MatchAfterPrefix(f, std::string("pose_") + tag + "_", ".yaml", &prefix, &id))
+        visp_prefixes.emplace(prefix + "|" + tag, f);
   }
   const bool has_rwhe = file_set.count("RobotPosesVec.txt") > 0;
   const bool has_jin3d = fs::is_regular_file(JoinPath(dir, "robot/tcp.txt"), ec) &&
@@ -263,7 +268,6 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
                   "robot_poses block with 'table' or 'files' (any controller's export, docs/BRING_YOUR_OWN_ROBOT.md)");
   }
 
-  const std::string image_ext = kImageExtensions;
   const double points_scale = manifest.points_scale_to_m.value_or(1.0);
   const std::string points_unit = points_scale == 1.0 ? "m" : "mm";
   if (has_manifest_poses) {
@@ -283,15 +287,22 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     ds.robot_reading.translation_scale_to_m = jin_robot_scale;
     ds.robot_reading_source = "the jin3d layout (x y z roll pitch yaw, Euler " + euler.Name() + " by axis)";
     const std::string points_dir = JoinPath(dir, "pointUndistort");
-    static const std::regex point_re(R"(^(\d+)_undistort\.txt$)");
     IdMap point_files(points_dir, "point file");
     std::vector<std::string> point_names;
     for (const auto& entry : fs::directory_iterator(points_dir, ec)) point_names.push_back(entry.path().filename().string());
+    RecordInputFolder(points_dir);
     std::sort(point_names.begin(), point_names.end());
+    std::set<std::string> point_names_read;
     for (const auto& f : point_names) {
-      std::smatch m;
-      if (std::regex_match(f, m, point_re)) point_files.Add(m[1].str(), f);
+      std::string id;
+      if (MatchNumbered(f, "", "_undistort.txt", &id)) {
+        point_files.Add(id, f);
+        point_names_read.insert(f);
+      }
     }
+    const std::string point_note = internal::LookAlikeNote(points_dir, point_names, point_names_read, "<k>_undistort.txt");
+    if (!point_note.empty()) ds.notes.push_back("pointUndistort/: " + point_note);
+    expected_names = "robot/tcp.txt and pointUndistort/<k>_undistort.txt";
     for (const auto& [value, id_file] : point_files.All()) {
       if (value < 1 || value > poses.size()) {
         throw IoError(JoinPath(points_dir, id_file.second), id_file.first,
@@ -334,14 +345,15 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     ds.robot_reading.format = RotationFormat::kMatrix;
     ds.robot_reading.translation_scale_to_m = robot_scale;
     ds.robot_reading_source = "the rwhe layout (RobotPosesVec.txt: row-major 4x4 base_from_flange)";
-    const std::regex image_re("^(\\d+)\\.(" + image_ext + ")$", std::regex::icase);
+    expected_names = "RobotPosesVec.txt and <k>.png (or another image extension) with <k> in digits 0-9";
     IdMap images(dir, "image");
     std::set<std::size_t> stem_widths;
     for (const auto& f : files) {
-      std::smatch m;
-      if (!std::regex_match(f, m, image_re)) continue;
-      images.Add(m[1].str(), f);
-      stem_widths.insert(m[1].str().size());
+      std::string id;
+      if (!MatchNumberedWithExtension(f, "", kImageExtensions, &id)) continue;
+      images.Add(id, f);
+      read_names.insert(f);
+      stem_widths.insert(id.size());
     }
     for (const auto& [value, id_file] : images.All()) {
       if (value < 1 || value > poses.size()) {
@@ -375,31 +387,28 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     ds.robot_reading.translation_scale_to_m = robot_scale;  // theta-u vectors
     ds.robot_reading_source = "the " + ds.layout + " layout (" + prefix + "pose_" + tag + "_<i>.yaml: t and theta-u, base_from_flange)";
     VispFiles vf(dir);
-    const std::string qprefix = std::regex_replace(prefix, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)");
-    const std::regex pose_re("^" + qprefix + "pose_" + tag + "_(\\d+)\\.yaml$");
-    const std::regex cpo_re("^" + qprefix + "pose_cPo_(\\d+)\\.yaml$");
-    const std::regex image_re("^" + qprefix + "image-(\\d+)\\.(" + image_ext + ")$", std::regex::icase);
-    const std::regex points_re("^" + qprefix + "points_(\\d+)\\.txt$");
-    const std::regex depth_re("^" + qprefix + "depth-(\\d+)(_(\\d+))?\\.(png|tif|tiff)$", std::regex::icase);
     IdMap point_files(dir, "point file");
     // sample id value -> (frame index, file); a single depth-<i>.png is frame 0.
     std::map<unsigned long long, std::map<unsigned long long, std::string>> depth_files;
+    expected_names = prefix + "pose_" + tag + "_<i>.yaml, " + prefix + "pose_cPo_<i>.yaml, " + prefix + "image-<i>.png, " +
+                     prefix + "points_<i>.txt, " + prefix + "depth-<i>[_<k>].png with <i> in digits 0-9";
     for (const auto& f : files) {
-      std::smatch m;
-      if (std::regex_match(f, m, pose_re)) vf.poses.Add(m[1].str(), f);
-      else if (std::regex_match(f, m, cpo_re)) vf.cpos.Add(m[1].str(), f);
-      else if (std::regex_match(f, m, image_re)) vf.images.Add(m[1].str(), f);
-      else if (std::regex_match(f, m, points_re)) point_files.Add(m[1].str(), f);
-      else if (std::regex_match(f, m, depth_re)) {
-        const unsigned long long frame = m[3].matched ? IdValue(m[3].str()) : 0;
-        if (m[1].str().size() > 18 || m[3].str().size() > 18)
-          throw IoError(JoinPath(dir, f), m[1].str(), "depth image id has too many digits");
-        const auto [it, inserted] = depth_files[IdValue(m[1].str())].emplace(frame, f);
+      std::string id, frame;
+      bool matched = true;
+      if (MatchNumbered(f, prefix + "pose_" + tag + "_", ".yaml", &id)) vf.poses.Add(id, f);
+      else if (MatchNumbered(f, prefix + "pose_cPo_", ".yaml", &id)) vf.cpos.Add(id, f);
+      else if (MatchNumberedWithExtension(f, prefix + "image-", kImageExtensions, &id)) vf.images.Add(id, f);
+      else if (MatchNumbered(f, prefix + "points_", ".txt", &id)) point_files.Add(id, f);
+      else if (MatchDepthName(f, prefix, &id, &frame)) {
+        if (id.size() > 18 || frame.size() > 18) throw IoError(JoinPath(dir, f), id, "depth image id has too many digits");
+        const auto [it, inserted] = depth_files[IdValue(id)].emplace(frame.empty() ? 0 : IdValue(frame), f);
         if (!inserted) {
-          throw IoError(JoinPath(dir, f), m[1].str(),
-                        "duplicate depth frame: " + f + " and " + it->second + " are the same frame");
+          throw IoError(JoinPath(dir, f), id, "duplicate depth frame: " + f + " and " + it->second + " are the same frame");
         }
+      } else {
+        matched = false;
       }
+      if (matched) read_names.insert(f);
     }
     for (const auto& [value, frames] : depth_files) {
       if (!vf.poses.Find(value)) {
@@ -575,6 +584,7 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
                        " samples have depth images but dataset.yaml gives no depth.scale_m_per_unit (16-bit "
                        "images) nor depth.unit (float images): the depth images cannot be read until it does");
   }
+  internal::AddLookAlikeNote(dir, files, read_names, expected_names, manifest, ds.camera_path, &ds.notes);
   std::stable_sort(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& a, const DatasetSample& b) {
     return IdValue(a.id) < IdValue(b.id);
   });

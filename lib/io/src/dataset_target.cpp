@@ -2,13 +2,14 @@
 // line, dataset.yaml, chessboard-data.txt and squaresize.txt, and those two files' readers.
 #include <algorithm>
 #include <cmath>
-#include <regex>
 #include <set>
 #include <sstream>
 
 #include "dataset_internal.h"
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
+#include "handeye/io/input_file.h"
+#include "handeye/io/text_scan.h"
 #include "io_util.h"
 
 namespace handeye::io {
@@ -61,16 +62,19 @@ void MergeBoard(BoardMerge* m, const BoardFacts& f, const std::string& source,
   }
 }
 
+// At most 60 characters of `text`, for a message.
+std::string Shown(const std::string& text) {
+  const std::string t = Trim(text);
+  return t.size() <= 60 ? t : t.substr(0, 60) + "... (" + std::to_string(t.size()) + " characters)";
+}
+
 double ParseLength(const std::string& text, const std::string& path, const std::string& what) {
-  static const std::regex re(R"(^\s*([-+0-9.eE]+)\s*(m|mm|cm)\s*$)");
-  std::smatch m;
   double v = 0;
-  if (!std::regex_match(text, m, re) || !internal::ParseDouble(m[1].str(), &v) || !(v > 0) ||
-      !std::isfinite(v)) {
+  std::string unit;
+  if (!ScanLength(text, {"m", "mm", "cm"}, false, &v, &unit) || !(v > 0)) {
     throw IoError(path, "", what + " must be a positive length with a unit (m, cm or mm), found '" +
-                                Trim(text) + "'");
+                                Shown(text) + "'");
   }
-  const std::string unit = m[2].str();
   return unit == "m" ? v : unit == "cm" ? 1e-2 * v : 1e-3 * v;
 }
 
@@ -137,7 +141,7 @@ void MergeBoardFacts(const std::string& dir, const std::set<std::string>& file_s
 }  // namespace internal
 
 BoardFacts ReadChessboardDataTxt(const std::string& path) {
-  const std::string text = ReadFileToString(path);
+  const std::string text = ReadInputFile(path, InputKind::kSmallText);
   std::istringstream in(text);
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) {
@@ -150,31 +154,31 @@ BoardFacts ReadChessboardDataTxt(const std::string& path) {
   if (Lower(lines[0]) != "chessboard") {
     throw IoError(path, "", "line 1: target type '" + lines[0] + "' is not supported (expected Chessboard)");
   }
-  static const std::regex size_re(R"(^(\d+)\s*[xX]\s*(\d+)$)");
-  std::smatch m;
-  if (!std::regex_match(lines[1], m, size_re)) {
-    throw IoError(path, "", "line 2: expected '<cols> x <rows>' inner corners, found '" + lines[1] + "'");
+  long cols = 0, rows = 0;
+  if (!ScanBoardSize(lines[1], &cols, &rows)) {
+    throw IoError(path, "", "line 2: expected '<cols> x <rows>' inner corners, found '" + Shown(lines[1]) + "'");
   }
-  // At least 2 x 2 inner corners (BoardSpec::IsValid); more than 4 digits is no printed board
-  // (and would overflow std::stoi).
-  for (int k : {1, 2}) {
-    if (m[k].str().size() > 4 || std::stoi(m[k].str()) < 2) {
-      throw IoError(path, "", "line 2: inner corners must be 2 to 9999 per side, found '" + lines[1] + "'");
-    }
+  // At least 2 x 2 inner corners (BoardSpec::IsValid); more than 9999 is no printed board.
+  if (cols < 2 || rows < 2 || cols > 9999 || rows > 9999) {
+    throw IoError(path, "", "line 2: inner corners must be 2 to 9999 per side, found '" + Shown(lines[1]) + "'");
   }
   BoardFacts f;
-  f.cols = std::stoi(m[1].str());
-  f.rows = std::stoi(m[2].str());
-  static const std::regex sq_re(R"(^square\s*size\s*:\s*(.*)$)", std::regex::icase);
-  if (!std::regex_match(lines[2], m, sq_re)) {
-    throw IoError(path, "", "line 3: expected 'square size: <s> m', found '" + lines[2] + "'");
-  }
-  f.square_m = ParseLength(m[1].str(), path, "line 3: square size");
+  f.cols = static_cast<int>(cols);
+  f.rows = static_cast<int>(rows);
+  // "square size: <s> m", any case, blanks around the words and the colon.
+  std::string rest = Lower(lines[2]);
+  bool ok = rest.rfind("square", 0) == 0;
+  if (ok) rest = Trim(rest.substr(6));
+  ok = ok && rest.rfind("size", 0) == 0;
+  if (ok) rest = Trim(rest.substr(4));
+  ok = ok && !rest.empty() && rest[0] == ':';
+  if (!ok) throw IoError(path, "", "line 3: expected 'square size: <s> m', found '" + Shown(lines[2]) + "'");
+  f.square_m = ParseLength(lines[2].substr(lines[2].find(':') + 1), path, "line 3: square size");
   return f;
 }
 
 double ReadSquareSizeTxt(const std::string& path) {
-  return ParseLength(ReadFileToString(path), path, "square size");
+  return ParseLength(ReadInputFile(path, InputKind::kSmallText), path, "square size");
 }
 
 }  // namespace handeye::io

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "handeye/evaluation/metrics.h"
+#include "handeye/solvers/fixed_point_options.h"
 
 namespace handeye::report {
 namespace {
@@ -17,6 +18,33 @@ std::string Format(const char* fmt, double a, double b, double c) {
 
 std::string Pad(const std::string& s, std::size_t width) {
   return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' ');
+}
+
+// What each screening removed: samples, and single observations of the samples kept
+// (closed-loop's point test), the first 24 with their statistic; the reasons are in each
+// result.json.
+std::string RemovalLines(const std::vector<HandEyeResult>& results) {
+  constexpr std::size_t kListed = 24;
+  std::ostringstream os;
+  for (const HandEyeResult& r : results) {
+    if (!r.rejected.empty()) {
+      os << "removed by " << r.method << ": sample" << (r.rejected.size() == 1 ? "" : "s");
+      for (std::size_t i = 0; i < r.rejected.size(); ++i) os << (i ? ", " : " ") << r.rejected[i].id;
+      os << "\n";
+    }
+    if (r.rejected_points.empty()) continue;
+    os << "observations removed by " << r.method << " (sample/point: deletion chi2 > threshold):";
+    for (std::size_t i = 0; i < r.rejected_points.size() && i < kListed; ++i) {
+      const ScreenedPoint& p = r.rejected_points[i];
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), " %s/%d: %.1f > %.1f", p.sample_id.c_str(), p.point_id,
+                    p.statistic, p.threshold);
+      os << (i ? "," : "") << buf;
+    }
+    if (r.rejected_points.size() > kListed) os << " ... (" << r.rejected_points.size() << " in all)";
+    os << "\n";
+  }
+  return os.str();
 }
 
 }  // namespace
@@ -66,20 +94,20 @@ std::string FormatSummaryTable(const std::vector<HandEyeResult>& results,
                   r.uncertainty.translation_sigma_m * 1000.0, r.uncertainty.noise_sigma,
                   r.uncertainty.noise_unit.c_str(), r.uncertainty.dof);
     os << buf;
-    if (r.point_uncertainty.empty()) continue;
+    if (r.fixed_point->point_uncertainty.empty()) continue;
     // P_B per point id (fixed-point methods); a board of hundreds of corners lists the first 24.
     constexpr std::size_t kListed = 24;
     os << "1-sigma of P_B (" << r.method << ") [mm]:";
     double largest = 0.0;
-    for (std::size_t k = 0; k < r.point_uncertainty.size(); ++k) {
-      const PointUncertainty& p = r.point_uncertainty[k];
+    for (std::size_t k = 0; k < r.fixed_point->point_uncertainty.size(); ++k) {
+      const PointUncertainty& p = r.fixed_point->point_uncertainty[k];
       largest = std::max(largest, p.sigma_m);
       if (k >= kListed) continue;
       std::snprintf(buf, sizeof(buf), " %d: %.3f", p.point_id, p.sigma_m * 1000.0);
       os << buf;
     }
-    if (r.point_uncertainty.size() > kListed) {
-      std::snprintf(buf, sizeof(buf), " ... (%zu ids, largest %.3f)", r.point_uncertainty.size(),
+    if (r.fixed_point->point_uncertainty.size() > kListed) {
+      std::snprintf(buf, sizeof(buf), " ... (%zu ids, largest %.3f)", r.fixed_point->point_uncertainty.size(),
                     largest * 1000.0);
       os << buf;
     }
@@ -87,6 +115,7 @@ std::string FormatSummaryTable(const std::vector<HandEyeResult>& results,
   }
   for (const HandEyeResult& r : results)
     for (const std::string& w : r.warnings) os << "warning (" << r.method << "): " << w << "\n";
+  os << RemovalLines(results);
   return os.str();
 }
 

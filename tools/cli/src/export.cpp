@@ -96,7 +96,7 @@ namespace {
 struct ExportArgs {
   std::string result;
   std::string method;
-  std::string out;
+  OutputFlags output;  // optional: without --out the files go to stdout
   ExportFlags flags;
 };
 
@@ -141,6 +141,9 @@ std::vector<ResultFolder> FindResults(const ExportArgs& a) {
 
 int RunExport(const ExportArgs& a, std::ostream& out, std::ostream& err) {
   const std::vector<report::ExportFormat> formats = a.flags.Formats();
+  RunInputs inputs;
+  inputs.AddFolder(a.result, "--result");
+  if (a.output.given()) CheckFolderOutput(a.output, inputs);
   const std::vector<ResultFolder> folders = FindResults(a);
   struct Pending {
     std::string sub;
@@ -163,13 +166,13 @@ int RunExport(const ExportArgs& a, std::ostream& out, std::ostream& err) {
     pending.push_back({f.sub, report::FormatExports(transforms, formats, source)});
   }
   if (pending.empty()) throw InputError("--result " + a.result + ": no usable result to export");
-  if (a.out.empty()) {
+  if (!a.output.given()) {
     for (const Pending& p : pending)
       for (const report::ExportFile& file : p.files)
         out << "==> " << (p.sub.empty() ? "" : p.sub + "/") << file.name << " <==\n" << file.text << "\n";
     return kExitOk;
   }
-  StagedDir staged(a.out);
+  OutputFolder staged(a.output, inputs);
   std::size_t count = 0;
   for (const Pending& p : pending) {
     const fs::path dir = fs::path(staged.path()) / p.sub;
@@ -179,7 +182,7 @@ int RunExport(const ExportArgs& a, std::ostream& out, std::ostream& err) {
   }
   staged.Commit();
   out << "wrote " << count << " export file(s) for " << pending.size() << " result(s) to "
-      << fs::absolute(a.out).lexically_normal().string() << "\n";
+      << staged.target() << "\n";
   return kExitOk;
 }
 
@@ -193,7 +196,8 @@ Runner AddExport(CLI::App& app) {
                   "A `handeye calibrate` output folder (every method in it) or one method folder (its result.json)")
       ->required();
   sub->add_option("--method", args->method, "Only these methods of a calibrate output folder (comma-separated)");
-  sub->add_option("--out", args->out, "Output folder (replaced as a whole); default: print the files to stdout");
+  args->output.Register(sub, "export", "Output folder (replaced as a whole); default: print the files to stdout",
+                        /*required=*/false);
   args->flags.Register(sub, "Formats: urdf,ros2,json,matrix or all (default all)");
   return [args](std::ostream& out, std::ostream& err) { return RunExport(*args, out, err); };
 }
