@@ -3,7 +3,11 @@
 // point ids per image, and bad target descriptions are usage errors (docs/DETECTION.md, CLI.md).
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <filesystem>
+#include <functional>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cli_helpers.h"
 #include "handeye/test/datasets.h"
@@ -162,6 +166,12 @@ TEST(TargetsCli, FloatTiffDepthAndXyzCloudsGiveTheFixedPoints) {
     ExpectWithinOwnSigma(root + "/res", "closed-loop", 4.0);
     const nlohmann::json r = Result(root + "/res", "closed-loop");
     mounts[i++] = r.at("flange_from_cam");
+    if (std::string(format) != "tiff") continue;
+    // compare reports the same comparison with the dataset, before the methods' results.
+    const test::CliRun cmp = RunCli({"compare", "--dataset", root + "/sim", "--methods", "closed-loop", "--out", root + "/cmp"});
+    ASSERT_EQ(cmp.code, 0) << cmp.err;
+    const std::string md = test::ReadText(root + "/cmp/report.md");
+    EXPECT_NE(md.find("note: image and depth agree on the target (8 views)"), std::string::npos) << md.substr(0, 2000);
   }
   EXPECT_EQ(mounts[0], mounts[1]);
 }
@@ -181,6 +191,50 @@ TEST(TargetsCli, FloatDepthWithoutItsUnitIsAnErrorNamingTheFile) {
   EXPECT_NE(det.err.find("depth-1_1.tif"), std::string::npos) << det.err;
   EXPECT_NE(det.err.find("float depth image without a unit: add 'depth: {unit: m}'"), std::string::npos) << det.err;
   EXPECT_FALSE(fs::exists(root + "/obs"));
+}
+
+// A float depth TIFF goes through the input gate as every image does: a header claiming more
+// pixels than handeye reads, a FIFO in its place and an 8-bit TIFF are errors naming the file.
+TEST(TargetsCli, BadDepthTiffsAreErrorsNamingTheFile) {
+  const std::string root = test::ScratchDir("targets_depth_bad");
+  const test::CliRun sim = RunCli({"simulate", "--images", "--target", "circles-asym:4x11:0.02", "--samples", "4", "--seed", "8",
+                                   "--depth-frames", "1", "--depth-format", "tiff", "--out", root + "/sim"});
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const std::string depth = root + "/sim/depth-2_1.tif";
+  ASSERT_TRUE(fs::exists(depth));
+  struct Case {
+    const char* what;
+    std::function<void()> make;
+    std::string says;
+  };
+  const Case cases[] = {
+      {"huge header",
+       [&] {
+         // Little-endian TIFF, one IFD at byte 8: ImageWidth and ImageLength (LONG) 60000.
+         const unsigned char tiff[] = {'I', 'I', 42, 0, 8, 0, 0, 0, 2, 0,
+                                       0x00, 0x01, 4, 0, 1, 0, 0, 0, 0x60, 0xEA, 0, 0,
+                                       0x01, 0x01, 4, 0, 1, 0, 0, 0, 0x60, 0xEA, 0, 0, 0, 0, 0, 0};
+         test::WriteText(depth, std::string(reinterpret_cast<const char*>(tiff), sizeof tiff));
+       },
+       "the tiff header claims 60000x60000 px"},
+      {"fifo",
+       [&] { ASSERT_EQ(::mkfifo(depth.c_str(), 0600), 0); },
+       "is a named pipe (FIFO), not a regular file"},
+      {"8-bit",
+       [&] { ASSERT_TRUE(cv::imwrite(depth, cv::Mat(480, 640, CV_8UC1, cv::Scalar(90)))); },
+       "depth image must be 16-bit single-channel (aligned RealSense depth), 32-bit float single-channel"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    fs::remove(depth);
+    c.make();
+    const test::CliRun det = RunCli({"detect", "--dataset", root + "/sim", "--out", root + "/obs"});
+    EXPECT_EQ(det.code, 2);
+    EXPECT_NE(det.err.find(depth), std::string::npos) << det.err;
+    EXPECT_NE(det.err.find("sample 2"), std::string::npos) << det.err;
+    EXPECT_NE(det.err.find(c.says), std::string::npos) << det.err;
+    EXPECT_FALSE(fs::exists(root + "/obs"));
+  }
 }
 
 TEST(TargetsCli, TargetFlagOverridesTheManifestAndIntrinsicsTakeAnyTarget) {
@@ -216,6 +270,8 @@ TEST(TargetsCli, BadTargetDescriptionsAreUsageErrors) {
       {{"--target", "circles-asym:4x11"}, "--target: target 'circles-asym:4x11': circles-asym takes 2 or 3 fields"},
       {{"--target", "charuco:DICT_5X5_100:8x11:0.03:0.04"}, "marker size must be positive and smaller than the square"},
       {{"--target", "dots:4x11:0.02"}, "unknown type 'dots'"},
+      {{"--target", "circles:700x5:0.03"}, "more than 500 a side"},
+      {{"--target", "charuco:DICT_5X5_100:8x11:30:22"}, "looks like mm given as m"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.says);

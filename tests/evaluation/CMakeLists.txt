@@ -17,4 +17,6 @@ handeye_add_test(NAME evaluation/convention_check TIER fast SOURCES convention_c
 handeye_add_test(NAME evaluation/target_image_vs_pose TIER statistical SOURCES target_image_vs_pose_test.cpp
                  DEPS handeye::evaluation handeye::solvers handeye::sim)
 handeye_add_test(NAME evaluation/target_geometry TIER fast SOURCES target_geometry_test.cpp
-                 DEPS handeye::evaluation)
+                 DEPS handeye::evaluation
+                 STATISTICAL TargetGeometry.NoisyConsistentRecordingsAgreeAtTheRateTheThresholdAllows
+                             TargetGeometry.StructuredLightDisagreementIsReportedEveryTime)

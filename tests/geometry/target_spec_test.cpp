@@ -60,6 +60,13 @@ TEST(TargetSpec, MalformedOrImpossibleTargetsAreNamed) {
   EXPECT_NE(ParseError("apriltag:tag16h5:6x6:0.04:0.01").find("ids 0..35 are not all in tag16h5"), std::string::npos);
   EXPECT_NE(ParseError("apriltag:tag99h1:0.04").find("unknown AprilTag family"), std::string::npos);
   EXPECT_NE(ParseError("").find("empty"), std::string::npos);
+  // Bounded: a grid no printed target has, a length in the wrong unit.
+  EXPECT_NE(ParseError("circles:99999x7:0.03").find("more than 500 a side"), std::string::npos);
+  EXPECT_NE(ParseError("chessboard:9x99999:0.025").find("more than 500 a side"), std::string::npos);
+  EXPECT_NE(ParseError("circles-asym:4x11:20").find("looks like mm given as m"), std::string::npos);
+  EXPECT_NE(ParseError("apriltag:tag36h11:0.00004").find("looks like m given as mm"), std::string::npos);
+  EXPECT_NE(ParseError("apriltag:tag36h11:2x2:0.04:3").find("looks like mm given as m"), std::string::npos);
+  EXPECT_NE(ParseError("circles:7x5:1e300").find("larger than any printed target"), std::string::npos);
 }
 
 TEST(TargetSpec, ChessboardIsTheBoardSpec) {

@@ -52,13 +52,15 @@ DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions
     in.poses = ObservationsFromDetection(dataset, det);
     if (options.harris) in.poses->target_source = "images, Harris corners";
     if (need_points) {
-      if (point_files) in.points = FixedPointsFromFiles(dataset);
-      else if (det.has_depth) in.points = FixedPointsFromDetection(dataset, det);
-      if (!point_files && det.has_depth) {
+      if (point_files) {
+        in.points = FixedPointsFromFiles(dataset);
+      } else if (det.has_depth) {
+        in.points = FixedPointsFromDetection(dataset, det);
         const TargetGeometryReport g = CompareTargetGeometry(det);
         in.target_geometry = (g.Disagrees() ? "warning: " : "") + g.summary;
+      } else {
+        in.points = FixedPointsFromTargetPoses(*in.poses, dataset.Target());
       }
-      else in.points = FixedPointsFromTargetPoses(*in.poses, dataset.Target());
     }
   } else {
     const bool any_target = std::any_of(dataset.samples.begin(), dataset.samples.end(),
@@ -161,6 +163,8 @@ DatasetComparison CompareOnDataset(const io::Dataset& dataset,
   c.samples = static_cast<int>(dataset.samples.size());
   c.inputs_summary = in.summary;
   c.notes = dataset.notes;
+  // Image against depth (fixed points from depth): in the report before any method's result.
+  if (!in.target_geometry.empty()) c.notes.push_back(in.target_geometry);
   c.truth = dataset.truth;
 
   // Seed 000 Table 2: true points and test samples (DIR/test when it exists).

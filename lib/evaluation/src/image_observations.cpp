@@ -182,10 +182,9 @@ DatasetDetection DetectDataset(const io::Dataset& dataset, const ImageDetectionO
     double scale = 0;
     for (const std::string& path : d.depth_paths) {
       cv::Mat f = ReadImageFile(path, d.id);
-      const double frame_scale = DepthFrameScale(f, path, d.id, dataset.dir, out);
-      if (scale != 0 && frame_scale != scale)
-        throw io::IoError(path, d.id, "depth frames of one sample mix 16-bit and float images");
-      scale = frame_scale;
+      scale = DepthFrameScale(f, path, d.id, dataset.dir, out);
+      if (!frames.empty() && f.type() != frames.front().type())
+        throw io::IoError(path, d.id, "depth frames of one sample mix 16-bit images, float depth maps and XYZ images");
       if (f.cols != image.cols || f.rows != image.rows)
         throw io::IoError(path, d.id,
                           "depth image is " + SizeText(f.cols, f.rows) + ", the colour image " + d.image_path +

@@ -64,6 +64,31 @@ bool Fail(std::string* why, const std::string& text) {
 
 bool PositiveLength(double v) { return std::isfinite(v) && v > 0.0; }
 
+// No printed target has more than this many points, squares or tags a side (io::kMaxBoardSide is
+// the chessboard's): a larger grid is a typing error, and its point arrays would not fit in memory.
+constexpr int kMaxSide = 500;
+// Printed targets have squares, spacings and tags of 0.5 mm to 0.5 m, the chessboard square's
+// bounds (io/plausibility.h): outside them a length was given in the wrong unit.
+constexpr double kMinPitchM = 0.0005, kMaxPitchM = 0.5;
+
+// The bounds every type shares: grid sides and the pitch's unit.
+bool WithinBounds(const TargetSpec& t, std::string* why) {
+  const std::string name = ToString(t.type);
+  if (t.cols > kMaxSide || t.rows > kMaxSide)
+    return Fail(why, name + " grid " + std::to_string(t.cols) + "x" + std::to_string(t.rows) + " has more than " +
+                         std::to_string(kMaxSide) + " a side: no printed target has");
+  if (PositiveLength(t.pitch_m) && t.pitch_m > kMaxPitchM)
+    return Fail(why, name + " length " + Len(t.pitch_m) + " m is larger than any printed target (0.5 m): it looks like mm given "
+                         "as m (write e.g. 25mm or 0.025)");
+  if (PositiveLength(t.pitch_m) && t.pitch_m < kMinPitchM)
+    return Fail(why, name + " length " + Len(t.pitch_m) + " m is smaller than any printed target (0.5 mm): it looks like m "
+                         "given as mm");
+  if (std::isfinite(t.size_m) && t.size_m > kMaxPitchM)
+    return Fail(why, name + " length " + Len(t.size_m) + " m is larger than any printed target (0.5 m): it looks like mm given "
+                         "as m");
+  return true;
+}
+
 std::vector<std::string> Split(const std::string& text, char sep) {
   std::vector<std::string> parts;
   std::string part;
@@ -126,6 +151,7 @@ BoardSpec TargetSpec::AsBoard() const { return BoardSpec{cols, rows, pitch_m}; }
 
 bool TargetSpec::IsValid(std::string* why) const {
   const std::string name = ToString(type);
+  if (!WithinBounds(*this, why)) return false;
   switch (type) {
     case TargetType::kChessboard:
       return AsBoard().IsValid(why);
