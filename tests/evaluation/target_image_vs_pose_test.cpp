@@ -153,7 +153,7 @@ void RunScenario(const Scenario& sc, std::uint64_t seed) {
     for (std::size_t v = 0; v < views.size(); ++v) {
       const detection::CornerDetection det = Detect(views[v], target, o.camera, sc.noise_dn, rng);
       ASSERT_TRUE(det.found) << "view " << v << " (" << ids[v].size() << " points noise-free): " << det.reason;
-      ASSERT_GE(det.point_ids.size(), 6u) << "view " << v;
+      ASSERT_GE(det.point_ids.size(), std::min<std::size_t>(6, static_cast<std::size_t>(target.PointCount()))) << "view " << v;
       // A partial view's corners at the image edge come and go with the noise: the pose level
       // replays each trial's corners (trial_ids), so both levels solve the same problems.
       trial_ids[static_cast<std::size_t>(t)].push_back(det.point_ids);
@@ -250,6 +250,11 @@ TEST(TargetImageVsPose, CharucoPartialViewsPark) {
 TEST(TargetImageVsPose, AprilTagGridPark) {
   // 4x3 tag36h11 tags of 40 mm, 12 mm apart (0.196 x 0.144 m): 48 corners per view.
   RunScenario({"apriltag:tag36h11:4x3:0.04:0.012", 8.0, 90, 18, std::nullopt, 0, 0}, 34);
+}
+
+TEST(TargetImageVsPose, SingleAprilTagPark) {
+  // One 100 mm tag36h11 tag (12.5 mm code cells, 12-19 px at 0.4-0.6 m): its 4 corners per view.
+  RunScenario({"apriltag:tag36h11:0.1", 8.0, 90, 18, std::nullopt, 0, 0}, 35);
 }
 
 }  // namespace
