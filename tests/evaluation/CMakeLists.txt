@@ -20,3 +20,7 @@ handeye_add_test(NAME evaluation/target_geometry TIER fast SOURCES target_geomet
                  DEPS handeye::evaluation
                  STATISTICAL TargetGeometry.NoisyConsistentRecordingsAgreeAtTheRateTheThresholdAllows
                              TargetGeometry.StructuredLightDisagreementIsReportedEveryTime)
+handeye_add_test(NAME evaluation/planner_monte_carlo TIER statistical SOURCES planner_monte_carlo_test.cpp
+                 DEPS handeye::evaluation handeye::solvers handeye::sim)
+handeye_add_test(NAME evaluation/planner TIER fast SOURCES planner_test.cpp
+                 DEPS handeye::evaluation handeye::solvers handeye::sim)
