@@ -5,8 +5,8 @@
 // pose level draws iid Gaussian pixel noise of each view's measured sigma on the true
 // projections of the same points, the same PnP and solver, M trials. The RMS errors of X must
 // agree within 20 % (image_vs_pose_stats.h: the standard error of the ratio is asserted below 8 %,
-// so the bound is 2.5 standard errors), and the detector's noise-free bias must raise the expected
-// RMS by less than 10 %. ChArUco views are partial by design (part of the board outside the image):
+// so the bound is 2.5 standard errors), and the detector's bias (the mean error of each point over
+// the K trials) must raise the expected RMS by less than 10 %. ChArUco views are partial by design (part of the board outside the image):
 // both levels use exactly the corners each view saw.
 #include <gtest/gtest.h>
 
@@ -122,11 +122,9 @@ void RunScenario(const Scenario& sc, std::uint64_t seed) {
     v.radiance = sim::RenderTargetRadiance(test::Crop(o.camera, v.roi), target, v.cam_from_target, image);
     views.push_back(std::move(v));
   }
-  // Noise-free detections: the ids each view shows, and the bias that every trial shares.
+  // Noise-free detections: the ids each view shows (the bias is measured on the noisy trials below).
   std::vector<std::vector<int>> ids(views.size());
   std::vector<std::vector<Eigen::Vector2d>> truth_px(views.size()), bias(views.size());
-  double ss_bias = 0;
-  long n_bias = 0;
   for (std::size_t v = 0; v < views.size(); ++v) {
     const detection::CornerDetection det = Detect(views[v], target, o.camera, 0.0, rng);
     ASSERT_TRUE(det.found) << "view " << v << ": " << det.reason;
@@ -134,20 +132,19 @@ void RunScenario(const Scenario& sc, std::uint64_t seed) {
     ASSERT_TRUE(est.ok) << "view " << v << ": " << est.reason;
     const std::vector<Eigen::Vector2d>& px = detection::PointPixels(det, est);  // circles: corrected
     ids[v] = det.point_ids;
-    for (std::size_t k = 0; k < px.size(); ++k) {
+    for (std::size_t k = 0; k < px.size(); ++k)
       truth_px[v].push_back(o.camera.Project(views[v].cam_from_target * target.Point(ids[v][k])));
-      bias[v].push_back(px[k] - truth_px[v][k]);
-      ss_bias += bias[v].back().squaredNorm();
-      n_bias += 2;
-    }
+    bias[v].assign(px.size(), Eigen::Vector2d::Zero());
   }
   int partial = 0;
   for (const std::vector<int>& v : ids) partial += static_cast<int>(v.size()) < target.PointCount() ? 1 : 0;
   ::testing::Test::RecordProperty("partial_views", std::to_string(partial));
   EXPECT_GE(partial, sc.min_partial_views);
   XErrors img;
-  test::ViewNoise pixel(views.size());
   std::vector<std::vector<std::vector<int>>> trial_ids(static_cast<std::size_t>(kImageTrials));
+  // Each trial's error of every point the noise-free detection saw, by view and point.
+  std::vector<std::vector<std::vector<Eigen::Vector2d>>> errors(views.size());
+  for (std::size_t v = 0; v < views.size(); ++v) errors[v].resize(ids[v].size());
   for (int t = 0; t < kImageTrials; ++t) {
     std::vector<PoseSample> samples;
     for (std::size_t v = 0; v < views.size(); ++v) {
@@ -159,14 +156,13 @@ void RunScenario(const Scenario& sc, std::uint64_t seed) {
       trial_ids[static_cast<std::size_t>(t)].push_back(det.point_ids);
       const detection::TargetPoseEstimate est = detection::EstimateTargetPose(det.corners_px, det.point_ids, target, o.camera);
       ASSERT_TRUE(est.ok) << "view " << v << " (" << det.point_ids.size() << " points): " << est.reason;
-      // The noise: each point (as the pose used it) against its noise-free detection (the bias is
-      // the same in every trial and is weighed separately below).
+      // Each point as the pose used it, against its true projection: the detector's bias and noise.
       const std::vector<Eigen::Vector2d>& px = detection::PointPixels(det, est);
       for (std::size_t k = 0; k < px.size(); ++k) {
         const auto it = std::find(ids[v].begin(), ids[v].end(), det.point_ids[k]);
         if (it == ids[v].end()) continue;
         const std::size_t j = static_cast<std::size_t>(it - ids[v].begin());
-        pixel.Add(v, (px[k] - truth_px[v][j] - bias[v][j]).squaredNorm(), 2);
+        errors[v][j].push_back(px[k] - truth_px[v][j]);
       }
       samples.push_back({scene.samples[v].id, scene.samples[v].base_from_flange, est.cam_from_target});
     }
@@ -174,9 +170,31 @@ void RunScenario(const Scenario& sc, std::uint64_t seed) {
     ASSERT_TRUE(r.usable()) << r.message;
     img.Add(r.flange_from_cam, scene.flange_from_cam);
   }
+  // The detector's bias: the mean error of each point over the trials. Not the error of one
+  // noise-free detection: an 8-bit image without noise carries its own rounding (0.006 px RMS on
+  // the symmetric circle grid, 0.4 of the noise), which the sensor noise dithers away. The noise:
+  // the scatter about that mean (m trials of a point leave 2 (m - 1) degrees of freedom). The
+  // mean's own noise, sigma / sqrt(m), adds about 1 / K to the squared inflation (1 % at K = 90).
+  test::ViewNoise pixel(views.size());
+  double ss_bias = 0;
+  long n_bias = 0;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    for (std::size_t j = 0; j < ids[v].size(); ++j) {
+      const std::vector<Eigen::Vector2d>& e = errors[v][j];
+      if (e.size() < 2) continue;
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      for (const Eigen::Vector2d& x : e) mean += x / static_cast<double>(e.size());
+      double ss = 0;
+      for (const Eigen::Vector2d& x : e) ss += (x - mean).squaredNorm();
+      pixel.Add(v, ss, 2 * (static_cast<long>(e.size()) - 1));
+      bias[v][j] = mean;
+      ss_bias += mean.squaredNorm();
+      n_bias += 2;
+    }
+  }
   ::testing::Test::RecordProperty("effective_pixel_sigma_px", std::to_string(pixel.Pooled()));
   ::testing::Test::RecordProperty("effective_pixel_sigma_px_views", std::to_string(pixel.Min()) + "-" + std::to_string(pixel.Max()));
-  ::testing::Test::RecordProperty("noise_free_rms_px", std::to_string(std::sqrt(ss_bias / static_cast<double>(n_bias))));
+  ::testing::Test::RecordProperty("bias_rms_px", std::to_string(std::sqrt(ss_bias / static_cast<double>(n_bias))));
 
   // Pose level: iid Gaussian noise of each view's effective sigma on the true projections of the
   // corners image trial t % K saw (the noise-free detection's for the bias alone).
@@ -223,7 +241,7 @@ void RunScenario(const Scenario& sc, std::uint64_t seed) {
     }
     EXPECT_NEAR(ratio, 1.0, test::AgreementBound(se)) << name << ": image level " << test::Rms(*a) << ", pose level "
                                                       << test::Rms(*b) << " (deg or mm)";
-    EXPECT_LT(inflation, 1.1) << name << ": the noise-free error of X is " << test::Rms(*c);
+    EXPECT_LT(inflation, 1.1) << name << ": the error of X from the bias alone is " << test::Rms(*c);
   }
 }
 

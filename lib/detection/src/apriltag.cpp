@@ -127,14 +127,26 @@ CornerDetection DetectAprilTags(const cv::Mat& image, const TargetSpec& target, 
     result.reason = std::string("AprilTag detection failed: ") + e.what();
     return result;
   }
-  // Keep the grid's tags, once each (a duplicate id is ambiguous: both copies are dropped).
+  // Keep the grid's tags, once each. The contour search may return one printed tag twice (nested
+  // candidate quads under sensor noise): the same id with every corner within a tenth of the
+  // tag's edge of the other's is one tag, kept once. Two copies elsewhere are ambiguous: both are
+  // dropped.
   const int n_tags = target.cols * target.rows;
   std::map<int, std::size_t> index;
   std::vector<int> duplicates;
+  auto same_tag = [&](std::size_t a, std::size_t b) {
+    double edge = 0, gap = 0;
+    for (std::size_t c = 0; c < 4; ++c) {
+      edge = std::max(edge, static_cast<double>(cv::norm(tags[a][c] - tags[a][(c + 1) % 4])));
+      gap = std::max(gap, static_cast<double>(cv::norm(tags[a][c] - tags[b][c])));
+    }
+    return gap < 0.1 * edge;
+  };
   for (std::size_t i = 0; i < tag_ids.size(); ++i) {
     const int k = tag_ids[i] - target.first_id;
     if (k < 0 || k >= n_tags) continue;
-    if (!index.emplace(k, i).second) duplicates.push_back(k);
+    const auto [at, fresh] = index.emplace(k, i);
+    if (!fresh && !same_tag(at->second, i)) duplicates.push_back(k);
   }
   for (int k : duplicates) index.erase(k);
   if (options.subpix_window_px > 0 && !index.empty()) {

@@ -3,9 +3,66 @@
 #include <algorithm>
 #include <numeric>
 #include <opencv2/aruco/charuco.hpp>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace handeye::detection {
+namespace {
+
+// Drops the corners that their neighbourhood on the board contradicts: for each corner, a
+// homography (RANSAC) from the board positions of the other corners within two squares to their
+// pixels predicts it; a corner farther than a quarter of a square (in the image) from its
+// prediction is not where its id says. Local, so lens distortion (smooth across a few squares)
+// is no outlier; robust, so one wrong marker's corners do not hide each other. A corner with
+// fewer than 6 such neighbours, or with neighbours on one line, is kept as found. Returns the number dropped.
+int DropInconsistentCorners(const TargetSpec& target, std::vector<cv::Point2f>* corners, std::vector<int>* ids) {
+  const int n = static_cast<int>(ids->size()), row = target.cols - 1;
+  if (n < 7) return 0;
+  std::vector<double> steps;  // image distance of grid neighbours
+  std::vector<int> at(static_cast<std::size_t>(target.PointCount()), -1);
+  for (int k = 0; k < n; ++k) at[static_cast<std::size_t>((*ids)[static_cast<std::size_t>(k)])] = k;
+  for (int k = 0; k < n; ++k) {
+    const int id = (*ids)[static_cast<std::size_t>(k)];
+    if (id % row + 1 < row && at[static_cast<std::size_t>(id + 1)] >= 0)
+      steps.push_back(cv::norm((*corners)[static_cast<std::size_t>(k)] - (*corners)[static_cast<std::size_t>(at[static_cast<std::size_t>(id + 1)])]));
+  }
+  if (steps.size() < 3) return 0;
+  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+  const double limit = 0.25 * steps[steps.size() / 2];
+  std::vector<bool> keep(static_cast<std::size_t>(n), true);
+  for (int k = 0; k < n; ++k) {
+    const int id = (*ids)[static_cast<std::size_t>(k)];
+    std::vector<cv::Point2f> board, image;
+    for (int j = 0; j < n; ++j) {
+      const int other = (*ids)[static_cast<std::size_t>(j)];
+      if (j == k || std::abs(other % row - id % row) > 2 || std::abs(other / row - id / row) > 2) continue;
+      board.emplace_back(static_cast<float>(other % row), static_cast<float>(other / row));
+      image.push_back((*corners)[static_cast<std::size_t>(j)]);
+    }
+    const auto [xmin, xmax] = std::minmax_element(board.begin(), board.end(), [](auto& a, auto& b) { return a.x < b.x; });
+    const auto [ymin, ymax] = std::minmax_element(board.begin(), board.end(), [](auto& a, auto& b) { return a.y < b.y; });
+    if (board.size() < 6 || xmax->x - xmin->x < 1 || ymax->y - ymin->y < 1) continue;  // none on a line
+    const cv::Mat h = cv::findHomography(board, image, cv::RANSAC, limit);
+    if (h.empty()) continue;
+    std::vector<cv::Point2f> predicted;
+    cv::perspectiveTransform(std::vector<cv::Point2f>{cv::Point2f(static_cast<float>(id % row), static_cast<float>(id / row))},
+                             predicted, h);
+    if (cv::norm(predicted[0] - (*corners)[static_cast<std::size_t>(k)]) > limit) keep[static_cast<std::size_t>(k)] = false;
+  }
+  std::vector<cv::Point2f> kept_corners;
+  std::vector<int> kept_ids;
+  for (int k = 0; k < n; ++k) {
+    if (!keep[static_cast<std::size_t>(k)]) continue;
+    kept_corners.push_back((*corners)[static_cast<std::size_t>(k)]);
+    kept_ids.push_back((*ids)[static_cast<std::size_t>(k)]);
+  }
+  const int dropped = n - static_cast<int>(kept_ids.size());
+  *corners = std::move(kept_corners);
+  *ids = std::move(kept_ids);
+  return dropped;
+}
+
+}  // namespace
 
 CornerDetection DetectCharuco(const cv::Mat& image, const TargetSpec& target, const DetectorOptions& options) {
   CornerDetection result;
@@ -59,10 +116,16 @@ CornerDetection DetectCharuco(const cv::Mat& image, const TargetSpec& target, co
                      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, std::max(1, options.subpix_max_iterations),
                                       options.subpix_epsilon_px));
   }
+  // Ids out of range are reported below; the check needs valid ones.
+  int dropped = 0;
+  if (std::all_of(ids.begin(), ids.end(), [&](int id) { return id >= 0 && id < target.PointCount(); }))
+    dropped = DropInconsistentCorners(target, &corners, &ids);
   const int needed = std::max(4, options.min_charuco_corners);
   if (static_cast<int>(ids.size()) < needed) {
     result.reason = "only " + std::to_string(ids.size()) + " ChArUco corners of the " + target.ToText() + " board found (" +
-                    std::to_string(marker_ids.size()) + " markers), need " + std::to_string(needed);
+                    std::to_string(marker_ids.size()) + " markers" +
+                    (dropped ? ", " + std::to_string(dropped) + " dropped as out of place" : std::string()) + "), need " +
+                    std::to_string(needed);
     return result;
   }
   std::vector<std::size_t> order(ids.size());
