@@ -6,6 +6,8 @@ add_library(handeye_cli STATIC
   cli/src/methods.cpp cli/src/intrinsics.cpp cli/src/evaluate.cpp
   cli/src/tcp.cpp cli/src/grid.cpp cli/src/detect.cpp cli/src/output.cpp cli/src/output_marker.cpp)
 add_library(handeye::cli ALIAS handeye_cli)
+# Position-independent: the Python module (a shared object) links it too.
+set_target_properties(handeye_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_sources(handeye_cli PRIVATE cli/src/compare.cpp cli/src/check.cpp cli/src/export.cpp
                    cli/src/plan_next.cpp)
 target_include_directories(handeye_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/include)

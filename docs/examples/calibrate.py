@@ -11,6 +11,9 @@ import handeye
 ds = handeye.load_dataset(sys.argv[1] if len(sys.argv) > 1 else "datasets/sim-eye-in-hand")
 print(f"{ds.dir}: {ds.setup}, {len(ds.ids)} samples with a target pose")
 
+# The convention check of `handeye check`: does the data fit the declared robot pose reading?
+print("convention check:", handeye.check(ds)["verdict"])
+
 # The loaded dataset, as `handeye calibrate --method reprojection` (images) or closed-loop would:
 # any method of handeye.methods().
 r = handeye.calibrate(ds, "park")

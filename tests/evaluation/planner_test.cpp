@@ -12,6 +12,7 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 
 #include "handeye/sim/corners.h"
@@ -143,6 +144,28 @@ TEST_P(PlannerSetups, PosesAreInTheWorkspaceWithTheBoardInView) {
     }
     EXPECT_GE(p.min_margin_px, 10.0);
   }
+}
+
+// The local search around each choice only replaces it by a pose that scores better: the first
+// pose (the same pool and the same start for both) leaves a lower A-criterion, the sum of the
+// variances relative to the current ones, than the pool's best alone.
+TEST_P(PlannerSetups, RefinementLowersTheCriterionOfTheFirstPose) {
+  std::mt19937_64 rng(test::TestSeed());
+  const Recording s = MakeRecording(GetParam(), 6, true, rng);
+  PlanOptions o;
+  o.next = 1;
+  o.refine = 0;
+  const PlanResult pool = PlanNextPoses(s.model, s.stations, s.reachable, o);
+  o.refine = 150;
+  const PlanResult refined = PlanNextPoses(s.model, s.stations, s.reachable, o);
+  ASSERT_EQ(pool.poses.size(), 1u);
+  ASSERT_EQ(refined.poses.size(), 1u);
+  auto criterion = [&](const PlanSigma& a) {
+    return std::pow(a.rotation_deg / pool.now.rotation_deg, 2) + std::pow(a.translation_m / pool.now.translation_m, 2);
+  };
+  EXPECT_LT(criterion(refined.poses[0].after), criterion(pool.poses[0].after) * (1.0 - 1e-3));
+  std::cout << "first pose, A-criterion relative to now: pool " << criterion(pool.poses[0].after) << ", refined "
+            << criterion(refined.poses[0].after) << "\n";
 }
 
 TEST_P(PlannerSetups, PredictedSigmaIsTheModelAtTheStationsPlusThePlannedOnes) {

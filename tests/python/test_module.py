@@ -1,10 +1,13 @@
 """The Python module `handeye` (tools/python, docs/PYTHON.md) against the command: on both bundled
 datasets every method gives, from the loaded dataset and (target-pose methods) from the numpy
 arrays, exactly the numbers `handeye calibrate --method M` writes to result.json (the module and
-the command run the same library calls; result.json's numbers read back to the same doubles); bad
-input raises handeye.Error with the message the command prints after "handeye calibrate: "."""
+the command run the same library calls; result.json's numbers read back to the same doubles); the
+convention check gives the record of `handeye check`'s check.json; bad input (a robot pose reading
+the data contradict among it) raises handeye.Error with the message the command prints after
+"handeye calibrate: "."""
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -122,6 +125,46 @@ def test_bad_input_raises_the_commands_message(tmp_path):
     assert issubclass(handeye.Error, ValueError)
 
 
+@pytest.mark.parametrize("setup", SETUPS)
+def test_check_equals_the_command(setup, tmp_path):
+    path = os.path.join(DATASETS, "sim-" + setup)
+    run = command("check", "--dataset", path, "--out", str(tmp_path / "check"))
+    assert run.returncode == 0, run.stderr
+    with open(tmp_path / "check" / "check.json") as f:
+        record = json.load(f)
+    record.pop("predicted_sigma")  # the planner's part of check.json, not the convention check
+    result = handeye.check(handeye.load_dataset(path))
+    assert result["verdict"] == "consistent"
+    assert result == record
+
+
+def inconsistent_dataset(tmp_path):
+    # The bundled recording with its robot poses declared inverted: the check contradicts it.
+    path = tmp_path / "inverted"
+    shutil.copytree(os.path.join(DATASETS, "sim-eye-in-hand"), path, ignore=shutil.ignore_patterns("expected"))
+    with open(path / "dataset.yaml", "a") as f:
+        f.write("robot_poses:\n  direction: flange_from_base\n")
+    return str(path)
+
+
+def test_a_contradicted_reading_raises_the_commands_message(tmp_path):
+    path = inconsistent_dataset(tmp_path)
+    expected = stderr_message(["calibrate", "--dataset", path, "--method", "park", "--out", str(tmp_path / "o")])
+    assert "stopped before solving" in expected
+    ds = handeye.load_dataset(path)
+    with pytest.raises(handeye.Error) as e:
+        handeye.calibrate(ds, "park")
+    # The command's message, with its --no-check spelled as the module's argument.
+    # (stderr_message strips the line end the table ends with)
+    assert str(e.value).strip() == expected.replace("--no-check", "check=False")
+    assert handeye.check(ds)["verdict"] == "inconsistent"
+    # As --no-check: the contradicted reading is solved as declared.
+    run = command("calibrate", "--dataset", path, "--method", "park", "--no-check", "--out", str(tmp_path / "n"))
+    assert run.returncode == 0, run.stderr
+    with open(tmp_path / "n" / "park" / "result.json") as f:
+        assert_same(handeye.calibrate(ds, "park", check=False), json.load(f), "eye-in-hand")
+
+
 def test_bad_arrays_raise_naming_the_sample():
     ds = handeye.load_dataset(os.path.join(DATASETS, "sim-eye-in-hand"))
     robot, target = ds.robot_poses.copy(), ds.target_poses.copy()
@@ -151,4 +194,5 @@ def test_example_script_runs():
     run = subprocess.run([sys.executable, example, os.path.join(DATASETS, "sim-eye-in-hand")],
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
+    assert "convention check: consistent" in run.stdout
     assert "handeye.Error: robot_poses has 3 poses and target_poses" in run.stdout

@@ -14,7 +14,9 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 pybind11_add_module(handeye_python MODULE handeye_module.cpp python_arrays.cpp)
 set_target_properties(handeye_python PROPERTIES OUTPUT_NAME handeye
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-target_link_libraries(handeye_python PRIVATE handeye::evaluation)
+# The tool library, for the convention check exactly as the commands run it (tools/cli/src/check.h).
+target_link_libraries(handeye_python PRIVATE handeye::cli)
+target_include_directories(handeye_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../cli/src)
 target_compile_definitions(handeye_python PRIVATE HANDEYE_VERSION="${PROJECT_VERSION}")
 handeye_set_warnings(handeye_python)
 install(TARGETS handeye_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)

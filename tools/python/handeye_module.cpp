@@ -20,6 +20,8 @@
 #include "handeye/io/dataset.h"
 #include "handeye/io/error.h"
 #include "handeye/solvers/registry.h"
+#include "check.h"  // tools/cli/src: the convention check as the command runs it
+#include "common.h"
 #include "python_arrays.h"
 
 namespace py = pybind11;
@@ -51,6 +53,15 @@ SolverOptions CalibrateOptions(Setup setup, const std::optional<CameraIntrinsics
   o.setup = setup;
   if (camera && camera->fx_px > 0.0) o.fixed_point->focal_px = camera->fx_px;
   return o;
+}
+
+// The convention check of `handeye check` on a loaded dataset.
+cli::CheckOutcome ConventionCheck(const PyDataset& d) { return cli::RunConventionCheck(d.dataset, d.inputs); }
+
+// As `handeye calibrate` before it solves: a declared robot pose reading the data contradict
+// raises, with the command's message (its --no-check is check=False here).
+void StopIfInconsistent(const PyDataset& d) {
+  cli::StopIfInconsistent(ConventionCheck(d), d.dataset, "calibrate", "check=False");
 }
 
 PyResult Run(const MethodInfo& m, const evaluation::DatasetInputs& inputs, const SolverOptions& options) {
@@ -161,6 +172,8 @@ PYBIND11_MODULE(handeye, m) {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
       error(e.what());
+    } catch (const cli::InputError& e) {
+      error(e.what());
     } catch (const io::IoError& e) {
       error(e.what());
     } catch (const std::invalid_argument& e) {
@@ -177,11 +190,19 @@ PYBIND11_MODULE(handeye, m) {
   m.def("load_dataset", &LoadDataset, py::arg("dir"), py::arg("setup") = py::none(), py::arg("board") = py::none(),
         py::arg("square_m") = py::none(), py::arg("from_images") = false,
         "Reads a dataset as `handeye calibrate --dataset DIR` does (board 'COLSxROWS', square in metres)");
-  m.def("calibrate", [](const PyDataset& d, const std::string& method) {
+  m.def("calibrate", [](const PyDataset& d, const std::string& method, bool check) {
+    const MethodInfo& info = MethodByName(method);
+    if (check) StopIfInconsistent(d);
     const evaluation::DatasetInputs& in = d.inputs;
     const std::optional<CameraIntrinsics> camera = in.poses && in.poses->camera ? in.poses->camera : d.dataset.camera;
-    return Run(MethodByName(method), in, CalibrateOptions(d.dataset.setup, camera));
-  }, py::arg("dataset"), py::arg("method"), "Calibrates a loaded dataset as `handeye calibrate --method METHOD`");
+    return Run(info, in, CalibrateOptions(d.dataset.setup, camera));
+  }, py::arg("dataset"), py::arg("method"), py::arg("check") = true,
+     "Calibrates a loaded dataset as `handeye calibrate --method METHOD` (check=False: as --no-check)");
+  m.def("check", [](const PyDataset& d) {
+    const std::string text = cli::ConventionCheckJson(ConventionCheck(d), d.dataset).dump();
+    return py::module_::import("json").attr("loads")(text);
+  }, py::arg("dataset"),
+     "The convention and pairing check of `handeye check`: the record check.json holds (without predicted_sigma), as a dict");
   m.def("calibrate", [](const py::array_t<double>& robot_poses, const py::array_t<double>& target_poses,
                         const std::string& method, const std::string& setup, const std::optional<std::vector<std::string>>& ids) {
     evaluation::DatasetInputs in = PoseInputs(robot_poses, target_poses, ids);

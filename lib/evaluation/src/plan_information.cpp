@@ -255,20 +255,17 @@ void Greedy::Add(const StationInfo& s) {
   covariance_ = 0.5 * (covariance_ + covariance_.transpose());
 }
 
-int Greedy::AddBest(const std::vector<StationInfo>& candidates, std::vector<bool>* taken) {
+int Greedy::BestOf(const std::vector<StationInfo>& candidates, const std::vector<bool>& taken) const {
   int best = -1;
   double best_score = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < candidates.size(); ++k) {
-    if ((*taken)[k]) continue;
+    if (taken[k]) continue;
     const double score = Score(candidates[k]);
     if (best < 0 || score < best_score) {
       best_score = score;
       best = static_cast<int>(k);
     }
   }
-  if (best < 0) return best;
-  (*taken)[static_cast<std::size_t>(best)] = true;
-  Add(candidates[static_cast<std::size_t>(best)]);
   return best;
 }
 

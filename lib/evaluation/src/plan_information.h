@@ -67,8 +67,8 @@ class Greedy {
   Greedy(const Information& information, const std::vector<StationInfo>& recorded, const GreedyWeights& weights);
   double Score(const StationInfo& station) const;  // the criterion with it added (lower is better)
   void Add(const StationInfo& station);
-  // The best candidate not yet taken (-1 when every one is taken), then adds it.
-  int AddBest(const std::vector<StationInfo>& candidates, std::vector<bool>* taken);
+  // The best candidate not yet taken (-1 when every one is taken), without adding it.
+  int BestOf(const std::vector<StationInfo>& candidates, const std::vector<bool>& taken) const;
   PlanSigma Sigma() const;
 
  private:

@@ -105,6 +105,23 @@ Pose WorldFromCam(const Pose& base_from_flange, const Pose& hand_from_cam, Setup
   return (setup == Setup::kEyeInHand ? base_from_flange : base_from_flange.inverse()) * hand_from_cam;
 }
 
+Pose FlangeForCam(const Pose& world_from_cam, const Pose& hand_from_cam, Setup setup) {
+  const Pose world_from_hand = world_from_cam * hand_from_cam.inverse();
+  return setup == Setup::kEyeInHand ? world_from_hand : world_from_hand.inverse();
+}
+
+Pose NearbyPose(const Pose& base_from_flange, const Pose& hand_from_cam, Setup setup, const Eigen::Vector3d& centre,
+                double angle_rad, double step_m, std::mt19937_64& rng) {
+  const Pose cam = WorldFromCam(base_from_flange, hand_from_cam, setup);
+  const Eigen::Matrix3d turn = SmallRotation(rng, angle_rad);
+  Pose moved = Pose::Identity();
+  moved.linear() = ProjectToSO3(turn * cam.linear() * ExpSO3(Eigen::Vector3d(0, 0, Uniform(rng, -angle_rad, angle_rad))));
+  moved.translation() = centre + turn * (cam.translation() - centre);
+  Pose t = FlangeForCam(moved, hand_from_cam, setup);
+  for (int a = 0; a < 3; ++a) t.translation()[a] += Uniform(rng, -step_m, step_m);
+  return t;
+}
+
 PositionRegion PositionRegion::Hull(const std::vector<Eigen::Vector3d>& points, double flat_m) {
   PositionRegion r;
   r.flat_m_ = flat_m;

@@ -108,5 +108,14 @@ CandidateDraws DrawCandidates(const PositionRegion& region, const OrientationRan
 
 // The camera pose in the world frame for a robot pose: WorldFromHand(T) * X.
 Pose WorldFromCam(const Pose& base_from_flange, const Pose& hand_from_cam, Setup setup);
+// The robot pose that puts the camera at `world_from_cam` (the inverse of WorldFromCam).
+Pose FlangeForCam(const Pose& world_from_cam, const Pose& hand_from_cam, Setup setup);
+
+// A robot pose near `base_from_flange`, for the local search around a chosen candidate: the camera
+// turned about `centre` (the target's centroid) by up to `angle_rad` about a random axis, so that
+// the target stays near where it was in the image, rolled about its optical axis by up to
+// `angle_rad`, and the flange moved by up to `step_m` per axis. Callers check workspace and view.
+Pose NearbyPose(const Pose& base_from_flange, const Pose& hand_from_cam, Setup setup, const Eigen::Vector3d& centre,
+                double angle_rad, double step_m, std::mt19937_64& rng);
 
 }  // namespace handeye::evaluation::plan

@@ -55,6 +55,40 @@ plan::GreedyWeights WeightsOf(const PlanOptions& o, const PlanSigma& now) {
   return w;
 }
 
+// The local search around a chosen candidate (PlanOptions::refine).
+struct Refinement {
+  const plan::Information& info;
+  const plan::PositionRegion& region;
+  const plan::OrientationRange& range;
+  const plan::ViewModel& view;
+  const PlanModel& model;
+  const PlanOptions& options;
+
+  // The best of `start` and the checked poses tried near it, with its information in `station`.
+  plan::Candidate Improve(const plan::Greedy& greedy, const plan::Candidate& start, plan::StationInfo* station,
+                          std::mt19937_64& rng) const {
+    plan::Candidate best = start;
+    double best_score = greedy.Score(*station);
+    for (int i = 0; i < options.refine; ++i) {
+      // The step shrinks linearly to a tenth of its start over the tries.
+      const double scale = 1.0 - 0.9 * i / std::max(options.refine, 1);
+      const Pose t = plan::NearbyPose(best.base_from_flange, model.hand_from_cam, model.setup, view.centroid(),
+                                      scale * options.refine_angle_deg / kDegPerRad, scale * 0.1 * view.extent_m(), rng);
+      if (!region.Contains(t.translation()) || !range.Contains(t.linear())) continue;
+      const plan::ViewCheck check = view.Check(plan::WorldFromCam(t, model.hand_from_cam, model.setup));
+      if (!check.ok) continue;
+      plan::StationInfo s = info.Station(t, {});
+      const double score = greedy.Score(s);
+      if (score < best_score) {
+        best_score = score;
+        best = {t, check};
+        *station = std::move(s);
+      }
+    }
+    return best;
+  }
+};
+
 }  // namespace
 
 const char* ToString(PlanOptions::Criterion c) {
@@ -98,6 +132,8 @@ bool PlanOptions::IsValid(std::string* why) const {
   if (next < 0) os << "next must be >= 0, got " << next;
   else if (candidates < 1) os << "candidates must be >= 1, got " << candidates;
   else if (max_draws < candidates) os << "max_draws must be >= candidates";
+  else if (refine < 0) os << "refine must be >= 0, got " << refine;
+  else if (!(refine_angle_deg > 0.0) || !std::isfinite(refine_angle_deg)) os << "refine_angle_deg must be finite and > 0";
   else if (!(border_px >= 0.0) || !std::isfinite(border_px)) os << "border_px must be finite and >= 0";
   else if (tolerance_rotation_deg && !(*tolerance_rotation_deg > 0.0)) os << "the rotation tolerance must be > 0";
   else if (tolerance_translation_m && !(*tolerance_translation_m > 0.0)) os << "the translation tolerance must be > 0";
@@ -167,20 +203,28 @@ PlanResult PlanNextPoses(const PlanModel& model, const std::vector<PlanStation>&
   std::vector<int> random_order(factors.size());
   for (std::size_t k = 0; k < factors.size(); ++k) random_order[k] = static_cast<int>(k);
   std::shuffle(random_order.begin(), random_order.end(), rng);
+  const Refinement refinement{info, region, range, view, model, options};
   for (int k = 0; k < steps; ++k) {
     int best = -1;
+    plan::Candidate c;
     if (options.criterion == PlanOptions::Criterion::kRandom) {
       if (k < static_cast<int>(random_order.size())) {
         best = random_order[static_cast<std::size_t>(k)];
         taken[static_cast<std::size_t>(best)] = true;
         greedy.Add(factors[static_cast<std::size_t>(best)]);
+        c = draws.candidates[static_cast<std::size_t>(best)];
       }
     } else {
-      best = greedy.AddBest(factors, &taken);
+      best = greedy.BestOf(factors, taken);
+      if (best >= 0) {
+        taken[static_cast<std::size_t>(best)] = true;
+        plan::StationInfo station = factors[static_cast<std::size_t>(best)];
+        c = refinement.Improve(greedy, draws.candidates[static_cast<std::size_t>(best)], &station, rng);
+        greedy.Add(station);
+      }
     }
     if (best < 0) break;
     const PlanSigma after = greedy.Sigma();
-    const plan::Candidate& c = draws.candidates[static_cast<std::size_t>(best)];
     result.poses.push_back({c.base_from_flange, after, c.view.distance_m, c.view.tilt_deg, c.view.min_margin_px});
     if (tolerance && !result.poses_to_meet_tolerance) {
       result.tolerance_path.push_back(after);

@@ -446,6 +446,7 @@ nlohmann::json PlanJson(const io::Dataset& dataset, const PlanOnData& s, const e
                       {"view", plan.view},
                       {"candidates", plan.candidates},
                       {"draws", plan.draws},
+                      {"refine", {{"tries", po.refine}, {"angle_deg", po.refine_angle_deg}}},
                       {"robot_reading", dataset.robot_reading.Describe()},
                       {"poses", std::move(poses)},
                       {"tolerance", std::move(tolerance)},

@@ -82,6 +82,13 @@ struct PlanOptions {
   // Candidate poses kept after the workspace and view checks, and the draws tried to find them.
   int candidates = 2000;
   int max_draws = 400000;
+  // After each greedy choice, this many poses near the chosen one (the camera turned about the
+  // target's centroid and rolled, the flange moved; plan_space.h NearbyPose), with the step
+  // shrinking from `refine_angle_deg` / a tenth of the target's size; a nearby pose that passes
+  // the workspace and view checks and scores better replaces the choice. 0: the pool only. The
+  // random criterion is never refined (it is the pool's baseline).
+  int refine = 150;
+  double refine_angle_deg = 10.0;
   // Flange positions: inside the convex hull of the recorded ones, or inside this box.
   std::optional<PositionBox> box;
   // Every target point must project this far inside the image (when the intrinsics are known).
