@@ -3,7 +3,8 @@
 // per corner coordinate, the robot off its reported pose by 0.03 deg and 0.3 mm per axis), is
 // calibrated by `reprojection` (the default: robot pose noise estimated), and 6 more stations are
 // added, three ways, then the 12 are calibrated again:
-//   planned      the planner's poses (its default, A-optimal; and D-optimal) from the 6-station
+//   planned      the planner's poses (its default, A-optimal, each choice refined by the local
+//                search; and D-optimal) from the 6-station
 //                result (the workspace of the 6 recorded poses, the target in view), recorded at
 //                the true mount;
 //   random pool  6 poses drawn uniformly from the planner's own checked candidates (same workspace,
@@ -198,16 +199,20 @@ void Check(const SetupStudy& s) {
   // At 200 trials the RMS of a 3-dof error has a relative standard error of 1/sqrt(1200) = 2.9 %;
   // fewer trials (sanitizers) widen every band by 3 times the growth of that error.
   const double slack = test::ExtraSlack(s.planned.n, kFullTrials, 3);
-  // Rotation: at most 0.75x the RMS of random poses from the same workspace. Translation: below
-  // the random poses' RMS by more than 3 standard errors of the ratio (sqrt(2) x 2.9 %: 0.877 at
-  // 200 trials). The 0.75x target holds for translation eye-to-hand (0.74x A-optimal, 0.71x
-  // D-optimal), not eye-in-hand (0.80x, 0.78x): docs/PLANNING.md quotes both tables.
+  // D-optimal: rotation and translation each at most 0.75x the RMS of random poses from the same
+  // workspace. A-optimal (the default): rotation at most 0.75x; translation below the random
+  // poses' RMS by more than 3 standard errors of the ratio (sqrt(2) x 2.9 %: 0.877 at 200 trials),
+  // since eye-in-hand it is at 0.751x (docs/PLANNING.md quotes both tables).
   const double beats_random = 1.0 - 3.0 * std::sqrt(2.0) * test::RmsRelativeSe(kFullTrials, 3);
   EXPECT_LE(s.planned.Rot() / s.random_pool.Rot(), 0.75 + slack);
   EXPECT_LE(s.planned.TransMm() / s.random_pool.TransMm(), beats_random + slack);
-  // The predicted 1-sigma after the additions within 25 % of the empirical RMS.
+  EXPECT_LE(s.planned_d.Rot() / s.random_pool.Rot(), 0.75 + slack);
+  EXPECT_LE(s.planned_d.TransMm() / s.random_pool.TransMm(), 0.75 + slack);
+  // The predicted 1-sigma after the additions within 25 % of the empirical RMS, for both criteria.
   EXPECT_NEAR(s.predicted.Rot() / s.planned.Rot(), 1.0, 0.25 + slack);
   EXPECT_NEAR(s.predicted.TransMm() / s.planned.TransMm(), 1.0, 0.25 + slack);
+  EXPECT_NEAR(s.predicted_d.Rot() / s.planned_d.Rot(), 1.0, 0.25 + slack);
+  EXPECT_NEAR(s.predicted_d.TransMm() / s.planned_d.TransMm(), 1.0, 0.25 + slack);
   EXPECT_EQ(s.failed, 0);
   EXPECT_LE(s.lost_planned, s.planned.n / 20);
 }
