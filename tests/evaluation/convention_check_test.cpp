@@ -148,6 +148,29 @@ TEST(ConventionCheck, RotationsAboutOneAxisAreAmbiguousAndSaySo) {
   EXPECT_FALSE(r.cannot_tell.empty());
 }
 
+// Beyond max_pairs pairs the invariants use an even subsample of them and the fit at most
+// max_fit_samples samples, so a long recording costs what a short one does: 600 samples (179700
+// pairs) are told apart like 12, the declared reading and a wrong one alike.
+TEST(ConventionCheck, ManySamplesAreCheckedOnSubsamples) {
+  const sim::Scene scene = Scene(handeye::Setup::kEyeInHand, 600, test::TestSeed() + 5);
+  const PoseReading truth = KukaReading();
+  const ConventionCheckOptions opt;
+  const ConventionCheckResult r = CheckConventions(SimulatedCheckInput(scene, truth, 4, truth, false, 0));
+  EXPECT_EQ(r.samples, 600);
+  EXPECT_EQ(r.verdict, CheckVerdict::kConsistent) << r.message;
+  ASSERT_TRUE(r.best());
+  EXPECT_EQ(r.best()->robot, truth);
+  EXPECT_EQ(r.best()->pairs, opt.max_pairs);
+  EXPECT_TRUE(r.best()->fitted);
+  EXPECT_EQ(r.excitation.pairs, opt.max_pairs);
+  PoseReading wrong = truth;
+  wrong.translation_scale_to_m = 1.0;  // mm declared as m
+  const ConventionCheckResult w = CheckConventions(SimulatedCheckInput(scene, truth, 4, wrong, false, 0));
+  EXPECT_EQ(w.verdict, CheckVerdict::kInconsistent) << w.message;
+  ASSERT_TRUE(w.best());
+  EXPECT_EQ(w.best()->robot, truth);
+}
+
 TEST(ConventionCheck, TooFewSamplesIsNotCheckable) {
   const sim::Scene scene = Scene(handeye::Setup::kEyeInHand, 8, test::TestSeed());
   ConventionCheckInput in = SimulatedCheckInput(scene, KukaReading(), 4, KukaReading(), false, 0);

@@ -35,6 +35,33 @@ TEST(WriteFileAtomic, ReplacesContentAndLeavesNoTemporary) {
   EXPECT_EQ(CountEntries(dir), 1);
 }
 
+// Below a DeferredSync folder files are written as always (whole, no temporary left) and Sync()
+// flushes them; a folder whose name merely starts like the deferred one is written as always too.
+TEST(DeferredSync, FilesBelowTheFolderAreWrittenWholeAndFlushed) {
+  const std::string dir = ScratchDir("deferred_sync");
+  fs::create_directories(dir + "/staged/sub");
+  fs::create_directories(dir + "/staged-other");
+  {
+    DeferredSync deferred(dir + "/staged/");
+    WriteFileAtomic(dir + "/staged/a.yaml", "a\n");
+    WriteFileAtomic(dir + "/staged/sub/b.yaml", "b\n");
+    WriteFileAtomic(dir + "/staged-other/c.yaml", "c\n");
+    deferred.Sync();
+  }
+  EXPECT_EQ(ReadText(dir + "/staged/a.yaml"), "a\n");
+  EXPECT_EQ(ReadText(dir + "/staged/sub/b.yaml"), "b\n");
+  EXPECT_EQ(ReadText(dir + "/staged-other/c.yaml"), "c\n");
+  EXPECT_EQ(CountEntries(dir + "/staged"), 2);
+  EXPECT_EQ(CountEntries(dir + "/staged/sub"), 1);
+}
+
+TEST(DeferredSync, SyncOfAMissingFolderNamesIt) {
+  const std::string dir = ScratchDir("deferred_sync_missing");
+  const DeferredSync deferred(dir + "/gone");
+  const IoError e = CatchIoError([&] { deferred.Sync(); });
+  EXPECT_TRUE(MessageNames(e, "gone", "", "No such file or directory"));
+}
+
 TEST(WriteFileAtomic, MissingFolderIsAnErrorAndCreatesNothing) {
   const std::string dir = ScratchDir("atomic_missing_folder");
   const std::string path = dir + "/no_such_folder/result.yaml";

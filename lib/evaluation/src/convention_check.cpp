@@ -64,16 +64,63 @@ PoseReading Canonical(PoseReading r) {
   return r;
 }
 
-// Pairs (i, j), i < j, of the positions in `usable`, at most `max_pairs` (an even subsample).
+// Pairs (i, j), i < j, of the positions in `usable`, in lexicographic order: all of them up to
+// `max_pairs`, else the even subsample pair[floor(k * total / max_pairs)], k < max_pairs. Made
+// without listing every pair, so the cost is O(max_pairs + usable) at any number of samples.
 std::vector<std::pair<std::size_t, std::size_t>> PairsOf(const std::vector<std::size_t>& usable, int max_pairs) {
-  std::vector<std::pair<std::size_t, std::size_t>> all;
-  for (std::size_t a = 0; a < usable.size(); ++a)
-    for (std::size_t b = a + 1; b < usable.size(); ++b) all.emplace_back(usable[a], usable[b]);
-  if (static_cast<int>(all.size()) <= max_pairs) return all;
-  std::vector<std::pair<std::size_t, std::size_t>> some;
-  const double step = static_cast<double>(all.size()) / max_pairs;
-  for (int k = 0; k < max_pairs; ++k) some.push_back(all[static_cast<std::size_t>(k * step)]);
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  const std::size_t m = usable.size();
+  if (m < 2 || max_pairs <= 0) return out;
+  const std::size_t total = m * (m - 1) / 2;
+  const bool every = total <= static_cast<std::size_t>(max_pairs);
+  const std::size_t count = every ? total : static_cast<std::size_t>(max_pairs);
+  const double step = static_cast<double>(total) / max_pairs;
+  out.reserve(count);
+  std::size_t a = 0, row_start = 0;  // row_start: the linear index of the pair (a, a + 1)
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t idx = every ? k : static_cast<std::size_t>(static_cast<double>(k) * step);
+    while (idx >= row_start + (m - 1 - a)) {
+      row_start += m - 1 - a;
+      ++a;
+    }
+    out.emplace_back(usable[a], usable[a + 1 + (idx - row_start)]);
+  }
+  return out;
+}
+
+// At most `count` of `all`, evenly spread (all of them when there are no more).
+std::vector<PoseSample> EvenSubsample(std::vector<PoseSample> all, int count) {
+  if (count <= 0 || all.size() <= static_cast<std::size_t>(count)) return all;
+  std::vector<PoseSample> some;
+  const double step = static_cast<double>(all.size()) / count;
+  for (int k = 0; k < count; ++k) some.push_back(std::move(all[static_cast<std::size_t>(k * step)]));
   return some;
+}
+
+// The pairs of one pairing shift (robot sample i with the target pose of sample i + shift), with
+// the camera motion screw of each.
+struct ShiftPairs {
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  std::vector<Screw> cam;
+};
+
+ShiftPairs PairsOfShift(const std::vector<std::optional<Pose>>& cams, int shift, int max_pairs, double min_rad,
+                        double max_rad) {
+  const std::size_t n = cams.size();
+  std::vector<std::size_t> usable;
+  for (std::size_t p = 0; p < n; ++p) {
+    const long q = static_cast<long>(p) + shift;
+    if (q >= 0 && q < static_cast<long>(n) && cams[static_cast<std::size_t>(q)]) usable.push_back(p);
+  }
+  ShiftPairs sp;
+  sp.pairs = PairsOf(usable, max_pairs);
+  sp.cam.reserve(sp.pairs.size());
+  for (const auto& [i, j] : sp.pairs) {
+    const Pose& a = *cams[static_cast<std::size_t>(static_cast<long>(i) + shift)];
+    const Pose& b = *cams[static_cast<std::size_t>(static_cast<long>(j) + shift)];
+    sp.cam.push_back(ScrewOf(a * b.inverse(), min_rad, max_rad));
+  }
+  return sp;
 }
 
 // Stage 1 of one rotation reading, translation unit and shift.
@@ -169,18 +216,17 @@ std::vector<PoseReading> CandidateReadings(const PoseReading& declared_in) {
   return out;
 }
 
-Excitation MeasureExcitation(const std::vector<std::optional<Pose>>& cams, Setup setup) {
+Excitation MeasureExcitation(const std::vector<std::optional<Pose>>& cams, Setup setup, int max_pairs) {
   Excitation e;
   Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
   std::vector<double> angles;
-  for (std::size_t i = 0; i < cams.size(); ++i) {
-    if (!cams[i]) continue;
-    for (std::size_t j = i + 1; j < cams.size(); ++j) {
-      if (!cams[j]) continue;
-      const Eigen::Vector3d w = LogSO3((*cams[i] * cams[j]->inverse()).linear());
-      s += w * w.transpose();
-      angles.push_back(w.norm() / kDeg);
-    }
+  std::vector<std::size_t> with_pose;
+  for (std::size_t i = 0; i < cams.size(); ++i)
+    if (cams[i]) with_pose.push_back(i);
+  for (const auto& [i, j] : PairsOf(with_pose, max_pairs)) {
+    const Eigen::Vector3d w = LogSO3((*cams[i] * cams[j]->inverse()).linear());
+    s += w * w.transpose();
+    angles.push_back(w.norm() / kDeg);
   }
   e.pairs = static_cast<int>(angles.size());
   if (e.pairs == 0) {
@@ -233,18 +279,18 @@ ConventionCheckResult CheckConventions(const ConventionCheckInput& in, const Con
   std::vector<std::optional<Pose>> cams(n);
   for (std::size_t p = 0; p < n; ++p) cams[p] = in.samples[p].cam_from_target;
   for (const auto& c : cams) result.samples += c ? 1 : 0;
-  result.excitation = MeasureExcitation(cams, in.setup);
+  result.excitation = MeasureExcitation(cams, in.setup, opt.max_pairs);
   if (result.samples < 3) {
     result.verdict = CheckVerdict::kNotCheckable;
     result.message = std::to_string(result.samples) + " samples with a target pose: the check needs at least 3";
     return result;
   }
   const double min_rad = opt.min_pitch_angle_deg * kDeg, max_rad = opt.max_pitch_angle_deg * kDeg;
-  // Camera motion screws, per pair of positions.
-  std::vector<std::vector<Screw>> cam_screw(n, std::vector<Screw>(n));
-  for (std::size_t a = 0; a < n; ++a)
-    for (std::size_t b = 0; b < n; ++b)
-      if (a != b && cams[a] && cams[b]) cam_screw[a][b] = ScrewOf(*cams[a] * cams[b]->inverse(), min_rad, max_rad);
+  // The pairs of each pairing shift, with their camera motion screws.
+  std::vector<ShiftPairs> shifts;
+  for (int shift = -opt.max_shift; shift <= opt.max_shift; ++shift)
+    shifts.push_back(PairsOfShift(cams, shift, opt.max_pairs, min_rad, max_rad));
+  auto pairs_of = [&](int shift) -> const ShiftPairs& { return shifts[static_cast<std::size_t>(shift + opt.max_shift)]; };
 
   const std::vector<PoseReading> readings = CandidateReadings(in.declared);
   const PoseReading declared = Canonical(in.declared);
@@ -277,27 +323,19 @@ ConventionCheckResult CheckConventions(const ConventionCheckInput& in, const Con
   std::vector<Entry> entries;
   for (std::size_t ri = 0; ri < rotations.size(); ++ri) {
     const RotationCandidate& rc = rotations[ri];
-    // Robot motion screws in the file's translation unit (the pitch scales with it; the angle and
-    // the direction do not change either invariant).
-    std::vector<std::vector<Screw>> robot_screw;
-    if (rc.readable) {
-      robot_screw.assign(n, std::vector<Screw>(n));
-      for (std::size_t a = 0; a < n; ++a)
-        for (std::size_t b = a + 1; b < n; ++b) robot_screw[a][b] = ScrewOf(rc.poses[a].inverse() * rc.poses[b], min_rad, max_rad);
-    }
     for (int shift = -opt.max_shift; shift <= opt.max_shift; ++shift) {
-      std::vector<std::size_t> usable;
-      for (std::size_t p = 0; p < n; ++p) {
-        const long q = static_cast<long>(p) + shift;
-        if (q >= 0 && q < static_cast<long>(n) && cams[static_cast<std::size_t>(q)]) usable.push_back(p);
-      }
-      const auto pairs = PairsOf(usable, opt.max_pairs);
+      const ShiftPairs& sp = pairs_of(shift);
+      // Robot motion screws in the file's translation unit (the pitch scales with it; the angle
+      // and the direction do not change either invariant).
+      std::vector<Screw> robot;
+      if (rc.readable)
+        for (const auto& [i, j] : sp.pairs) robot.push_back(ScrewOf(rc.poses[i].inverse() * rc.poses[j], min_rad, max_rad));
       for (double scale : {1.0, 1e-3}) {
         Stage1 s1;
         if (rc.readable) {
-          for (const auto& [i, j] : pairs) {
-            const Screw& a = robot_screw[i][j];
-            const Screw& b = cam_screw[static_cast<std::size_t>(static_cast<long>(i) + shift)][static_cast<std::size_t>(static_cast<long>(j) + shift)];
+          for (std::size_t k = 0; k < sp.pairs.size(); ++k) {
+            const Screw& a = robot[k];
+            const Screw& b = sp.cam[k];
             s1.angle_res.push_back(std::abs(a.angle - b.angle));
             if (a.pitch_ok && b.pitch_ok) s1.pitch_res.push_back(std::abs(scale * a.pitch - b.pitch));
           }
@@ -373,6 +411,7 @@ ConventionCheckResult CheckConventions(const ConventionCheckInput& in, const Con
       if (c.robot.inverted) t = t.inverse();
       samples.push_back({in.samples[p].id, t, *cams[static_cast<std::size_t>(q)]});
     }
+    samples = EvenSubsample(std::move(samples), opt.max_fit_samples);
     SolverOptions so;
     so.setup = in.setup;
     so.motion_pairs->pairs = MotionPairs::kAll;
@@ -417,14 +456,11 @@ ConventionCheckResult CheckConventions(const ConventionCheckInput& in, const Con
     for (const RotationCandidate& r : rotations)
       if (r.reading == RotationPart(c.robot)) rc = &r;
     int good = 0;
-    std::vector<std::size_t> usable;
-    for (std::size_t p = 0; p < n; ++p) {
-      const long q = static_cast<long>(p) + c.shift;
-      if (q >= 0 && q < static_cast<long>(n) && cams[static_cast<std::size_t>(q)]) usable.push_back(p);
-    }
-    for (const auto& [i, j] : PairsOf(usable, opt.max_pairs)) {
+    const ShiftPairs& sp = pairs_of(c.shift);
+    for (std::size_t k = 0; k < sp.pairs.size(); ++k) {
+      const auto& [i, j] = sp.pairs[k];
       const Screw a = ScrewOf(rc->poses[i].inverse() * rc->poses[j], min_rad, max_rad);
-      const Screw& b = cam_screw[static_cast<std::size_t>(static_cast<long>(i) + c.shift)][static_cast<std::size_t>(static_cast<long>(j) + c.shift)];
+      const Screw& b = sp.cam[k];
       bool ok = std::abs(a.angle - b.angle) <= opt.pair_sigma * a_sigma;
       if (a.pitch_ok && b.pitch_ok) ok = ok && std::abs(c.robot.translation_scale_to_m * a.pitch - b.pitch) <= opt.pair_sigma * p_sigma;
       good += ok;

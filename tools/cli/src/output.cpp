@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "common.h"
+#include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
 #include "handeye/io/input_file.h"
 #include "output_marker.h"
@@ -248,6 +249,18 @@ void RunInputs::AddResultFolder(const std::string& path, const std::string& what
   entries_.push_back({path, what, true, true});
 }
 
+namespace {
+
+// Makes the rename of `path` durable. Best effort: some file systems refuse fsync on a folder.
+void SyncParent(const std::string& path) {
+  const int fd = ::open(fs::path(path).parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
 void CheckFolderOutput(const OutputFlags& flags, const RunInputs& inputs) { CheckOutput(flags, inputs, false); }
 void CheckFileOutput(const OutputFlags& flags, const RunInputs& inputs) { CheckOutput(flags, inputs, true); }
 
@@ -262,6 +275,7 @@ OutputFolder::OutputFolder(const OutputFlags& flags, const RunInputs& inputs) : 
   fs::remove_all(staged_, ec);
   fs::create_directory(staged_, ec);
   if (ec) throw InputError("--out " + flags_.out + ": cannot create " + staged_ + ": " + ec.message());
+  deferred_ = std::make_unique<io::DeferredSync>(staged_);
 }
 
 OutputFolder::~OutputFolder() {
@@ -274,9 +288,15 @@ OutputFolder::~OutputFolder() {
 void OutputFolder::Commit() {
   marker::WriteMarker(staged_, marker::ListFolder(staged_), flags_.command);
   CheckOutput(flags_, inputs_, false);  // the folder may have changed while the run worked
+  try {
+    deferred_->Sync();
+  } catch (const io::IoError& e) {
+    throw InputError("--out " + flags_.out + ": " + e.what());
+  }
   const std::string out = "--out " + flags_.out;
   if (::renameat2(AT_FDCWD, staged_.c_str(), AT_FDCWD, final_.c_str(), RENAME_EXCHANGE) == 0) {
     committed_ = true;  // staged_ now holds the earlier content
+    SyncParent(final_);
     std::error_code ec;
     fs::remove_all(staged_, ec);
     return;
@@ -287,6 +307,7 @@ void OutputFolder::Commit() {
     if (::rename(staged_.c_str(), final_.c_str()) != 0)
       throw InputError(out + ": cannot put the results in place: " + std::strerror(errno));
     committed_ = true;
+    SyncParent(final_);
     return;
   }
   if (err != EINVAL && err != ENOSYS && err != ENOTSUP)
@@ -301,6 +322,7 @@ void OutputFolder::Commit() {
     throw InputError(out + ": cannot write it: " + std::strerror(e2));
   }
   committed_ = true;
+  SyncParent(final_);
   fs::remove_all(old, ec);
 }
 

@@ -24,12 +24,15 @@
 //     where a file is to go, a file with other hard links, and a device or FIFO are never
 //     replaced, --force or not.
 // A violation is an InputError (exit 2) naming --out, what it would have touched and why; nothing
-// is written. Folders are staged beside the target and swapped in by one rename at Commit();
-// files are written atomically (io::WriteFileAtomic).
+// is written. Folders are staged beside the target, flushed to disk once (io::DeferredSync) and
+// swapped in by one rename at Commit(); files are written atomically (io::WriteFileAtomic).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "handeye/io/file_util.h"
 
 namespace CLI {
 class App;
@@ -97,6 +100,7 @@ class OutputFolder {
   RunInputs inputs_;
   std::string final_;
   std::string staged_;
+  std::unique_ptr<io::DeferredSync> deferred_;  // the staged files are flushed once, in Commit()
   bool committed_ = false;
 };
 

@@ -60,6 +60,9 @@ struct ConventionCheckOptions {
   int max_shift = 2;
   // Pairs used by the invariants: every pair up to this many, else an even subsample.
   int max_pairs = 3000;
+  // The fit of X (stage 2, all pairs) uses every sample up to this many, else an even subsample of
+  // this many: its residual is a median, which a few hundred samples measure well.
+  int max_fit_samples = 500;
   // The pitch test uses pairs whose rotation is in [min, max]: below, the screw axis (and so the
   // pitch) is dominated by noise; near 180 deg its sign is arbitrary.
   double min_pitch_angle_deg = 10.0;
@@ -148,7 +151,9 @@ std::vector<PoseReading> CandidateReadings(const PoseReading& declared);
 
 ConventionCheckResult CheckConventions(const ConventionCheckInput& input, const ConventionCheckOptions& options = {});
 
-// The excitation of the camera motions of `cam_from_target` (unpaired entries skipped).
-Excitation MeasureExcitation(const std::vector<std::optional<Pose>>& cam_from_target, Setup setup);
+// The excitation of the camera motions of `cam_from_target` (unpaired entries skipped), over every
+// pair of them up to `max_pairs` pairs, else over an even subsample of that many.
+Excitation MeasureExcitation(const std::vector<std::optional<Pose>>& cam_from_target, Setup setup,
+                             int max_pairs = ConventionCheckOptions().max_pairs);
 
 }  // namespace handeye::evaluation
