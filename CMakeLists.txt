@@ -23,6 +23,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(VISP 3 REQUIRED COMPONENTS core vision)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Boost.Math, header-only
 
 add_subdirectory(lib)
 if(HANDEYE_BUILD_TOOLS)

@@ -12,6 +12,7 @@ packages=(
   libyaml-cpp-dev      # YAML pose files, manifests, truth files (precise parse errors)
   nlohmann-json3-dev   # result.json
   libcli11-dev         # command-line parsing
+  libboost-math-dev    # chi-square quantiles (Boost.Math, header-only)
   libgtest-dev libgmock-dev googletest  # unit tests through ctest
   gnuplot-nox          # the comparison report's plots (SVG terminal)
   chromium chromium-driver  # the report's browser test (headless screenshot)

@@ -6,4 +6,4 @@ handeye_add_library(NAME solvers
           src/shared_error.cpp src/point_uncertainty.cpp src/yang2025.cpp src/closed_loop_diagnostics.cpp
           src/closed_loop.cpp src/point_screening.cpp src/corner_problem.cpp src/robot_noise.cpp
   PUBLIC_DEPS handeye::geometry
-  PRIVATE_DEPS ${OpenCV_LIBS} ${VISP_LIBRARIES})
+  PRIVATE_DEPS ${OpenCV_LIBS} ${VISP_LIBRARIES} Boost::headers)

@@ -280,11 +280,13 @@ TEST(ClosedLoop, ErrorScalesWithNoise) {
   RecordProperty("translation_ratio", std::to_string(err[1][1] / err[0][1]));
 }
 
+// Reference values: the root of the regularised upper incomplete gamma Q(dof/2, x/2) = p at 30
+// digits (mpmath 1.3, gammainc(dof / 2, x / 2, inf, regularized=True) - p, findroot).
 TEST(FixedPointMath, ChiSquareQuantileMatchesTables) {
-  EXPECT_NEAR(ChiSquareQuantile(3, 1e-3), 16.266, 1e-3);
-  EXPECT_NEAR(ChiSquareQuantile(1, 0.05), 3.841, 1e-3);
-  EXPECT_NEAR(ChiSquareQuantile(10, 0.01), 23.209, 1e-3);
-  EXPECT_NEAR(ChiSquareQuantile(264, 1e-3), 342.0, 2.0);  // Wilson-Hilferty
+  EXPECT_NEAR(ChiSquareQuantile(3, 1e-3), 16.2662361962381, 1e-10);
+  EXPECT_NEAR(ChiSquareQuantile(1, 0.05), 3.84145882069413, 1e-10);
+  EXPECT_NEAR(ChiSquareQuantile(10, 0.01), 23.2092511589544, 1e-10);
+  EXPECT_NEAR(ChiSquareQuantile(264, 1e-3), 340.740137448158, 1e-9);
 }
 
 TEST(FixedPointMath, NoiseModelGrowsWithRangeSquared) {

@@ -106,7 +106,7 @@ class ClosedLoop {
   // outlying sample, re-admits removed samples that are no longer outlying, refits, until nothing
   // changes. With allow_removal false it only re-admits. False when a refit is degenerate.
   bool Screen(bool allow_removal);
-  SampleStatistics Measure(std::map<int, double>* threshold_cache) const;
+  SampleStatistics Measure() const;
   // The point-level statistics of every observation of the samples in the fit, into s->points.
   void MeasurePoints(const std::vector<std::vector<double>>& clean_stats,
                      SampleStatistics* s) const;
@@ -117,7 +117,7 @@ class ClosedLoop {
   // One screening iteration: records it in result_ and applies it; true when a sample or an
   // observation changed. Every observation is tested, then every sample on its observations the
   // point test does not flag; an iteration that removes a sample changes no observation.
-  bool ScreeningStep(bool allow_removal, std::map<int, double>* threshold_cache);
+  bool ScreeningStep(bool allow_removal);
   bool PointStep(const SampleStatistics& s, bool allow_removal, ScreeningIteration* record);
   // clean_: the input samples without the observations removed (point_in_).
   void UpdateClean();
@@ -177,7 +177,7 @@ bool ClosedLoop::Refit() {
   return true;
 }
 
-SampleStatistics ClosedLoop::Measure(std::map<int, double>* threshold_cache) const {
+SampleStatistics ClosedLoop::Measure() const {
   const std::size_t n = samples_.size();
   SampleStatistics s;
   s.stat.assign(n, 0.0);
@@ -204,15 +204,7 @@ SampleStatistics ClosedLoop::Measure(std::map<int, double>* threshold_cache) con
     // The level per sample is outlier_false_alarm over the sample's points: a false alarm costs
     // every point of the sample, so a good sample loses outlier_false_alarm good observations on
     // average whatever its size (one point: the level itself).
-    auto cached = threshold_cache->find(s.dof[i]);
-    if (cached == threshold_cache->end())
-      cached = threshold_cache
-                   ->emplace(s.dof[i], s.dof[i] > 0
-                                           ? ChiSquareQuantile(s.dof[i], fp_.outlier_false_alarm /
-                                                                             (s.dof[i] / 3))
-                                           : 0.0)
-                   .first;
-    s.threshold[i] = cached->second;
+    s.threshold[i] = s.dof[i] > 0 ? ChiSquareQuantile(s.dof[i], fp_.outlier_false_alarm / (s.dof[i] / 3)) : 0.0;
     if (in_[i] && s.dof[i] > 0) per_dof.push_back(s.stat[i] / s.dof[i]);
   }
   if (!per_dof.empty()) {
@@ -306,10 +298,10 @@ bool ClosedLoop::PointStep(const SampleStatistics& s, bool allow_removal,
   return true;
 }
 
-bool ClosedLoop::ScreeningStep(bool allow_removal, std::map<int, double>* threshold_cache) {
+bool ClosedLoop::ScreeningStep(bool allow_removal) {
   const std::size_t n = samples_.size();
   const std::size_t accepted = Accepted().size();
-  const SampleStatistics s = Measure(threshold_cache);
+  const SampleStatistics s = Measure();
   ScreeningIteration record;
   record.rule = ScreeningRule::kChiSquare;
   for (std::size_t i = 0; i < n; ++i) {
@@ -366,9 +358,8 @@ bool ClosedLoop::ScreeningStep(bool allow_removal, std::map<int, double>* thresh
 }
 
 bool ClosedLoop::Screen(bool allow_removal) {
-  std::map<int, double> threshold_cache;  // chi-square quantile by dof
   for (int it = 0; it < fp_.max_screening_iterations; ++it) {
-    if (!ScreeningStep(allow_removal, &threshold_cache)) break;
+    if (!ScreeningStep(allow_removal)) break;
     if (!Refit()) return false;
   }
   return true;

@@ -1,31 +1,14 @@
 #include "handeye/solvers/statistics.h"
 
 #include <algorithm>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 
 namespace handeye {
 
 double ChiSquareQuantile(int dof, double tail_probability) {
-  // Regularised lower incomplete gamma P(a, x) by its series (converges for every x > 0).
-  const double a = 0.5 * dof;
-  auto cdf = [a](double x) {
-    const double half = 0.5 * x;
-    if (half <= 0.0) return 0.0;
-    double term = 1.0 / a, sum = term;
-    for (int n = 1; n < 100000; ++n) {
-      term *= half / (a + n);
-      sum += term;
-      if (term < sum * 1e-16) break;
-    }
-    return std::exp(a * std::log(half) - half - std::lgamma(a)) * sum;
-  };
-  double lo = 0.0, hi = std::max(10.0, 4.0 * dof);
-  while (1.0 - cdf(hi) > tail_probability) hi *= 2.0;
-  for (int it = 0; it < 200; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (1.0 - cdf(mid) > tail_probability ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
+  const boost::math::chi_squared_distribution<double> chi2(dof);
+  return boost::math::quantile(boost::math::complement(chi2, tail_probability));
 }
 
 double Median(std::vector<double> v) {
