@@ -9,6 +9,7 @@
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
 #include "handeye/io/manifest.h"
+#include "handeye/io/text_scan.h"
 #include "handeye/io/truth.h"
 #include "handeye/test/datasets.h"
 
@@ -81,6 +82,21 @@ TEST(FuzzRegressions, OpenCvCameraYamlOnWhichOpenCvNeverReturns) {
   const std::string minimal = test::ScratchDir("fuzz_camera_yaml_hang") + "/intrinsics.yaml";
   WriteFileAtomic(minimal, "%YAML:1.0\n r: 3\n.5\n-");
   ExpectIoError(minimal, [](const std::string& p) { ReadOpenCvCameraYaml(p); }, "a second YAML document starts at line 3");
+}
+
+// fuzz_text_scan: a pattern of six placeholders (first line) against 200 digits (second line).
+// A backtracking match tries every split of the digits among the placeholders (billions here) and
+// never returned; the table match returns at once. The pattern's literal ".mfrankpose_rPe_" is
+// not in the name: no match.
+TEST(FuzzRegressions, NamePatternWithManyPlaceholders) {
+  const std::string text = ReadFileToString(Regression("name_pattern_backtracking.txt"));
+  const std::size_t nl = text.find('\n');
+  ASSERT_NE(nl, std::string::npos);
+  const NamePattern pattern(text.substr(0, nl));
+  std::string id, frame;
+  EXPECT_FALSE(pattern.Match(text.substr(nl + 1), &id, &frame));
+  EXPECT_EQ(id, "");
+  EXPECT_EQ(frame, "");
 }
 
 }  // namespace

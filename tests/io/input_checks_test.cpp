@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "handeye/io/error.h"
 #include "handeye/io/file_util.h"
@@ -182,6 +183,63 @@ TEST(TextScan, SampleFileNames) {
   const auto start = std::chrono::steady_clock::now();
   EXPECT_FALSE(adjacent.Match(std::string(250, '1') + ".pn", &id, &frame));
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+}
+
+// The reference: every split of the name among the parts, tried in the order of a greedy regex
+// (each placeholder its longest run of digits first). Exponential; for short names only.
+bool ReferenceMatch(const std::vector<std::pair<std::string, int>>& parts, std::size_t k, const std::string& rest,
+                    std::string* id, std::string* frame) {
+  if (k == parts.size()) return rest.empty();
+  const auto& [literal, slot] = parts[k];
+  if (slot == 0) return rest.compare(0, literal.size(), literal) == 0 && ReferenceMatch(parts, k + 1, rest.substr(literal.size()), id, frame);
+  std::size_t n = 0;
+  while (n < rest.size() && rest[n] >= '0' && rest[n] <= '9') ++n;
+  for (; n >= 1; --n) {
+    if (ReferenceMatch(parts, k + 1, rest.substr(n), id, frame)) {
+      *(slot == 1 ? id : frame) = rest.substr(0, n);
+      return true;
+    }
+  }
+  return false;
+}
+
+// Random patterns of up to 6 parts (literals from "_", "1", "a1"; {id}; {frame}) against random
+// names of digits, '_' and 'a': NamePattern matches exactly when the reference does, with the
+// same digits in each placeholder.
+TEST(TextScan, NamePatternAgreesWithTheGreedyReference) {
+  std::mt19937 rng(7);
+  const std::vector<std::string> literals = {"_", "1", "a1"};
+  int matched = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::vector<std::pair<std::string, int>> parts;
+    std::string pattern;
+    const int count = 1 + static_cast<int>(rng() % 6);
+    for (int k = 0; k < count; ++k) {
+      const int kind = static_cast<int>(rng() % 4);
+      if (kind == 0 || kind == 1) {
+        parts.push_back({"", kind + 1});
+        pattern += kind == 0 ? "{id}" : "{frame}";
+      } else {
+        const std::string& lit = literals[rng() % literals.size()];
+        if (!parts.empty() && parts.back().second == 0) parts.back().first += lit;
+        else parts.push_back({lit, 0});
+        pattern += lit;
+      }
+    }
+    std::string name;
+    const int len = static_cast<int>(rng() % 12);
+    for (int c = 0; c < len; ++c) name += "0123456789_a"[rng() % 12];
+    std::string id, frame, ref_id, ref_frame;
+    const bool got = NamePattern(pattern).Match(name, &id, &frame);
+    const bool want = ReferenceMatch(parts, 0, name, &ref_id, &ref_frame);
+    ASSERT_EQ(got, want) << pattern << " on " << name;
+    if (want) {
+      ++matched;
+      EXPECT_EQ(id, ref_id) << pattern << " on " << name;
+      EXPECT_EQ(frame, ref_frame) << pattern << " on " << name;
+    }
+  }
+  EXPECT_GT(matched, 500);  // the trials exercise matches, not only refusals
 }
 
 // A minimal valid 1x1 grey PNG (IHDR, IDAT, IEND with their CRCs).

@@ -149,27 +149,45 @@ NamePattern::NamePattern(const std::string& pattern) {
 bool NamePattern::Match(std::string_view name, std::string* id, std::string* frame) const {
   id->clear();
   frame->clear();
-  return MatchFrom(0, name, id, frame);
-}
-
-// Placeholders take the longest run of digits that lets the rest match (a greedy regex's
-// choice). The recursion is one level per part of the pattern (a handful), not per character.
-bool NamePattern::MatchFrom(std::size_t part, std::string_view rest, std::string* id, std::string* frame) const {
-  if (part == parts_.size()) return rest.empty();
-  const Part& p = parts_[part];
-  if (p.slot == 0) {
-    if (rest.substr(0, p.literal.size()) != p.literal) return false;
-    return MatchFrom(part + 1, rest.substr(p.literal.size()), id, frame);
-  }
-  std::size_t n = 0;
-  while (n < rest.size() && IsDigit(rest[n])) ++n;
-  for (; n >= 1; --n) {
-    if (MatchFrom(part + 1, rest.substr(n), id, frame)) {
-      *(p.slot == 1 ? id : frame) = std::string(rest.substr(0, n));
-      return true;
+  const std::size_t parts = parts_.size(), len = name.size();
+  // Every part takes at least one character: more parts than characters cannot match.
+  if (len > kMaxNameLength || parts > len) return false;
+  std::vector<std::size_t> digits(len + 1, 0);  // digits[p]: the run of digits starting at p
+  for (std::size_t p = len; p-- > 0;) digits[p] = IsDigit(name[p]) ? digits[p + 1] + 1 : 0;
+  // ok[k * (len + 1) + p]: parts k.. match name[p..].
+  std::vector<char> ok((parts + 1) * (len + 1), 0);
+  auto at = [&](std::size_t k, std::size_t p) -> char& { return ok[k * (len + 1) + p]; };
+  at(parts, len) = 1;
+  std::vector<std::size_t> next(len + 2);  // next[q]: the first q' >= q where parts k + 1.. match
+  for (std::size_t k = parts; k-- > 0;) {
+    const Part& part = parts_[k];
+    next[len + 1] = len + 1;
+    for (std::size_t q = len + 1; q-- > 0;) next[q] = at(k + 1, q) ? q : next[q + 1];
+    for (std::size_t p = 0; p <= len; ++p) {
+      if (part.slot == 0) {
+        const std::size_t n = part.literal.size();
+        at(k, p) = p + n <= len && name.compare(p, n, part.literal) == 0 && at(k + 1, p + n);
+      } else {
+        at(k, p) = p < len && next[p + 1] <= p + digits[p];
+      }
     }
   }
-  return false;
+  if (!at(0, 0)) return false;
+  // Each placeholder takes the longest run of digits that lets the rest match.
+  std::size_t p = 0;
+  for (std::size_t k = 0; k < parts; ++k) {
+    const Part& part = parts_[k];
+    if (part.slot == 0) {
+      p += part.literal.size();
+      continue;
+    }
+    std::size_t n = digits[p];
+    while (!at(k + 1, p + n)) --n;
+    std::string& value = *(part.slot == 1 ? id : frame);
+    if (value.empty()) value = std::string(name.substr(p, n));  // a repeated placeholder: the first
+    p += n;
+  }
+  return true;
 }
 
 }  // namespace handeye::io

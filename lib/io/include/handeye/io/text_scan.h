@@ -39,9 +39,14 @@ bool MatchNumberedWithExtension(std::string_view name, std::string_view prefix,
 // A file-name pattern of dataset.yaml `files:` ("img_{id}.png", "d{id}_{frame}.png"): literal
 // text with {id} and {frame} placeholders, each matching one or more digits. Match() returns
 // whether `name` matches, with the digits of each placeholder ("" for {frame} when the pattern
-// has none). Placeholders next to each other split the digits as a greedy regex would.
+// has none). Placeholders next to each other split the digits as a greedy regex would. The
+// match is a table over (part, position), without recursion: at most (parts + 1) x (name + 1)
+// entries and O(parts x name x digits) steps whatever the pattern, and names longer than
+// kMaxNameLength never match (dataset.yaml checks that a pattern has {id} once and {frame} at
+// most once; the class does not rely on it).
 class NamePattern {
  public:
+  static constexpr std::size_t kMaxNameLength = 4096;
   explicit NamePattern(const std::string& pattern);
   bool Match(std::string_view name, std::string* id, std::string* frame) const;
 
@@ -50,7 +55,6 @@ class NamePattern {
     std::string literal;  // empty for a placeholder
     int slot = 0;         // 1: {id}, 2: {frame}
   };
-  bool MatchFrom(std::size_t part, std::string_view rest, std::string* id, std::string* frame) const;
   std::vector<Part> parts_;
 };
 
