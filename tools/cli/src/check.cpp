@@ -182,7 +182,8 @@ nlohmann::json ConventionCheckJson(const CheckOutcome& c, const io::Dataset& ds)
 
 void StopIfInconsistent(const CheckOutcome& c, const io::Dataset& ds, const std::string& command, const std::string& override_flag) {
   if (!c.ran || c.result.verdict != evaluation::CheckVerdict::kInconsistent) return;
-  throw InputError("the robot poses are not what " + ds.robot_reading_source + " declares; " + command +
+  throw InputError("the robot poses do not fit their declared reading, " + ds.robot_reading.Describe() + " (" +
+                   ds.robot_reading_source + "); " + command +
                    " stopped before solving (" + override_flag + " skips the check):\n" + FormatConventionCheck(c, ds));
 }
 

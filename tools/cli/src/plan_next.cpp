@@ -242,7 +242,7 @@ void NextPlanArgs::Register(CLI::App* sub) {
       tolerance_option,
       sub->add_option("--dataset", data.dataset, "The recording so far (any layout of docs/FORMATS.md)"),
       sub->add_option("--setup", data.setup, "eye-in-hand | eye-to-hand (default: dataset.yaml)"),
-      sub->add_option("--criterion", criterion, "a (A-optimal, default) | d (D-optimal) | random (the baseline)"),
+      sub->add_option("--criterion", criterion, "d (D-optimal, the default) | a (A-optimal, the default with --tolerance) | random (the baseline)"),
       sub->add_option("--candidates", candidates, "Candidate poses that pass the checks, to choose from (default 2000)"),
       sub->add_option("--box", box, "Flange positions inside this box instead of the recorded convex hull: "
                                     "xmin,ymin,zmin,xmax,ymax,zmax (base frame; metres or with mm)"),
@@ -275,7 +275,9 @@ PlanFlags CheckPlanFlags(const NextPlanArgs& a, const std::string& method_name, 
   if (a.next == 0 && !f.tolerance) throw InputError("--next 0 plans nothing: give N > 0 or --tolerance");
   evaluation::PlanOptions& po = f.options;
   po.next = a.next;
-  if (!evaluation::ParseCriterion(a.criterion, &po.criterion))
+  // D needs no weighting of rotation against translation; with a tolerance, A weighs them by it.
+  const std::string criterion = !a.criterion.empty() ? a.criterion : f.tolerance ? "a" : "d";
+  if (!evaluation::ParseCriterion(criterion, &po.criterion))
     throw InputError("--criterion " + a.criterion + ": expected d, a or random");
   if (a.candidates < 1) throw InputError("--candidates must be >= 1");
   po.candidates = a.candidates;

@@ -65,7 +65,7 @@ struct NextPlanArgs {
   DatasetFlags data;
   int next = 0;
   std::string tolerance;
-  std::string criterion = "a";
+  std::string criterion;  // empty: d without --tolerance, a with it
   int candidates = evaluation::PlanOptions{}.candidates;
   std::string box;
   std::uint64_t seed = 1;

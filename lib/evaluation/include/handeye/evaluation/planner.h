@@ -75,9 +75,9 @@ struct PlanOptions {
   // when given, else the current 1-sigma: the sum of the relative variances. D: maximise the
   // determinant of the information of X (minimise the volume of its confidence ellipsoid). Random:
   // candidates drawn uniformly from the same checked pool (the baseline the design is measured
-  // against). A is the default, since with a tolerance it weighs the two errors as the user
-  // does; in the Monte Carlo of docs/PLANNING.md (no tolerance) A and D are within a few percent
-  // of each other, D a little lower.
+  // against). `handeye plan` uses D without a tolerance (it needs no weighting of rotation
+  // against translation, and in the Monte Carlo of docs/PLANNING.md it is at most 0.75x of random
+  // on every figure) and A with one (which weighs the two errors as the user does).
   Criterion criterion = Criterion::kA;
   // Candidate poses kept after the workspace and view checks, and the draws tried to find them.
   int candidates = 2000;
