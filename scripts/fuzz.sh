@@ -103,9 +103,10 @@ for t in "${targets[@]}"; do
     status=FAILED; failed=1
   fi
   end=$(date +%s)
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-fuzz/fuzz_$t.log" | grep -o '[0-9]*$' || echo "?")
-  cov=$(grep -oE '(#[0-9]+\s+DONE|INITED|pulse).*cov: [0-9]+' "build-fuzz/fuzz_$t.log" | tail -1 | grep -oE 'cov: [0-9]+' || echo "cov: ?")
-  ft=$(grep -oE 'ft: [0-9]+' "build-fuzz/fuzz_$t.log" | tail -1 || echo "ft: ?")
+  # -a: the log holds the fuzzer's dictionary, raw bytes that make grep call the file binary.
+  execs=$(grep -ao 'stat::number_of_executed_units: *[0-9]*' "build-fuzz/fuzz_$t.log" | grep -o '[0-9]*$' || echo "?")
+  cov=$(grep -aoE '(#[0-9]+\s+DONE|INITED|pulse).*cov: [0-9]+' "build-fuzz/fuzz_$t.log" | tail -1 | grep -oE 'cov: [0-9]+' || echo "cov: ?")
+  ft=$(grep -aoE 'ft: [0-9]+' "build-fuzz/fuzz_$t.log" | tail -1 || echo "ft: ?")
   echo "fuzz: $t $status: $execs execs in $((end - start)) s, $cov, $ft, corpus $(ls "build-fuzz/corpus/$t" | wc -l) files (log build-fuzz/fuzz_$t.log)"
 done
 exit $failed
