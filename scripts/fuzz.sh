@@ -7,7 +7,9 @@
 #   bash scripts/fuzz.sh                 # every target
 #   bash scripts/fuzz.sh pose_yaml truth # some targets
 # Env: FUZZ_RUNS (default 1000000), FUZZ_SECONDS (default 600), FUZZ_MAX_LEN (largest input,
-# bytes; default 1048576), CXX (default clang++-14),
+# bytes; default 1048576), FUZZ_LEN_CONTROL (libFuzzer's -len_control, default 100, its own: the
+# length limit grows slowly from small inputs; 0 makes it FUZZ_MAX_LEN from the first input),
+# CXX (default clang++-14),
 # FUZZ_SKIP_BUILD=1 (run the targets already built in build-fuzz/, e.g. while another target of
 # the same build dir is still compiling: two ninja runs in one build dir would collide).
 # Exit code: non-zero when any target found a crash, leak or timeout (artifacts in
@@ -20,6 +22,7 @@ seconds=${FUZZ_SECONDS:-600}
 # Inputs up to 1 MiB: long lines, huge numbers and deep nesting are within reach (the limits of the
 # readers themselves are 64 KiB to 256 MiB, input_file.h).
 max_len=${FUZZ_MAX_LEN:-1048576}
+len_control=${FUZZ_LEN_CONTROL:-100}
 cxx=${CXX:-clang++-14}
 shared="$root/../shared/datasets"
 
@@ -95,7 +98,7 @@ for t in "${targets[@]}"; do
   echo "fuzz: $t (seeds: $(ls "build-fuzz/corpus/$t" | wc -l), at most $runs runs or $seconds s)"
   start=$(date +%s)
   if TMPDIR="$tmp" "build-fuzz/tests/fuzz/fuzz_$t" -runs="$runs" -max_total_time="$seconds" \
-      -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" -print_final_stats=1 \
+      -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" -len_control="$len_control" -print_final_stats=1 \
       -artifact_prefix="build-fuzz/artifacts/$t/" "build-fuzz/corpus/$t" \
       > "build-fuzz/fuzz_$t.log" 2>&1; then
     status=ok
