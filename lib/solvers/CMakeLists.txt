@@ -7,4 +7,4 @@ handeye_add_library(NAME solvers
           src/closed_loop.cpp src/point_screening.cpp src/corner_problem.cpp src/robot_noise.cpp
           src/robot_world_fit.cpp src/robot_world.cpp
   PUBLIC_DEPS handeye::geometry
-  PRIVATE_DEPS ${OpenCV_LIBS} ${VISP_LIBRARIES})
+  PRIVATE_DEPS ${OpenCV_LIBS} ${VISP_LIBRARIES} Boost::headers)

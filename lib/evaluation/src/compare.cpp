@@ -6,6 +6,7 @@
 #include <set>
 
 #include "handeye/evaluation/image_observations.h"
+#include "handeye/evaluation/target_geometry.h"
 
 namespace handeye::evaluation {
 namespace {
@@ -51,9 +52,15 @@ DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions
     in.poses = ObservationsFromDetection(dataset, det);
     if (options.harris) in.poses->target_source = "images, Harris corners";
     if (need_points) {
-      if (point_files) in.points = FixedPointsFromFiles(dataset);
-      else if (det.has_depth) in.points = FixedPointsFromDetection(dataset, det);
-      else in.points = FixedPointsFromTargetPoses(*in.poses, dataset.board);
+      if (point_files) {
+        in.points = FixedPointsFromFiles(dataset);
+      } else if (det.has_depth) {
+        in.points = FixedPointsFromDetection(dataset, det);
+        const TargetGeometryReport g = CompareTargetGeometry(det);
+        in.target_geometry = (g.Disagrees() ? "warning: " : "") + g.summary;
+      } else {
+        in.points = FixedPointsFromTargetPoses(*in.poses, dataset.Target());
+      }
     }
   } else {
     const bool any_target = std::any_of(dataset.samples.begin(), dataset.samples.end(),
@@ -75,7 +82,7 @@ DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions
         in.points = FixedPointsFromFiles(dataset);
       } else if (in.poses) {
         try {
-          in.points = FixedPointsFromTargetPoses(*in.poses, dataset.board);
+          in.points = FixedPointsFromTargetPoses(*in.poses, dataset.Target());
         } catch (const ObservationError& e) {
           in.no_points = e.what();
         }
@@ -86,7 +93,7 @@ DatasetInputs PrepareInputs(const io::Dataset& dataset, const ObservationOptions
   }
   if (in.poses) {
     try {
-      in.corners = CornersFromImages(*in.poses, dataset.board);
+      in.corners = CornersFromImages(*in.poses, dataset.Target());
     } catch (const ObservationError& e) {
       in.no_corners = e.what();
     }
@@ -156,6 +163,8 @@ DatasetComparison CompareOnDataset(const io::Dataset& dataset,
   c.samples = static_cast<int>(dataset.samples.size());
   c.inputs_summary = in.summary;
   c.notes = dataset.notes;
+  // Image against depth (fixed points from depth): in the report before any method's result.
+  if (!in.target_geometry.empty()) c.notes.push_back(in.target_geometry);
   c.truth = dataset.truth;
 
   // Seed 000 Table 2: true points and test samples (DIR/test when it exists).
@@ -168,11 +177,7 @@ DatasetComparison CompareOnDataset(const io::Dataset& dataset,
   if (!true_points.empty() && std::filesystem::is_directory(test_dir)) {
     io::LoadOptions load;
     load.setup = dataset.setup;
-    if (dataset.board && dataset.board->IsValid()) {
-      load.board_cols = dataset.board->cols;
-      load.board_rows = dataset.board->rows;
-      load.square_m = dataset.board->square_m;
-    }
+    load.target = dataset.Target();
     test = BuildFixedPointObservations(io::LoadDataset(test_dir.string(), load), options.observations).samples;
     c.test_source = test_dir.string();
   }

@@ -14,6 +14,7 @@
 #include "handeye/io/file_util.h"
 #include "handeye/io/input_file.h"
 #include "handeye/io/pose_yaml.h"
+#include "dataset_internal.h"
 #include "handeye/io/text_scan.h"
 #include "dataset_poses.h"
 #include "io_util.h"
@@ -26,11 +27,6 @@ namespace fs = std::filesystem;
 using internal::JoinPath;
 
 const std::vector<std::string> kImageExtensions = {"png", "jpg", "jpeg", "bmp", "pgm", "ppm", "tif", "tiff"};
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::string Trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
@@ -68,63 +64,18 @@ class IdMap {
   std::map<unsigned long long, std::pair<std::string, std::string>> by_value_;
 };
 
-struct BoardMerge {
-  std::optional<int> cols, rows;
-  std::optional<double> square_m;
-  std::string cols_source, square_source;
-};
-
-bool SameSquare(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
-
-// Lower-priority facts fill gaps; disagreements become notes.
-void MergeBoard(BoardMerge* m, const BoardFacts& f, const std::string& source,
-                std::vector<std::string>* notes) {
-  if (f.cols && f.rows) {
-    if (!m->cols) {
-      m->cols = f.cols;
-      m->rows = f.rows;
-      m->cols_source = source;
-    } else if (*m->cols != *f.cols || *m->rows != *f.rows) {
-      notes->push_back(source + " says the board has " + std::to_string(*f.cols) + "x" +
-                       std::to_string(*f.rows) + " inner corners; using " +
-                       std::to_string(*m->cols) + "x" + std::to_string(*m->rows) + " from " +
-                       m->cols_source);
-    }
-  }
-  if (f.square_m) {
-    if (!m->square_m) {
-      m->square_m = f.square_m;
-      m->square_source = source;
-    } else if (!SameSquare(*m->square_m, *f.square_m)) {
-      notes->push_back(source + " says the square size is " + FormatDouble(*f.square_m) +
-                       " m; using " + FormatDouble(*m->square_m) + " m from " + m->square_source);
-    }
-  }
-}
-
-// At most 60 characters of `text`, for a message.
-std::string Shown(const std::string& text) {
-  const std::string t = Trim(text);
-  return t.size() <= 60 ? t : t.substr(0, 60) + "... (" + std::to_string(t.size()) + " characters)";
-}
-
-double ParseLength(const std::string& text, const std::string& path, const std::string& what) {
-  double v = 0;
-  std::string unit;
-  if (!ScanLength(text, {"m", "mm", "cm"}, false, &v, &unit) || !(v > 0)) {
-    throw IoError(path, "", what + " must be a positive length with a unit (m, cm or mm), found '" +
-                                Shown(text) + "'");
-  }
-  return unit == "m" ? v : unit == "cm" ? 1e-2 * v : 1e-3 * v;
-}
-
-// <prefix>depth-<i>.png or <prefix>depth-<i>_<k>.png, ignoring case; *frame is "" without _<k>.
+// <prefix>depth-<i>.<ext> or <prefix>depth-<i>_<k>.<ext>, ext png (16-bit) or tif / tiff (float
+// depth or XYZ), ignoring case; *frame is "" without _<k>.
 bool MatchDepthName(const std::string& f, const std::string& prefix, std::string* id, std::string* frame) {
-  frame->clear();
-  if (MatchNumbered(f, prefix + "depth-", ".png", id, /*icase=*/true)) return true;
-  const std::size_t us = f.rfind('_');
-  return us != std::string::npos && MatchNumbered(f.substr(0, us), prefix + "depth-", "", id, true) &&
-         MatchNumbered(f.substr(us), "_", ".png", frame, true);
+  for (const char* ext : {".png", ".tif", ".tiff"}) {
+    frame->clear();
+    if (MatchNumbered(f, prefix + "depth-", ext, id, /*icase=*/true)) return true;
+    const std::size_t us = f.rfind('_');
+    if (us != std::string::npos && MatchNumbered(f.substr(0, us), prefix + "depth-", "", id, true) &&
+        MatchNumbered(f.substr(us), "_", ext, frame, true))
+      return true;
+  }
+  return false;
 }
 
 struct VispFiles {
@@ -254,47 +205,6 @@ std::vector<Pose> ReadRwheRobotPoses(const std::string& path, double translation
     if (rows) rows->push_back(v);
   }
   return poses;
-}
-
-BoardFacts ReadChessboardDataTxt(const std::string& path) {
-  const std::string text = ReadInputFile(path, InputKind::kSmallText);
-  std::istringstream in(text);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) {
-    if (!Trim(line).empty()) lines.push_back(Trim(line));
-  }
-  if (lines.size() != 3) {
-    throw IoError(path, "", "expected 3 lines ('Chessboard', '<cols> x <rows>', 'square size: <s> m'), found " +
-                                std::to_string(lines.size()));
-  }
-  if (Lower(lines[0]) != "chessboard") {
-    throw IoError(path, "", "line 1: target type '" + lines[0] + "' is not supported (expected Chessboard)");
-  }
-  long cols = 0, rows = 0;
-  if (!ScanBoardSize(lines[1], &cols, &rows)) {
-    throw IoError(path, "", "line 2: expected '<cols> x <rows>' inner corners, found '" + Shown(lines[1]) + "'");
-  }
-  // At least 2 x 2 inner corners (BoardSpec::IsValid); more than 9999 is no printed board.
-  if (cols < 2 || rows < 2 || cols > 9999 || rows > 9999) {
-    throw IoError(path, "", "line 2: inner corners must be 2 to 9999 per side, found '" + Shown(lines[1]) + "'");
-  }
-  BoardFacts f;
-  f.cols = static_cast<int>(cols);
-  f.rows = static_cast<int>(rows);
-  // "square size: <s> m", any case, blanks around the words and the colon.
-  std::string rest = Lower(lines[2]);
-  bool ok = rest.rfind("square", 0) == 0;
-  if (ok) rest = Trim(rest.substr(6));
-  ok = ok && rest.rfind("size", 0) == 0;
-  if (ok) rest = Trim(rest.substr(4));
-  ok = ok && !rest.empty() && rest[0] == ':';
-  if (!ok) throw IoError(path, "", "line 3: expected 'square size: <s> m', found '" + Shown(lines[2]) + "'");
-  f.square_m = ParseLength(lines[2].substr(lines[2].find(':') + 1), path, "line 3: square size");
-  return f;
-}
-
-double ReadSquareSizeTxt(const std::string& path) {
-  return ParseLength(ReadInputFile(path, InputKind::kSmallText), path, "square size");
 }
 
 Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
@@ -576,71 +486,63 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
     return s.image_path.empty() && !s.cam_from_target;
   }) && std::any_of(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& s) { return !s.points.empty(); });
 
-  // ---- Camera: the manifest names it; otherwise the layout's camera.xml, then intrinsics.yaml.
+  // ---- Camera: the manifest names it or writes it inline; otherwise the layout's camera.xml,
+  // then intrinsics.yaml.
   if (!manifest.camera_file.empty()) {
     ds.camera_path = JoinPath(dir, manifest.camera_file);
+  } else if (manifest.camera) {
+    ds.camera_path.clear();
   } else if (ds.camera_path.empty() && ds.layout == "manifest" && file_set.count("camera.xml")) {
     ds.camera_path = JoinPath(dir, "camera.xml");
   } else if (ds.camera_path.empty() && file_set.count("intrinsics.yaml")) {
     ds.camera_path = JoinPath(dir, "intrinsics.yaml");
   }
-  if (!ds.camera_path.empty()) {
+  if (manifest.camera) {
+    ds.camera = manifest.camera;
+    ds.camera_path = JoinPath(dir, "dataset.yaml") + " (camera:)";
+  } else if (!ds.camera_path.empty()) {
     ds.camera = ReadCameraFile(ds.camera_path);
   } else if (!point_only) {
     ds.notes.push_back("no camera intrinsics in the folder: calibrate them from the images or add "
                        "'camera:' to dataset.yaml");
   }
 
-  // ---- Board facts, highest priority first: options, manifest, chessboard-data.txt, squaresize.txt.
-  BoardMerge board;
-  if (options.board_cols || options.board_rows) {
-    if (!options.board_cols || !options.board_rows) {
-      throw IoError(dir, "", "give both board columns and rows (inner corners), not just one");
-    }
+  // ---- Target. A target other than a chessboard comes whole from the command line or the
+  // manifest and then overrides every chessboard fact; otherwise the chessboard facts are merged,
+  // highest priority first: options, manifest, chessboard-data.txt, squaresize.txt.
+  if (options.target && (options.board_cols || options.board_rows || options.square_m))
+    throw IoError(dir, "", "give the target or the chessboard inner corners and square size, not both");
+  LoadOptions chess_options = options;
+  std::optional<TargetSpec> other;
+  std::string other_source;
+  if (options.target && options.target->type != TargetType::kChessboard) {
+    other = options.target;
+    other_source = "the command line";
+  } else if (options.target) {
+    chess_options.board_cols = options.target->cols;
+    chess_options.board_rows = options.target->rows;
+    chess_options.square_m = options.target->pitch_m;
+  } else if (manifest.target && !options.board_cols && !options.square_m) {
+    other = manifest.target;
+    other_source = "dataset.yaml";
   }
-  BoardFacts from_options{options.board_cols, options.board_rows, options.square_m};
-  MergeBoard(&board, from_options, "the command line", &ds.notes);
-  if (manifest.board) {
-    BoardFacts f;
-    if (manifest.board->cols > 0) {
-      f.cols = manifest.board->cols;
-      f.rows = manifest.board->rows;
+  if (other) {
+    ds.target = other;
+    ds.target_source = other_source;
+    if (manifest.target && other_source != "dataset.yaml" && manifest.target->ToText() != other->ToText())
+      ds.notes.push_back("dataset.yaml says the target is " + manifest.target->ToText() + "; using " + other->ToText() +
+                         " from " + other_source);
+    if (manifest.board) ds.notes.push_back("dataset.yaml describes a chessboard; using the " + other->ToText() + " target from " + other_source);
+    for (const char* file : {"chessboard-data.txt", "squaresize.txt"})
+      if (file_set.count(file)) ds.notes.push_back(std::string(file) + " describes a chessboard; using the " + other->ToText() + " target from " + other_source);
+  } else {
+    if (manifest.target)
+      ds.notes.push_back("dataset.yaml says the target is " + manifest.target->ToText() + "; using the chessboard from the command line");
+    internal::MergeBoardFacts(dir, file_set, manifest, chess_options, point_only, &ds);
+    if (ds.board && ds.board->IsValid()) {
+      ds.target = TargetSpec::Chessboard(*ds.board);
+      ds.target_source = ds.board_source;
     }
-    if (manifest.board->square_m > 0) f.square_m = manifest.board->square_m;
-    MergeBoard(&board, f, "dataset.yaml", &ds.notes);
-  }
-  if (file_set.count("chessboard-data.txt")) {
-    MergeBoard(&board, ReadChessboardDataTxt(JoinPath(dir, "chessboard-data.txt")), "chessboard-data.txt",
-               &ds.notes);
-  }
-  if (file_set.count("squaresize.txt")) {
-    BoardFacts f;
-    f.square_m = ReadSquareSizeTxt(JoinPath(dir, "squaresize.txt"));
-    MergeBoard(&board, f, "squaresize.txt", &ds.notes);
-  }
-  if (board.cols || board.square_m) {
-    BoardSpec spec;
-    spec.cols = board.cols.value_or(0);
-    spec.rows = board.rows.value_or(0);
-    spec.square_m = board.square_m.value_or(0.0);
-    ds.board = spec;
-    if (board.cols_source == board.square_source) {
-      ds.board_source = board.cols_source;
-    } else {
-      ds.board_source = (board.cols ? "inner corners from " + board.cols_source : "inner corners unknown") +
-                        std::string(", ") +
-                        (board.square_m ? "square size from " + board.square_source : "square size unknown");
-    }
-    if (!board.cols) {
-      ds.notes.push_back("board inner corners unknown: give them on the command line or as "
-                         "target.inner_corners in dataset.yaml");
-    }
-    if (!board.square_m) {
-      ds.notes.push_back("board square size unknown: give it on the command line or as "
-                         "target.square_size_m in dataset.yaml");
-    }
-  } else if (!point_only) {
-    ds.notes.push_back("no board geometry in the folder: give it on the command line or in dataset.yaml");
   }
 
   // ---- Setup.
@@ -676,10 +578,11 @@ Dataset LoadDataset(const std::string& dir_in, const LoadOptions& options) {
   for (const DatasetSample& s : ds.samples) ds.samples_with_points += s.points.empty() ? 0 : 1;
   for (const DatasetSample& s : ds.samples) ds.samples_with_depth += s.depth_paths.empty() ? 0 : 1;
   ds.depth_scale_m_per_unit = manifest.depth_scale_m_per_unit;
-  if (ds.samples_with_depth > 0 && !ds.depth_scale_m_per_unit) {
+  ds.depth_float_unit_m = manifest.depth_float_unit_m;
+  if (ds.samples_with_depth > 0 && !ds.depth_scale_m_per_unit && !ds.depth_float_unit_m) {
     ds.notes.push_back(std::to_string(ds.samples_with_depth) +
-                       " samples have depth images but dataset.yaml gives no depth.scale_m_per_unit: "
-                       "the depth images cannot be read until it does");
+                       " samples have depth images but dataset.yaml gives no depth.scale_m_per_unit (16-bit "
+                       "images) nor depth.unit (float images): the depth images cannot be read until it does");
   }
   internal::AddLookAlikeNote(dir, files, read_names, expected_names, manifest, ds.camera_path, &ds.notes);
   std::stable_sort(ds.samples.begin(), ds.samples.end(), [](const DatasetSample& a, const DatasetSample& b) {

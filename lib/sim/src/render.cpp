@@ -2,20 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "handeye/sim/random.h"
+#include "render_internal.h"
 
 namespace handeye::sim {
-namespace {
+namespace internal {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDepthReferenceM = 0.5;
-
-[[noreturn]] void Fail(const std::string& what) { throw std::runtime_error(what); }
+void Fail(const std::string& what) { throw std::runtime_error(what); }
 
 bool FiniteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 
@@ -29,8 +28,6 @@ void CheckCamera(const CameraIntrinsics& c) {
   for (double d : c.distortion)
     if (!std::isfinite(d)) Fail("render: camera distortion has a non-finite coefficient");
 }
-
-using Polygon = std::vector<Eigen::Vector2d>;
 
 // Sutherland-Hodgman clip of `poly` against the half-plane sign * (p[axis] - bound) <= 0.
 void ClipHalfPlane(const Polygon& in, int axis, double bound, double sign, Polygon* out) {
@@ -119,6 +116,41 @@ int AutoSubdivisions(const CameraIntrinsics& camera, double square_px) {
   return std::clamp(static_cast<int>(std::ceil(square_px / max_len)), 1, 64);
 }
 
+cv::Mat Shade(const cv::Mat& albedo, const CameraIntrinsics& camera, const ImageRenderOptions& o) {
+  const int channels = o.colour ? 3 : 1;
+  cv::Mat radiance(camera.height_px, camera.width_px, CV_MAKETYPE(CV_64F, channels));
+  const double cu = 0.5 * (camera.width_px - 1), cv_ = 0.5 * (camera.height_px - 1);
+  for (int v = 0; v < camera.height_px; ++v) {
+    for (int u = 0; u < camera.width_px; ++u) {
+      const double a = albedo.at<double>(v, u);
+      const double shade = o.lighting.gain *
+                           (1.0 + o.lighting.gradient_per_px.x() * (u - cu) +
+                            o.lighting.gradient_per_px.y() * (v - cv_));
+      double* px = radiance.ptr<double>(v) + static_cast<std::ptrdiff_t>(u) * channels;
+      for (int c = 0; c < channels; ++c) {
+        const double tint = o.colour ? o.lighting.channel_gain[static_cast<std::size_t>(c)] : 1.0;
+        px[c] = 255.0 * a * std::max(0.0, shade) * tint + o.lighting.offset_dn;
+      }
+    }
+  }
+  if (o.blur_sigma_px > 0) cv::GaussianBlur(radiance, radiance, cv::Size(0, 0), o.blur_sigma_px);
+  return radiance;
+}
+
+void CheckPose(const Pose& cam_from_target) {
+  std::string why;
+  if (!IsFinite(cam_from_target) || !IsRotation(cam_from_target.linear(), 1e-9, &why))
+    Fail("render: cam_from_target is not a finite rigid transform: " + why);
+}
+
+}  // namespace internal
+namespace {
+
+using namespace internal;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDepthReferenceM = 0.5;
+
 // z of the plane of the board (target z = 0) along the ray through normalised (x, y); 0 if none.
 double PlaneDepth(const Pose& cam_from_target, double x, double y) {
   const Eigen::Vector3d n = cam_from_target.linear().col(2);
@@ -166,8 +198,9 @@ void ValidateDepthOptions(const DepthRenderOptions& o) {
   if (!(o.hole_fraction >= 0 && o.hole_fraction < 1)) Fail("render: depth hole_fraction must be in [0, 1)");
   if (!(o.min_range_m >= 0) || !(o.max_range_m > o.min_range_m) || !std::isfinite(o.max_range_m))
     Fail("render: depth range must satisfy 0 <= min_range_m < max_range_m");
-  if (o.max_range_m / o.scale_m_per_unit > 65535.0)
+  if (o.format == DepthRenderOptions::Format::kUint16 && o.max_range_m / o.scale_m_per_unit > 65535.0)
     Fail("render: max_range_m does not fit 16 bit at this depth scale");
+  if (!(o.float_unit_m > 0) || !std::isfinite(o.float_unit_m)) Fail("render: depth float_unit_m must be positive");
 }
 
 double DepthSigmaM(const DepthRenderOptions& o, double z_m) {
@@ -224,25 +257,14 @@ cv::Mat RenderBoardRadiance(const CameraIntrinsics& camera, const BoardSpec& boa
     }
   }
 
-  const int channels = o.colour ? 3 : 1;
-  cv::Mat radiance(camera.height_px, camera.width_px, CV_MAKETYPE(CV_64F, channels));
-  const double cu = 0.5 * (camera.width_px - 1), cv_ = 0.5 * (camera.height_px - 1);
+  cv::Mat albedo(camera.height_px, camera.width_px, CV_64F);
   for (int v = 0; v < camera.height_px; ++v) {
     for (int u = 0; u < camera.width_px; ++u) {
       const double cov = std::min(1.0, coverage.at<double>(v, u));
-      const double albedo = value.at<double>(v, u) + (1.0 - cov) * o.background_albedo;
-      const double shade = o.lighting.gain *
-                           (1.0 + o.lighting.gradient_per_px.x() * (u - cu) +
-                            o.lighting.gradient_per_px.y() * (v - cv_));
-      double* px = radiance.ptr<double>(v) + static_cast<std::ptrdiff_t>(u) * channels;
-      for (int c = 0; c < channels; ++c) {
-        const double tint = o.colour ? o.lighting.channel_gain[static_cast<std::size_t>(c)] : 1.0;
-        px[c] = 255.0 * albedo * std::max(0.0, shade) * tint + o.lighting.offset_dn;
-      }
+      albedo.at<double>(v, u) = value.at<double>(v, u) + (1.0 - cov) * o.background_albedo;
     }
   }
-  if (o.blur_sigma_px > 0) cv::GaussianBlur(radiance, radiance, cv::Size(0, 0), o.blur_sigma_px);
-  return radiance;
+  return Shade(albedo, camera, o);
 }
 
 cv::Mat QuantiseWithSensorNoise(const cv::Mat& radiance, double noise_sigma_dn, std::mt19937_64& rng) {
@@ -315,23 +337,47 @@ cv::Mat RenderDepthFrame(const cv::Mat& true_depth_m, const DepthRenderOptions& 
     const double sum_sq_1d = k1.dot(k1);  // separable: sum of squares of the 2D kernel = (sum k1^2)^2
     field /= sum_sq_1d;                   // std of the smoothed field is sum_sq_1d
   }
-  cv::Mat depth(h, w, CV_16U);
+  const bool as_float = o.format == DepthRenderOptions::Format::kFloat32;
+  cv::Mat depth(h, w, as_float ? CV_32F : CV_16U);
   for (int v = 0; v < h; ++v) {
     const double* nrow = field.ptr<double>(v);
-    std::uint16_t* out = depth.ptr<std::uint16_t>(v);
     const double* zrow = true_depth_m.ptr<double>(v);
     for (int u = 0; u < w; ++u) {
       const double z_true = zrow[u];
       const bool hole = Uniform01(rng) < o.hole_fraction;
       const double z = z_true + DepthSigmaM(o, z_true) * nrow[u];
-      if (hole || z_true <= 0 || z < o.min_range_m || z > o.max_range_m) {
-        out[u] = 0;
-        continue;
-      }
-      out[u] = static_cast<std::uint16_t>(std::clamp(std::lround(z / o.scale_m_per_unit), 1L, 65535L));
+      const bool none = hole || z_true <= 0 || z < o.min_range_m || z > o.max_range_m;
+      if (as_float)
+        depth.ptr<float>(v)[u] = none ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(z / o.float_unit_m);
+      else
+        depth.ptr<std::uint16_t>(v)[u] =
+            none ? 0 : static_cast<std::uint16_t>(std::clamp(std::lround(z / o.scale_m_per_unit), 1L, 65535L));
     }
   }
   return depth;
+}
+
+cv::Mat DepthToXyz(const CameraIntrinsics& camera, const cv::Mat& depth) {
+  CheckCamera(camera);
+  if (depth.type() != CV_32FC1 || depth.cols != camera.width_px || depth.rows != camera.height_px)
+    Fail("render: DepthToXyz needs a CV_32FC1 depth map of the camera's size");
+  std::vector<Eigen::Vector2d> pixels;
+  pixels.reserve(depth.total());
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) pixels.emplace_back(u, v);
+  const std::vector<Eigen::Vector2d> xy = camera.Undistort(pixels);
+  cv::Mat xyz(depth.size(), CV_32FC3);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = 0; u < depth.cols; ++u) {
+      const float z = depth.ptr<float>(v)[u];
+      const Eigen::Vector2d& p = xy[static_cast<std::size_t>(v) * static_cast<std::size_t>(depth.cols) + static_cast<std::size_t>(u)];
+      xyz.ptr<cv::Vec3f>(v)[u] = std::isfinite(z) && z != 0
+                                     ? cv::Vec3f(z, static_cast<float>(p.y() * z), static_cast<float>(p.x() * z))
+                                     : cv::Vec3f(nan, nan, nan);
+    }
+  }
+  return xyz;
 }
 
 }  // namespace handeye::sim

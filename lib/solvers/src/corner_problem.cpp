@@ -245,8 +245,8 @@ Evaluation Evaluate(const CornerDataset& data, const std::vector<Pose>& world_fr
         blocks.cross_i.setZero();
       }
     }
-    for (std::size_t k = 0; k < data.points_in_target.size(); ++k) {
-      const CornerJacobian c = CornerModel(s.camera, hand, s.x, s.w, data.points_in_target[k]);
+    for (std::size_t k = 0; k < sample.corners_px.size(); ++k) {
+      const CornerJacobian c = CornerModel(s.camera, hand, s.x, s.w, data.points_in_target[sample.ModelIndex(k)]);
       if (!c.in_front) {
         ev.ok = false;
         return ev;

@@ -75,13 +75,20 @@ struct PlanOptions {
   // when given, else the current 1-sigma: the sum of the relative variances. D: maximise the
   // determinant of the information of X (minimise the volume of its confidence ellipsoid). Random:
   // candidates drawn uniformly from the same checked pool (the baseline the design is measured
-  // against). A is the default, since with a tolerance it weighs the two errors as the user
-  // does; in the Monte Carlo of docs/PLANNING.md (no tolerance) A and D are within a few percent
-  // of each other, D a little lower.
+  // against). `handeye plan` uses D without a tolerance (it needs no weighting of rotation
+  // against translation, and in the Monte Carlo of docs/PLANNING.md it is at most 0.75x of random
+  // on every figure) and A with one (which weighs the two errors as the user does).
   Criterion criterion = Criterion::kA;
   // Candidate poses kept after the workspace and view checks, and the draws tried to find them.
   int candidates = 2000;
   int max_draws = 400000;
+  // After each greedy choice, this many poses near the chosen one (the camera turned about the
+  // target's centroid and rolled, the flange moved; plan_space.h NearbyPose), with the step
+  // shrinking from `refine_angle_deg` / a tenth of the target's size; a nearby pose that passes
+  // the workspace and view checks and scores better replaces the choice. 0: the pool only. The
+  // random criterion is never refined (it is the pool's baseline).
+  int refine = 150;
+  double refine_angle_deg = 10.0;
   // Flange positions: inside the convex hull of the recorded ones, or inside this box.
   std::optional<PositionBox> box;
   // Every target point must project this far inside the image (when the intrinsics are known).
