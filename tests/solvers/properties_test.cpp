@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <random>
 
@@ -84,13 +85,12 @@ std::vector<std::string> NamesOf(MethodInput input) {
 // ---------------------------------------------------------------------------------------------
 // Methods on target poses (AX = XB).
 
-// Methods whose estimate weighs rotation against translation (one joint least-squares problem), so
-// that the length unit changes the answer under noise: Andreff's Kronecker system, Daniilidis'
-// dual quaternion SVD, ViSP's VVS refinement. Tsai, Park and Horaud solve the rotation first, from
-// rotations only. A new method that couples them belongs here (the units test says so if not).
-bool CouplesRotationAndTranslation(const std::string& name) {
-  return name == "opencv-andreff" || name == "opencv-daniilidis" || name == "visp";
-}
+// The methods the registry declares dependent on the length unit or the base frame under noise
+// (MethodInfo::depends_on_length_unit, depends_on_base_frame): held to the size measured below
+// instead of the exact property; every other method keeps the exact one. A new method that needs
+// the exemption says so in its registry entry (the test fails otherwise).
+bool DependsOnLengthUnit(const std::string& name) { return FindMethod(name)->depends_on_length_unit; }
+bool DependsOnBaseFrame(const std::string& name) { return FindMethod(name)->depends_on_base_frame; }
 
 class PoseMethodProperties : public ::testing::TestWithParam<std::string> {
  protected:
@@ -121,6 +121,16 @@ class PoseMethodProperties : public ::testing::TestWithParam<std::string> {
   ::testing::AssertionResult NearNoisy(const Pose& a, const Pose& b) const {
     return test::IsNearPose(a, b, 0.2 * kSigmaRotDeg * kDegToRad, 0.2 * kSigmaTransM);
   }
+  // The looser bound of a declared dependence (DependsOnLengthUnit, DependsOnBaseFrame).
+  ::testing::AssertionResult NearThreeSigma(const Pose& a, const Pose& b) const {
+    return test::IsNearPose(a, b, 3.0 * kSigmaRotDeg * kDegToRad, 3.0 * kSigmaTransM);
+  }
+  // How far a declared dependence moved the noisy answer, in sigma of one input pose.
+  void PrintMoved(const char* what, const char* mount, const Pose& a, const Pose& b) const {
+    std::printf("%s: the %s moves the %s mount by %.2f sigma_r, %.2f sigma_t\n", GetParam().c_str(),
+                what, mount, RotationDistanceRad(a, b) / (kSigmaRotDeg * kDegToRad),
+                TranslationDistanceM(a, b) / kSigmaTransM);
+  }
   sim::Scene scene_;
   std::vector<PoseSample> clean_, noisy_;
 };
@@ -149,6 +159,21 @@ TEST_P(PoseMethodProperties, BaseFrameChange) {
     if (data == &clean_) {
       EXPECT_TRUE(test::IsNearPose(b.flange_from_cam, a.flange_from_cam, 1e-9, 1e-9));
       EXPECT_TRUE(test::IsNearPose(b.base_from_target, g * a.base_from_target, 1e-9, 1e-9));
+    } else if (DependsOnBaseFrame(GetParam())) {
+      // OpenCV's AX = ZB baselines solve for base_from_world with the base's offset as the lever
+      // arm of every rotation error in their translation equations, so the base frame weighs the
+      // stations differently. Measured (printed below; this seed, |t_G| = 1.3 m; table in
+      // docs/reliability.md section 2): camera mount 1.3 sigma_t (shah), 0.26 sigma_r and 2.8
+      // sigma_t (li); target mount 1.0 sigma_t (shah), 8.7 sigma_t = 4.4 mm (li). Asserted: the
+      // camera mount within 3 sigma, comparable to the noise; the target mount, whose position is
+      // the one the base change moves, within 3 sigma_t plus the lever arm of 3 sigma_r over
+      // |t_G| (3.4 mm here).
+      PrintMoved("base frame", "camera", b.flange_from_cam, a.flange_from_cam);
+      PrintMoved("base frame", "target", b.base_from_target, g * a.base_from_target);
+      EXPECT_TRUE(NearThreeSigma(b.flange_from_cam, a.flange_from_cam));
+      const double lever_m = 3.0 * kSigmaRotDeg * kDegToRad * g.translation().norm();
+      EXPECT_TRUE(test::IsNearPose(b.base_from_target, g * a.base_from_target,
+                                   3.0 * kSigmaRotDeg * kDegToRad, 3.0 * kSigmaTransM + lever_m));
     } else {
       EXPECT_TRUE(NearNoisy(b.flange_from_cam, a.flange_from_cam));
       EXPECT_TRUE(NearNoisy(b.base_from_target, g * a.base_from_target));
@@ -164,14 +189,13 @@ TEST_P(PoseMethodProperties, MillimetresInsteadOfMetres) {
     const Pose back = ScaleTranslation(b.flange_from_cam, 1e-3);
     if (data == &clean_) {
       EXPECT_TRUE(test::IsNearPose(back, a.flange_from_cam, 1e-9, 1e-9));
-    } else if (CouplesRotationAndTranslation(GetParam())) {
+    } else if (DependsOnLengthUnit(GetParam())) {
       // These fit rotation and translation in one least-squares problem, so the unit sets the
-      // weight of one against the other: the answer depends on it. Measured here (2026-12-13,
-      // this seed): rotation moves by 1.1 sigma_r (andreff), 1.8 (daniilidis), 2.0 (visp);
-      // translation by at most 1.5 sigma_t. Asserted: within 3 sigma, i.e. comparable to the noise,
-      // never a wrong answer. Users: give lengths in metres (docs/reliability.md).
-      EXPECT_TRUE(test::IsNearPose(back, a.flange_from_cam, 3.0 * kSigmaRotDeg * kDegToRad,
-                                   3.0 * kSigmaTransM));
+      // weight of one against the other: the answer depends on it. Measured (printed below; this
+      // seed): docs/reliability.md section 2. Asserted: within 3 sigma, i.e. comparable to the
+      // noise, never a wrong answer. Users: give lengths in metres (docs/reliability.md).
+      PrintMoved("length unit", "camera", back, a.flange_from_cam);
+      EXPECT_TRUE(NearThreeSigma(back, a.flange_from_cam));
     } else {
       EXPECT_TRUE(NearNoisy(back, a.flange_from_cam));
     }

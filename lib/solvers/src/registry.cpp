@@ -55,6 +55,14 @@ MethodInfo OpenCvRobotWorld(const char* name, const char* description, OpenCvRob
                           nullptr, nullptr});
 }
 
+// `method` declared to depend on the length unit and / or the base frame under noise
+// (MethodInfo::depends_on_length_unit, depends_on_base_frame).
+MethodInfo Depends(MethodInfo method, bool on_length_unit, bool on_base_frame) {
+  method.depends_on_length_unit = on_length_unit;
+  method.depends_on_base_frame = on_base_frame;
+  return method;
+}
+
 // `method` with the line `handeye methods` prints about its uncertainty (MethodInfo::uncertainty).
 MethodInfo WithUncertainty(MethodInfo method, const char* uncertainty) {
   method.uncertainty = uncertainty;
@@ -82,14 +90,16 @@ const std::vector<MethodInfo>& Methods() {
       OpenCv("opencv-park", "Park-Martin 1994, Lie-group least squares (OpenCV)", OpenCvMethod::kPark),
       OpenCv("opencv-horaud", "Horaud-Dornaika 1995, quaternion rotation (OpenCV)",
              OpenCvMethod::kHoraud),
-      OpenCv("opencv-andreff", "Andreff et al. 1999, linear Kronecker formulation (OpenCV)",
-             OpenCvMethod::kAndreff, "weak with few poses: prefer 15 or more"),
-      OpenCv("opencv-daniilidis", "Daniilidis 1999, dual quaternions (OpenCV)",
-             OpenCvMethod::kDaniilidis),
-      {"visp", "ViSP 3.5 vpHandEyeCalibration: Tsai + linear translation, refined by VVS",
+      Depends(OpenCv("opencv-andreff", "Andreff et al. 1999, linear Kronecker formulation (OpenCV)",
+                     OpenCvMethod::kAndreff, "weak with few poses: prefer 15 or more"),
+              true, false),
+      Depends(OpenCv("opencv-daniilidis", "Daniilidis 1999, dual quaternions (OpenCV)",
+                     OpenCvMethod::kDaniilidis),
+              true, false),
+      Depends({"visp", "ViSP 3.5 vpHandEyeCalibration: Tsai + linear translation, refined by VVS",
        kPoseInput, "uses all n(n-1)/2 pose pairs: slow beyond ~100 samples",
        MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveVisp(s, o); },
-       nullptr, nullptr},
+       nullptr, nullptr}, true, false),
       WithUncertainty(FixedPoint("yang2025",
                  "Yang et al. 2025 fixed point as printed: eq. (10) + SVD + Gram-Schmidt, Z-score "
                  "screening (|Z|>3, 2 mm range), LM over (q, t)",
@@ -133,14 +143,16 @@ const std::vector<MethodInfo>& Methods() {
        "the AX = ZB maximum likelihood (SolverOptions::motion_pairs, docs/benchmarks.md)",
        MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolvePark(s, o); },
        nullptr, nullptr},
-      OpenCvRobotWorld("opencv-shah",
-                       "Shah 2013 robot-world-hand-eye AX = ZB, Kronecker product (OpenCV 4.6 "
-                       "cv::calibrateRobotWorldHandEye)",
-                       OpenCvRobotWorldMethod::kShah),
-      OpenCvRobotWorld("opencv-li",
-                       "Li et al. 2010 robot-world-hand-eye AX = ZB, dual quaternions and Kronecker "
-                       "product (OpenCV 4.6 cv::calibrateRobotWorldHandEye)",
-                       OpenCvRobotWorldMethod::kLi),
+      Depends(OpenCvRobotWorld("opencv-shah",
+                               "Shah 2013 robot-world-hand-eye AX = ZB, Kronecker product (OpenCV "
+                               "4.6 cv::calibrateRobotWorldHandEye)",
+                               OpenCvRobotWorldMethod::kShah),
+              false, true),
+      Depends(OpenCvRobotWorld("opencv-li",
+                               "Li et al. 2010 robot-world-hand-eye AX = ZB, dual quaternions and "
+                               "Kronecker product (OpenCV 4.6 cv::calibrateRobotWorldHandEye)",
+                               OpenCvRobotWorldMethod::kLi),
+              true, true),
       WithTargetMount(WithUncertainty(
           {"robot-world",
            "ours: AX = ZB over the absolute poses, closed-form Kronecker start, maximum likelihood "

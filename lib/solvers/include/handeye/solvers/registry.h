@@ -39,6 +39,16 @@ struct MethodInfo {
   // than as the consensus of the per-sample predictions: `handeye calibrate` writes it as a file
   // next to the camera mount's (fMo.yaml eye-in-hand, eMo.yaml eye-to-hand).
   bool estimates_target_mount = false;
+  // Invariances the method has exactly on noise-free data but only to within the noise on noisy
+  // data, by its formulation (tests/solvers/properties_test.cpp holds these methods to the
+  // measured size written there and every other method to the exact property; docs/METHODS.md):
+  //   depends_on_length_unit  rotation and translation are fitted in one least-squares problem,
+  //                           so the length unit sets their relative weight;
+  //   depends_on_base_frame   the translation equations carry the base frame's offset as a lever
+  //                           arm of the rotation error, so a change of base frame moves the
+  //                           answer.
+  bool depends_on_length_unit = false;
+  bool depends_on_base_frame = false;
 };
 
 // Every entry's solve function is wrapped by GuardedMethod.
