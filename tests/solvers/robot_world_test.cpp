@@ -122,6 +122,65 @@ TEST(RobotWorld, EstimatedNoiseLevelsMatchTheInjectedOnes) {
   EXPECT_EQ(fit.dof, 6 * 2000 - 12);
 }
 
+// PnP-like target poses: the translation noise larger along the camera's z (depth) than across.
+void AddAnisotropicTranslationNoise(const Eigen::Vector3d& sigma_m, std::mt19937_64& rng,
+                                    std::vector<Pose>* cams) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (Pose& c : *cams)
+    for (int k = 0; k < 3; ++k) c.translation()[k] += sigma_m[k] * normal(rng);
+}
+
+// The per-camera-axis translation levels: 0.3, 0.3, 1.5 mm are recovered from 2000 stations
+// with 0.05 deg of rotation noise (relative standard error of each translation sigma
+// 1/sqrt(2 * 2000) = 1.6 %; 6 % is about four of them).
+TEST(RobotWorld, TranslationLevelsPerCameraAxisMatchTheInjectedOnes) {
+  std::mt19937_64 rng(test::TestSeed());
+  sim::SceneOptions o;
+  o.samples = 2000;
+  sim::Scene scene = sim::SynthesizeScene(o, rng);
+  sim::NoiseOptions noise;
+  noise.target_rotation_sigma_deg = 0.05;
+  sim::AddNoise(noise, rng, &scene);
+  Stations s = FromScene(scene);
+  const Eigen::Vector3d sigma(0.0003, 0.0003, 0.0015);
+  AddAnisotropicTranslationNoise(sigma, rng, &s.cams);
+  Pose x, w;
+  std::string why;
+  ASSERT_TRUE(RobotWorldClosedForm(s.hands, s.cams, &x, &w, &why)) << why;
+  const RobotWorldFit fit = FitRobotWorld(s.hands, s.cams, x, w);
+  ASSERT_TRUE(fit.ok) << fit.message;
+  EXPECT_TRUE(fit.converged) << fit.message;
+  EXPECT_TRUE(fit.translation_per_axis);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(fit.translation_axis_sigma_m[k] / sigma[k], 1.0, 0.06) << k;
+  EXPECT_NEAR(fit.rotation_sigma_rad / (0.05 * kRadPerDeg), 1.0, 0.04);
+}
+
+// Per-axis levels from 10 stations on (kPerAxisMinStations): over 100 seeded trials at n = 10 and
+// 12 no level collapses (each stays above 0.1 of the injected sigma; a chi-square with the ~8
+// degrees of freedom of one axis falls that low with probability below 1e-6).
+TEST(RobotWorld, PerAxisLevelsDoNotCollapseWithFewStations) {
+  for (int n : {10, 12}) {
+    SCOPED_TRACE(n);
+    std::mt19937_64 rng(test::TestSeed() + static_cast<std::uint64_t>(n));
+    for (int t = 0; t < 100; ++t) {
+      sim::SceneOptions o;
+      o.samples = n;
+      sim::Scene scene = sim::SynthesizeScene(o, rng);
+      sim::NoiseOptions noise;
+      noise.target_rotation_sigma_deg = 0.05;
+      noise.target_translation_sigma_m = 0.0005;
+      sim::AddNoise(noise, rng, &scene);
+      const HandEyeResult r = SolveRobotWorld(test::MeasuredSamples(scene), {});
+      ASSERT_TRUE(r.usable()) << "trial " << t << ": " << r.message;
+      ASSERT_TRUE(r.robot_world.has_value());
+      EXPECT_TRUE(r.robot_world->translation_per_axis);
+      for (double level : r.robot_world->translation_axis_sigma_m)
+        EXPECT_GT(level, 0.1 * 0.0005) << "trial " << t << ": " << r.message;
+      EXPECT_GT(r.robot_world->rotation_sigma_rad, 0.1 * 0.05 * kRadPerDeg) << "trial " << t;
+    }
+  }
+}
+
 TEST(RobotWorld, RefusesTooFewStationsAndBadOptions) {
   std::vector<Pose> two(2, Pose::Identity());
   Pose x, w;

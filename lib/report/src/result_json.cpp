@@ -54,6 +54,10 @@ nlohmann::json RobotWorldToJson(const RobotWorldDiagnostics& d) {
     residuals.push_back({{"id", s.id}, {"rotation_deg", s.rotation_deg}, {"translation_m", s.translation_m}});
   return {{"rotation_sigma_deg", d.rotation_sigma_rad * 180.0 / 3.14159265358979323846},
           {"translation_sigma_mm", 1000.0 * d.translation_sigma_m},
+          {"translation_axis_sigma_mm",
+           {1000.0 * d.translation_axis_sigma_m[0], 1000.0 * d.translation_axis_sigma_m[1],
+            1000.0 * d.translation_axis_sigma_m[2]}},
+          {"translation_noise", d.translation_per_axis ? "per camera axis" : "isotropic"},
           {"noise_estimated", d.noise_estimated},
           {"noise_refits", d.noise_refits},
           {"converged", d.converged},

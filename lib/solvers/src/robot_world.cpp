@@ -26,14 +26,11 @@ MountUncertainty MountSigma(const Eigen::Matrix<double, 6, 6>& covariance, const
   u.rotation_axis_sigma_deg = covariance.diagonal().head<3>().cwiseSqrt() * kDegPerRad;
   u.translation_axis_sigma_m = covariance.diagonal().tail<3>().cwiseSqrt();
   u.noise_sigma = 1e3 * fit.translation_sigma_m;
-  u.noise_unit = "mm (target-pose translation)";
+  u.noise_unit = "mm (target-pose translation, RMS over the camera axes)";
   u.dof = fit.dof;
   std::ostringstream os;
   os << "1-sigma of the " << which << ": inverse Fisher information at the optimum of the AX = ZB "
-     << "maximum likelihood, target-pose noise "
-     << (fit.noise_estimated ? "estimated from the residuals" : "as given") << ": "
-     << fit.rotation_sigma_rad * kDegPerRad << " deg and " << 1e3 * fit.translation_sigma_m
-     << " mm per axis";
+     << "maximum likelihood, target-pose noise " << RobotWorldNoiseText(fit);
   u.message = os.str();
   return u;
 }
@@ -62,6 +59,8 @@ RobotWorldDiagnostics Diagnostics(const std::vector<PoseSample>& samples, const 
   RobotWorldDiagnostics d;
   d.rotation_sigma_rad = fit.rotation_sigma_rad;
   d.translation_sigma_m = fit.translation_sigma_m;
+  for (int k = 0; k < 3; ++k) d.translation_axis_sigma_m[static_cast<std::size_t>(k)] = fit.translation_axis_sigma_m[k];
+  d.translation_per_axis = fit.translation_per_axis;
   d.noise_estimated = fit.noise_estimated;
   d.noise_refits = fit.refits;
   d.converged = fit.converged;

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -67,14 +68,33 @@ StationTerms Station(const Pose& hand, const Pose& cam, const Eigen::Matrix3d& r
   return s;
 }
 
-// Sums over every station at (X, W) under the weights 1/s_r, 1/s_t.
+// The noise variances of the model: the rotation residual's per axis, the translation residual's
+// along each camera axis (x, y, z of the camera frame, where PnP's depth error is larger).
+struct Variances {
+  double r = 0.0;
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+};
+
+// Sums over every station at (X, W): the rotation residuals as one group, the translation residuals
+// per camera axis, each with its unweighted normal matrix and gradient.
 struct Sums {
-  double ssr_r = 0.0, ssr_t = 0.0;  // sum |e_r|^2, sum |e_t|^2
-  Matrix12d n_r = Matrix12d::Zero(), n_t = Matrix12d::Zero();  // sum J^T J, unweighted
-  Vector12d g_r = Vector12d::Zero(), g_t = Vector12d::Zero();  // sum J^T e, unweighted
-  double Cost(double s_r, double s_t) const { return ssr_r / s_r + ssr_t / s_t; }
-  Matrix12d Normal(double s_r, double s_t) const { return n_r / s_r + n_t / s_t; }
-  Vector12d Gradient(double s_r, double s_t) const { return g_r / s_r + g_t / s_t; }
+  double ssr_r = 0.0;                                // sum |e_r|^2
+  Eigen::Vector3d ssr_t = Eigen::Vector3d::Zero();   // sum e_t(k)^2 per camera axis
+  Matrix12d n_r = Matrix12d::Zero();                 // sum J_r^T J_r
+  std::array<Matrix12d, 3> n_t{Matrix12d::Zero(), Matrix12d::Zero(), Matrix12d::Zero()};
+  Vector12d g_r = Vector12d::Zero();                 // sum J_r^T e_r
+  std::array<Vector12d, 3> g_t{Vector12d::Zero(), Vector12d::Zero(), Vector12d::Zero()};
+  double Cost(const Variances& v) const { return ssr_r / v.r + (ssr_t.array() / v.t.array()).sum(); }
+  Matrix12d Normal(const Variances& v) const {
+    Matrix12d m = n_r / v.r;
+    for (int k = 0; k < 3; ++k) m += n_t[k] / v.t[k];
+    return m;
+  }
+  Vector12d Gradient(const Variances& v) const {
+    Vector12d g = g_r / v.r;
+    for (int k = 0; k < 3; ++k) g += g_t[k] / v.t[k];
+    return g;
+  }
 };
 
 Sums Accumulate(const std::vector<Pose>& hands, const std::vector<Pose>& cams, const Pose& x,
@@ -84,14 +104,16 @@ Sums Accumulate(const std::vector<Pose>& hands, const std::vector<Pose>& cams, c
   for (std::size_t i = 0; i < hands.size(); ++i) {
     const StationTerms s = Station(hands[i], cams[i], r_x_t, x.translation(), w, jacobians);
     sums.ssr_r += s.e_r.squaredNorm();
-    sums.ssr_t += s.e_t.squaredNorm();
+    sums.ssr_t += s.e_t.cwiseAbs2();
     if (!jacobians) continue;
     // lazyProduct: coefficient-wise, not Eigen's blocked GEMM, which costs more than the 12x12
     // product itself at this size.
     sums.n_r.noalias() += s.j_r.transpose().lazyProduct(s.j_r);
-    sums.n_t.noalias() += s.j_t.transpose().lazyProduct(s.j_t);
     sums.g_r.noalias() += s.j_r.transpose().lazyProduct(s.e_r);
-    sums.g_t.noalias() += s.j_t.transpose().lazyProduct(s.e_t);
+    for (int k = 0; k < 3; ++k) {
+      sums.n_t[k].noalias() += s.j_t.row(k).transpose().lazyProduct(s.j_t.row(k));
+      sums.g_t[k].noalias() += s.j_t.row(k).transpose() * s.e_t[k];
+    }
   }
   return sums;
 }
@@ -102,16 +124,16 @@ void Retract(const Vector12d& d, Pose* x, Pose* w) {
 }
 
 // Levenberg-Marquardt at fixed weights from (x, w) (updated). Returns whether it converged.
-bool Minimise(const std::vector<Pose>& hands, const std::vector<Pose>& cams, double s_r,
-              double s_t, double length, const RobotWorldOptions& o, Pose* x, Pose* w,
+bool Minimise(const std::vector<Pose>& hands, const std::vector<Pose>& cams, const Variances& v,
+              double length, const RobotWorldOptions& o, Pose* x, Pose* w,
               Sums* sums, int* iterations) {
   *sums = Accumulate(hands, cams, *x, *w, true);
   double lambda = 1e-6;
   for (int it = 0; it < o.max_iterations; ++it) {
     ++*iterations;
-    const Matrix12d normal = sums->Normal(s_r, s_t);
-    const Vector12d gradient = sums->Gradient(s_r, s_t);
-    const double cost = sums->Cost(s_r, s_t);
+    const Matrix12d normal = sums->Normal(v);
+    const Vector12d gradient = sums->Gradient(v);
+    const double cost = sums->Cost(v);
     const double max_diag = normal.diagonal().maxCoeff();
     bool accepted = false;
     while (!accepted && lambda < 1e12) {
@@ -122,13 +144,13 @@ bool Minimise(const std::vector<Pose>& hands, const std::vector<Pose>& cams, dou
       Pose tx = *x, tw = *w;
       Retract(delta, &tx, &tw);
       const Sums trial = Accumulate(hands, cams, tx, tw, false);
-      if (trial.Cost(s_r, s_t) <= cost) {
+      if (trial.Cost(v) <= cost) {
         const double rot_step = std::max(delta.segment<3>(0).lpNorm<Eigen::Infinity>(),
                                          delta.segment<3>(6).lpNorm<Eigen::Infinity>());
         const double trans_step = std::max(delta.segment<3>(3).lpNorm<Eigen::Infinity>(),
                                            delta.segment<3>(9).lpNorm<Eigen::Infinity>());
         const bool small = rot_step < o.step_tolerance && trans_step < o.step_tolerance * length;
-        const bool flat = cost - trial.Cost(s_r, s_t) <= 1e-15 * cost;
+        const bool flat = cost - trial.Cost(v) <= 1e-15 * cost;
         *x = tx;
         *w = tw;
         *sums = Accumulate(hands, cams, *x, *w, true);
@@ -165,6 +187,18 @@ bool RobotWorldOptions::IsValid(std::string* why) const {
     return true;
   if (why) *why = os.str();
   return false;
+}
+
+std::string RobotWorldNoiseText(const RobotWorldFit& fit) {
+  std::ostringstream os;
+  os << fit.rotation_sigma_rad * 180.0 / 3.14159265358979323846 << " deg per axis and ";
+  if (fit.translation_per_axis)
+    os << "(" << 1e3 * fit.translation_axis_sigma_m.x() << ", " << 1e3 * fit.translation_axis_sigma_m.y()
+       << ", " << 1e3 * fit.translation_axis_sigma_m.z() << ") mm along the camera x, y, z";
+  else
+    os << 1e3 * fit.translation_sigma_m << " mm per axis";
+  os << " (" << (fit.noise_estimated ? "estimated from the residuals" : "given") << ")";
+  return os.str();
 }
 
 bool RobotWorldClosedForm(const std::vector<Pose>& world_from_hand,
@@ -231,14 +265,72 @@ bool RobotWorldClosedForm(const std::vector<Pose>& world_from_hand,
 
 namespace {
 
-// The noise levels (variances) and where the fit stands after the refits.
+// How the translation noise is modelled, by the number of stations n (docs/METHOD_ROBOT_WORLD.md):
+// every level on its own needs more residuals of its kind than the parameters it determines, or
+// the fit can zero that kind of residual and its level collapses.
+enum class TranslationLevels {
+  kPooled,     // n <= 4: one common scale for rotation and translation (3 n <= 12 parameters)
+  kIsotropic,  // one translation level for the three camera axes (and for known levels)
+  kPerAxis,    // n >= kPerAxisMinStations: one level per camera axis
+};
+
+// Per camera axis, n residuals against the 12 parameters: with few stations the iterated levels
+// feed back (a small level weighs its axis up, the fit follows it, the level shrinks further).
+// Measured over 1000 seeded trials per n (isotropic 0.5 mm noise): the smallest per-axis level was
+// 0.025 of the true one at n = 7, 0.10 at 8, 0.20 at 10 and 12 (what sampling alone gives), so
+// per-axis levels from 10 stations on (tests/solvers/robot_world_test.cpp checks n = 10 and 12).
+constexpr int kPerAxisMinStations = 10;
+
+TranslationLevels LevelsFor(std::size_t n, bool known) {
+  if (known) return TranslationLevels::kIsotropic;
+  if (3 * n <= 12) return TranslationLevels::kPooled;
+  return n >= static_cast<std::size_t>(kPerAxisMinStations) ? TranslationLevels::kPerAxis
+                                                             : TranslationLevels::kIsotropic;
+}
+
+// The noise levels and where the fit stands after the refits.
 struct Levels {
-  double s_r = 0.0, s_t = 0.0;
+  Variances v;
+  TranslationLevels model = TranslationLevels::kIsotropic;
   bool lm_converged = false, settled = false;
 };
 
-// LM under the current levels, then the levels re-estimated from the residuals with the leverage
-// correction, until they settle (or once, for known levels). Updates x, w and sums.
+// The variances re-estimated from the residuals at the current fit, with the leverage correction:
+// a group's level is its sum of squares over its residual count less gamma = tr(F^-1 F_group),
+// the number of the 12 parameters that group determines (the gammas sum to 12).
+Variances ReestimatedLevels(const Sums& sums, const Variances& v, TranslationLevels model, double dn,
+                            double floor_r, double floor_t) {
+  Variances next;
+  if (model == TranslationLevels::kPooled) {
+    const double scale = sums.Cost(v) / (6.0 * dn - 12.0);
+    next.r = std::max(scale * v.r, floor_r);
+    next.t = (scale * v.t).cwiseMax(floor_t);
+    return next;
+  }
+  Eigen::LDLT<Matrix12d> ldlt(sums.Normal(v));
+  const double gamma_r = std::clamp((ldlt.solve(sums.n_r / v.r)).trace(), 0.0, 12.0);
+  next.r = std::max(sums.ssr_r / std::max(1.0, 3.0 * dn - gamma_r), floor_r);
+  if (model == TranslationLevels::kIsotropic) {
+    const double level = sums.ssr_t.sum() / std::max(1.0, 3.0 * dn - (12.0 - gamma_r));
+    next.t = Eigen::Vector3d::Constant(std::max(level, floor_t));
+    return next;
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double gamma = std::clamp((ldlt.solve(sums.n_t[k] / v.t[k])).trace(), 0.0, 12.0);
+    next.t[k] = std::max(sums.ssr_t[k] / std::max(1.0, dn - gamma), floor_t);
+  }
+  return next;
+}
+
+bool LevelsChanged(const Variances& a, const Variances& b, double tolerance) {
+  if (std::abs(a.r - b.r) > tolerance * std::max(a.r, b.r)) return true;
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(a.t[k] - b.t[k]) > tolerance * std::max(a.t[k], b.t[k])) return true;
+  return false;
+}
+
+// LM under the current levels, then the levels re-estimated from the residuals, until they settle
+// (or once, for known levels). Updates x, w and sums.
 Levels FitWithLevels(const std::vector<Pose>& hands, const std::vector<Pose>& cams,
                      const RobotWorldOptions& o, double length, Pose* x, Pose* w, Sums* sums,
                      RobotWorldFit* fit) {
@@ -247,35 +339,21 @@ Levels FitWithLevels(const std::vector<Pose>& hands, const std::vector<Pose>& ca
   // the noise-free optimum does not depend on them.
   const double floor_r = 1e-30, floor_t = 1e-30 * length * length;
   const bool known = o.rotation_sigma_rad > 0.0;
-  // Each level on its own needs more residuals of its kind (3 n) than the 12 parameters: with
-  // fewer (n <= 4) the fit can zero the translation residuals alone, and that level would collapse
-  // to the floor. There the ratio of the two levels stays the closed form's and one common scale
-  // is estimated from all 6 n - 12 degrees of freedom.
-  const bool pooled = 3.0 * dn <= 12.0;
   *sums = Accumulate(hands, cams, *x, *w, false);
   Levels l;
-  l.s_r = known ? o.rotation_sigma_rad * o.rotation_sigma_rad : std::max(sums->ssr_r / (3.0 * dn), floor_r);
-  l.s_t = known ? o.translation_sigma_m * o.translation_sigma_m
-                : std::max(sums->ssr_t / (3.0 * dn), floor_t);
+  l.model = LevelsFor(hands.size(), known);
+  // The start: the closed form's residuals, one translation level (the pooled mode keeps the
+  // ratio of these two).
+  l.v.r = known ? o.rotation_sigma_rad * o.rotation_sigma_rad : std::max(sums->ssr_r / (3.0 * dn), floor_r);
+  l.v.t = Eigen::Vector3d::Constant(known ? o.translation_sigma_m * o.translation_sigma_m
+                                          : std::max(sums->ssr_t.sum() / (3.0 * dn), floor_t));
   l.settled = known;
   for (fit->refits = 0; fit->refits < (known ? 1 : o.max_noise_iterations); ++fit->refits) {
-    l.lm_converged = Minimise(hands, cams, l.s_r, l.s_t, length, o, x, w, sums, &fit->iterations);
+    l.lm_converged = Minimise(hands, cams, l.v, length, o, x, w, sums, &fit->iterations);
     if (known) break;
-    double new_r = 0.0, new_t = 0.0;
-    if (pooled) {
-      const double scale = sums->Cost(l.s_r, l.s_t) / (6.0 * dn - 12.0);
-      new_r = std::max(scale * l.s_r, floor_r);
-      new_t = std::max(scale * l.s_t, floor_t);
-    } else {
-      Eigen::LDLT<Matrix12d> ldlt(sums->Normal(l.s_r, l.s_t));
-      const double gamma_r = std::clamp((ldlt.solve(sums->n_r / l.s_r)).trace(), 0.0, 12.0);
-      new_r = std::max(sums->ssr_r / std::max(1.0, 3.0 * dn - gamma_r), floor_r);
-      new_t = std::max(sums->ssr_t / std::max(1.0, 3.0 * dn - (12.0 - gamma_r)), floor_t);
-    }
-    const bool changed = std::abs(new_r - l.s_r) > o.noise_tolerance * std::max(new_r, l.s_r) ||
-                         std::abs(new_t - l.s_t) > o.noise_tolerance * std::max(new_t, l.s_t);
-    l.s_r = new_r;
-    l.s_t = new_t;
+    const Variances next = ReestimatedLevels(*sums, l.v, l.model, dn, floor_r, floor_t);
+    const bool changed = LevelsChanged(next, l.v, o.noise_tolerance);
+    l.v = next;
     if (!changed) {
       l.settled = true;
       ++fit->refits;
@@ -299,10 +377,8 @@ void DescribeFit(const std::vector<Pose>& hands, const std::vector<Pose>& cams, 
     fit->residuals.push_back(r);
   }
   std::ostringstream msg;
-  msg << "maximum likelihood over " << n << " absolute poses, noise "
-      << fit->rotation_sigma_rad * 180.0 / 3.14159265358979323846 << " deg and "
-      << 1e3 * fit->translation_sigma_m << " mm per axis ("
-      << (fit->noise_estimated ? "estimated from the residuals" : "given") << "), " << fit->iterations
+  msg << "maximum likelihood over " << n << " absolute poses, noise " << RobotWorldNoiseText(*fit)
+      << ", " << fit->iterations
       << " iterations, " << fit->refits << " noise refits" << (fit->converged ? "" : ", not converged");
   fit->message = msg.str();
 }
@@ -333,7 +409,7 @@ RobotWorldFit FitRobotWorld(const std::vector<Pose>& world_from_hand,
   sums = Accumulate(world_from_hand, cam_from_target, x, w, true);
   // Observability is judged on the information scaled to unit diagonal (free of the units of
   // rotation and translation and of the two levels' ratio).
-  const Matrix12d information = sums.Normal(l.s_r, l.s_t);
+  const Matrix12d information = sums.Normal(l.v);
   const Vector12d d = information.diagonal().cwiseMax(0.0).cwiseSqrt().cwiseInverse();
   Eigen::SelfAdjointEigenSolver<Matrix12d> eig(d.asDiagonal() * information * d.asDiagonal());
   if (eig.info() != Eigen::Success || !d.allFinite() || !(eig.eigenvalues()[0] > 1e-12) ||
@@ -349,8 +425,10 @@ RobotWorldFit FitRobotWorld(const std::vector<Pose>& world_from_hand,
   fit.converged = l.lm_converged && l.settled;
   fit.hand_from_cam = x;
   fit.world_from_target = w;
-  fit.rotation_sigma_rad = std::sqrt(l.s_r);
-  fit.translation_sigma_m = std::sqrt(l.s_t);
+  fit.rotation_sigma_rad = std::sqrt(l.v.r);
+  fit.translation_sigma_m = std::sqrt(l.v.t.mean());
+  fit.translation_axis_sigma_m = l.v.t.cwiseSqrt();
+  fit.translation_per_axis = l.model == TranslationLevels::kPerAxis;
   fit.noise_estimated = !(o.rotation_sigma_rad > 0.0);
   fit.dof = static_cast<int>(6 * n) - 12;
   DescribeFit(world_from_hand, cam_from_target, &fit);

@@ -5,10 +5,12 @@
 // docs/FRAMES.md; X = hand_from_cam, W = world_from_target as in HandEyeResult.
 //
 // Measurement model of the maximum-likelihood fit: the camera's target pose is the predicted one
-// C_i* = X^-1 H_i^-1 W with an isotropic error in rotation and in translation,
-//   R_Ci = R_Ci* Exp(n_r), n_r ~ N(0, sigma_r^2 I3);  t_Ci = t_Ci* + n_t, n_t ~ N(0, sigma_t^2 I3),
-// the model of sim::NoiseOptions' target-pose noise. sigma_r and sigma_t are unknown and estimated
-// from the residuals. Everything here is O(n) in time and O(1) in extra memory beyond the
+// C_i* = X^-1 H_i^-1 W with an isotropic error in rotation and an error in translation with its
+// own level along each camera axis (a PnP pose is less precise in depth than across),
+//   R_Ci = R_Ci* Exp(n_r), n_r ~ N(0, sigma_r^2 I3);
+//   t_Ci = t_Ci* + n_t,    n_t ~ N(0, diag(sigma_tx^2, sigma_ty^2, sigma_tz^2)) in the camera frame.
+// The levels are unknown and estimated from the residuals (one translation level for all three
+// axes below 10 stations, or when the levels are given). Everything here is O(n) in time and O(1) in extra memory beyond the
 // per-station residuals: the closed form accumulates a 9x9 and a 6x6 system, every Gauss-Newton
 // iteration a 12x12 one.
 #pragma once
@@ -45,7 +47,10 @@ struct RobotWorldFit {
   // inverse of the Fisher information at the optimum under the estimated noise levels.
   Matrix12d covariance = Matrix12d::Zero();
   double rotation_sigma_rad = 0.0;   // estimated (or given) sigma_r per axis
-  double translation_sigma_m = 0.0;  // estimated (or given) sigma_t per axis
+  double translation_sigma_m = 0.0;  // RMS over the three axes of the translation levels
+  // Translation level along the camera x, y, z (all equal when not per axis).
+  Eigen::Vector3d translation_axis_sigma_m = Eigen::Vector3d::Zero();
+  bool translation_per_axis = false;  // one level per camera axis (n >= 10, levels estimated)
   bool noise_estimated = true;
   int dof = 0;                       // 6 n - 12
   int iterations = 0;                // LM iterations over every refit
@@ -54,10 +59,15 @@ struct RobotWorldFit {
   std::vector<Eigen::Matrix<double, 6, 1>> residuals;
 };
 
+// The noise levels of a fit in words, e.g. "0.05 deg per axis and (0.4, 0.4, 0.9) mm along the
+// camera x, y, z (estimated from the residuals)".
+std::string RobotWorldNoiseText(const RobotWorldFit& fit);
+
 // Maximum likelihood from (X, W) (the closed form, or any estimate near the optimum): LM on
 // SE(3) x SE(3), the noise levels re-estimated between fits with the leverage correction
 // sigma_r^2 = sum |e_r|^2 / (3 n - gamma_r), gamma_r = tr(F^-1 F_r) the parameters the rotation
-// residuals determine (gamma_t likewise, gamma_r + gamma_t = 12). Needs n >= 3.
+// residuals determine (per camera axis sigma_tk^2 = sum e_tk^2 / (n - gamma_tk) likewise; the
+// gammas sum to 12). Needs n >= 3.
 RobotWorldFit FitRobotWorld(const std::vector<Pose>& world_from_hand,
                             const std::vector<Pose>& cam_from_target, const Pose& hand_from_cam,
                             const Pose& world_from_target, const RobotWorldOptions& options = {});

@@ -3,6 +3,7 @@
 // (HandEyeResult::robot_world).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -20,8 +21,8 @@ struct RobotWorldOptions {
   // settle in 3 to 5 refits; 1e-6 is far below their own sampling error.
   int max_noise_iterations = 20;
   double noise_tolerance = 1e-6;
-  // Known target-pose noise levels (1-sigma per axis, both > 0) instead of the estimate;
-  // 0: estimated from the residuals.
+  // Known target-pose noise levels (1-sigma per axis, both > 0, the translation level the same on
+  // every camera axis) instead of the estimate; 0: estimated from the residuals.
   double rotation_sigma_rad = 0.0;
   double translation_sigma_m = 0.0;
   bool IsValid(std::string* why) const;
@@ -37,9 +38,12 @@ struct RobotWorldResidual {
 
 // HandEyeResult::robot_world: what the `robot-world` method reports beyond the common core.
 struct RobotWorldDiagnostics {
-  // The target-pose noise levels the fit used (estimated, or given), 1-sigma per axis.
+  // The target-pose noise levels the fit used (estimated, or given), 1-sigma per axis; the
+  // translation level per camera axis (x, y, z; all equal when not per axis) and its RMS.
   double rotation_sigma_rad = 0.0;
   double translation_sigma_m = 0.0;
+  std::array<double, 3> translation_axis_sigma_m = {0.0, 0.0, 0.0};
+  bool translation_per_axis = false;
   bool noise_estimated = true;
   int noise_refits = 0;
   bool converged = false;
