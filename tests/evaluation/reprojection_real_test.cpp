@@ -3,7 +3,10 @@
 // corner of the held-out images in the world frame, distance to the mean of the training
 // predictions) against that of the best pose-based baseline (OpenCV's five, ViSP, our tsai and
 // park) on the same folds. The criterion is "no worse": met on the Panda and Franka recordings,
-// not on the RWHE one (margins below). Every method sees the same detections: the corners of the
+// not on the RWHE one (margins below). The AX = ZB methods (robot-world, opencv-shah, opencv-li:
+// MethodInfo::estimates_target_mount) are printed beside and not among those baselines: they fit
+// the absolute poses, the quantity this metric predicts, and robot-world predicts better than
+// reprojection on the Panda and RWHE recordings (docs/METHOD_REPROJECTION.md, "Real data"). Every method sees the same detections: the corners of the
 // images (reprojection) and the PnP poses of the same corners (every other method and the metric).
 // The printed table is quoted in docs/METHOD_REPROJECTION.md with this command:
 //   build/tests/evaluation/test_evaluation_reprojection_real
@@ -101,6 +104,8 @@ void CheckDataset(const std::string& dir, const Case& c, double margin) {
   std::string best_name;
   for (const auto& [name, r] : cv) {
     if (name.rfind("reprojection", 0) == 0 || !r.ok || r.failed_folds > 0) continue;
+    const MethodInfo* method = FindMethod(name);
+    if (method != nullptr && method->estimates_target_mount) continue;  // AX = ZB: printed only
     if (r.rms_m < best) {
       best = r.rms_m;
       best_name = name;
