@@ -23,6 +23,7 @@
 #include "check.h"  // tools/cli/src: the convention check as the command runs it
 #include "common.h"
 #include "python_arrays.h"
+#include "python_check.h"
 
 namespace py = pybind11;
 
@@ -35,24 +36,44 @@ struct PyDataset {
   evaluation::DatasetInputs inputs;
 };
 
+// The command's messages (tools/cli/src/common.cpp SelectMethods, ParseSetupFlag), with its flags
+// spelled as the arguments here: one method, so no "(or 'all')"; setup= for --setup.
 const MethodInfo& MethodByName(const std::string& name) {
   const MethodInfo* m = FindMethod(name);
-  if (m == nullptr) throw InputError("unknown method '" + name + "' (handeye.methods() lists them)");
+  if (m == nullptr) {
+    std::string known;
+    for (const MethodInfo& k : Methods()) known += " " + k.name;
+    throw InputError("unknown method '" + name + "'; known methods:" + known);
+  }
   return *m;
 }
 
 Setup SetupByName(const std::string& name) {
   const std::optional<Setup> s = ParseSetup(name);
-  if (!s) throw InputError("setup '" + name + "': expected eye-in-hand or eye-to-hand");
+  if (!s) throw InputError("setup must be eye-in-hand or eye-to-hand; got '" + name + "'");
   return *s;
 }
 
-// The solver options of `handeye calibrate` with its default flags on this input.
-SolverOptions CalibrateOptions(Setup setup, const std::optional<CameraIntrinsics>& camera) {
+// The solver options of `handeye calibrate` with its default flags on this input: the focal length
+// of the fixed-point noise model is the camera's fx (or focal_px for arrays), else the default.
+SolverOptions CalibrateOptions(Setup setup, const std::optional<CameraIntrinsics>& camera,
+                               std::optional<double> focal_px = std::nullopt) {
   SolverOptions o;
   o.setup = setup;
   if (camera && camera->fx_px > 0.0) o.fixed_point->focal_px = camera->fx_px;
+  if (focal_px) {
+    if (!(std::isfinite(*focal_px) && *focal_px > 0.0)) throw InputError("focal_px must be positive");
+    o.fixed_point->focal_px = *focal_px;
+  }
   return o;
+}
+
+// The focal length `handeye calibrate` gives the fixed-point methods on this dataset.
+std::optional<double> DatasetFocal(const PyDataset& d) {
+  const std::optional<CameraIntrinsics>& camera =
+      d.inputs.poses && d.inputs.poses->camera ? d.inputs.poses->camera : d.dataset.camera;
+  if (camera && camera->fx_px > 0.0) return camera->fx_px;
+  return std::nullopt;
 }
 
 // The convention check of `handeye check` on a loaded dataset.
@@ -63,6 +84,8 @@ cli::CheckOutcome ConventionCheck(const PyDataset& d) { return cli::RunConventio
 void StopIfInconsistent(const PyDataset& d) {
   cli::StopIfInconsistent(ConventionCheck(d), d.dataset, "calibrate", "check=False");
 }
+
+py::object JsonToPython(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 PyResult Run(const MethodInfo& m, const evaluation::DatasetInputs& inputs, const SolverOptions& options) {
   const std::string why = evaluation::WhyNotRun(m, inputs, options);
@@ -155,7 +178,42 @@ void DefineDataset(py::module_& m) {
                              "cam_from_target of those samples (n x 4 x 4)")
       .def_property_readonly("dropped", [](const PyDataset& d) { return DroppedSamples(d.inputs); },
                              "(sample id, reason) of the samples without a target pose")
+      .def_property_readonly("fixed_points", [](const PyDataset& d) { return FixedPointArrays(d.inputs, DatasetFocal(d)); },
+                             "the input of the point methods as calibrate()'s arguments (calibrate(**ds.fixed_points, "
+                             "method=..., setup=ds.setup)), None when the dataset has no fixed points")
       .def("__repr__", [](const PyDataset& d) { return "<handeye.Dataset " + d.dataset.dir + ">"; });
+}
+
+// calibrate() and check() on numpy arrays (ArrayInput).
+void DefineArrayCalls(py::module_& m) {
+  using Arrays = std::optional<std::vector<py::array_t<double>>>;
+  m.def("calibrate", [](const py::array_t<double>& robot_poses, const std::optional<py::array_t<double>>& target_poses,
+                        const Arrays& points, const Arrays& point_ids, const std::optional<std::string>& target,
+                        const std::string& method, const std::string& setup, const std::optional<std::vector<std::string>>& ids,
+                        std::optional<double> focal_px, bool check) {
+    const MethodInfo& info = MethodByName(method);
+    const Setup s = SetupByName(setup);
+    const SolverOptions options = CalibrateOptions(s, std::nullopt, focal_px);
+    const evaluation::DatasetInputs in = ArrayInputs({robot_poses, target_poses, points, point_ids, target, ids});
+    if (check) StopIfInconsistent(CheckArrays(in, s));
+    return Run(info, in, options);
+  }, py::arg("robot_poses"), py::arg("target_poses") = py::none(), py::kw_only(), py::arg("points") = py::none(),
+     py::arg("point_ids") = py::none(), py::arg("target") = py::none(), py::arg("method") = "park",
+     py::arg("setup") = "eye-in-hand", py::arg("ids") = py::none(), py::arg("focal_px") = py::none(),
+     py::arg("check") = true,
+     "Runs a method on arrays (metres): base_from_flange and cam_from_target (n x 4 x 4), and/or the fixed points "
+     "of every sample (one k x 3 array each, camera frame, ids in point_ids, default 0..k-1); target='chessboard:9x6:0.025' "
+     "gives the point methods the target's points from the target poses. check=False: as --no-check");
+  m.def("check", [](const py::array_t<double>& robot_poses, const std::optional<py::array_t<double>>& target_poses,
+                    const Arrays& points, const Arrays& point_ids, const std::string& setup,
+                    const std::optional<std::vector<std::string>>& ids) {
+    const Setup s = SetupByName(setup);
+    const evaluation::DatasetInputs in = ArrayInputs({robot_poses, target_poses, points, point_ids, std::nullopt, ids});
+    return JsonToPython(ArrayCheckJson(CheckArrays(in, s)));
+  }, py::arg("robot_poses"), py::arg("target_poses") = py::none(), py::kw_only(), py::arg("points") = py::none(),
+     py::arg("point_ids") = py::none(), py::arg("setup") = "eye-in-hand", py::arg("ids") = py::none(),
+     "The convention and pairing check of `handeye check` on arrays: the robot poses declared base_from_flange 4x4 "
+     "row-major in metres, against the target poses (or the fixed points); the dict of the dataset form");
 }
 
 }  // namespace
@@ -193,21 +251,12 @@ PYBIND11_MODULE(handeye, m) {
   m.def("calibrate", [](const PyDataset& d, const std::string& method, bool check) {
     const MethodInfo& info = MethodByName(method);
     if (check) StopIfInconsistent(d);
-    const evaluation::DatasetInputs& in = d.inputs;
-    const std::optional<CameraIntrinsics> camera = in.poses && in.poses->camera ? in.poses->camera : d.dataset.camera;
-    return Run(info, in, CalibrateOptions(d.dataset.setup, camera));
+    return Run(info, d.inputs, CalibrateOptions(d.dataset.setup, std::nullopt, DatasetFocal(d)));
   }, py::arg("dataset"), py::arg("method"), py::arg("check") = true,
      "Calibrates a loaded dataset as `handeye calibrate --method METHOD` (check=False: as --no-check)");
   m.def("check", [](const PyDataset& d) {
-    const std::string text = cli::ConventionCheckJson(ConventionCheck(d), d.dataset).dump();
-    return py::module_::import("json").attr("loads")(text);
+    return JsonToPython(cli::ConventionCheckJson(ConventionCheck(d), d.dataset));
   }, py::arg("dataset"),
      "The convention and pairing check of `handeye check`: the record check.json holds (without predicted_sigma), as a dict");
-  m.def("calibrate", [](const py::array_t<double>& robot_poses, const py::array_t<double>& target_poses,
-                        const std::string& method, const std::string& setup, const std::optional<std::vector<std::string>>& ids) {
-    evaluation::DatasetInputs in = PoseInputs(robot_poses, target_poses, ids);
-    return Run(MethodByName(method), in, CalibrateOptions(SetupByName(setup), std::nullopt));
-  }, py::arg("robot_poses"), py::arg("target_poses"), py::arg("method") = "park", py::arg("setup") = "eye-in-hand",
-     py::arg("ids") = py::none(),
-     "Runs a target-pose method on base_from_flange and cam_from_target arrays (n x 4 x 4, metres)");
+  DefineArrayCalls(m);
 }

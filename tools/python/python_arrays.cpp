@@ -2,6 +2,11 @@
 
 #include <cmath>
 
+#include <pybind11/stl.h>
+
+#include "handeye/evaluation/observations.h"
+#include "handeye/geometry/target_spec.h"
+
 namespace py = pybind11;
 
 namespace handeye::python {
@@ -69,8 +74,7 @@ py::array_t<double> StackPoses(const std::vector<Pose>& poses) {
 // The n x 4 x 4 array `a` as poses; InputError naming `name` and the sample otherwise.
 std::vector<Pose> PosesOf(const py::array_t<double>& a, const std::string& name) {
   if (a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4)
-    throw InputError(name + ": expected an n x 4 x 4 array of homogeneous transforms, got " +
-                     std::to_string(a.ndim()) + " dimension(s)");
+    throw InputError(name + ": expected an n x 4 x 4 array of homogeneous transforms, got shape " + ShapeText(a));
   const auto v = a.unchecked<3>();
   std::vector<Pose> poses;
   for (py::ssize_t k = 0; k < a.shape(0); ++k) {
@@ -115,23 +119,114 @@ std::vector<std::pair<std::string, std::string>> DroppedSamples(const evaluation
   return out;
 }
 
-evaluation::DatasetInputs PoseInputs(const py::array_t<double>& robot_poses, const py::array_t<double>& target_poses,
-                                     const std::optional<std::vector<std::string>>& ids) {
-  const std::vector<Pose> robot = PosesOf(robot_poses, "robot_poses");
-  const std::vector<Pose> target = PosesOf(target_poses, "target_poses");
-  if (robot.size() != target.size())
-    throw InputError("robot_poses has " + std::to_string(robot.size()) + " poses and target_poses " +
-                     std::to_string(target.size()) + ": one of each per sample");
-  if (ids && ids->size() != robot.size())
-    throw InputError("ids has " + std::to_string(ids->size()) + " entries for " + std::to_string(robot.size()) +
+py::object FixedPointArrays(const evaluation::DatasetInputs& in, std::optional<double> focal_px) {
+  if (!in.points) return py::none();
+  const std::vector<FixedPointSample>& samples = in.points->samples;
+  std::vector<std::string> ids;
+  std::vector<Pose> robot, target;
+  py::list points, point_ids;
+  for (const FixedPointSample& s : samples) {
+    ids.push_back(s.id);
+    robot.push_back(s.base_from_flange);
+    if (s.cam_from_target) target.push_back(*s.cam_from_target);
+    py::array_t<double> p({static_cast<py::ssize_t>(s.points.size()), py::ssize_t{3}});
+    py::array_t<long> pid(static_cast<py::ssize_t>(s.points.size()));
+    auto pv = p.mutable_unchecked<2>();
+    auto iv = pid.mutable_unchecked<1>();
+    for (std::size_t k = 0; k < s.points.size(); ++k) {
+      const auto r = static_cast<py::ssize_t>(k);
+      for (int c = 0; c < 3; ++c) pv(r, c) = s.points[k].p_in_cam[c];
+      iv(r) = s.points[k].point_id;
+    }
+    points.append(p);
+    point_ids.append(pid);
+  }
+  py::dict d;
+  d["ids"] = ids;
+  d["robot_poses"] = StackPoses(robot);
+  d["points"] = points;
+  d["point_ids"] = point_ids;
+  if (!samples.empty() && target.size() == samples.size()) d["target_poses"] = StackPoses(target);
+  if (focal_px) d["focal_px"] = *focal_px;
+  return std::move(d);
+}
+
+std::string ShapeText(const py::array& a) {
+  std::string text = "(";
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) text += (d ? ", " : "") + std::to_string(a.shape(d));
+  return text + (a.ndim() == 1 ? ",)" : ")");
+}
+
+namespace {
+
+// The fixed points of every sample (points=, point_ids=), paired with the robot poses by position.
+evaluation::FixedPointObservations PointArrays(const ArrayInput& a, const std::vector<PoseSample>& samples,
+                                               bool with_target_poses) {
+  const std::vector<py::array_t<double>>& points = *a.points;
+  if (points.size() != samples.size())
+    throw InputError("points has " + std::to_string(points.size()) + " entries for " + std::to_string(samples.size()) +
+                     " robot poses: one k x 3 array per sample");
+  if (a.point_ids && a.point_ids->size() != samples.size())
+    throw InputError("point_ids has " + std::to_string(a.point_ids->size()) + " entries for " +
+                     std::to_string(samples.size()) + " samples: one array of ids per sample");
+  evaluation::FixedPointObservations fp;
+  fp.point_source = "arrays";
+  fp.all_have_target_pose = with_target_poses && !samples.empty();
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    FixedPointSample s;
+    s.id = samples[k].id;
+    s.base_from_flange = samples[k].base_from_flange;
+    if (with_target_poses) s.cam_from_target = samples[k].cam_from_target;
+    s.points = SamplePoints(points[k], a.point_ids ? &(*a.point_ids)[k] : nullptr, k, s.id);
+    fp.samples.push_back(std::move(s));
+  }
+  return fp;
+}
+
+}  // namespace
+
+evaluation::DatasetInputs ArrayInputs(const ArrayInput& a) {
+  const std::vector<Pose> robot = PosesOf(a.robot_poses, "robot_poses");
+  std::vector<Pose> target;
+  if (a.target_poses) {
+    target = PosesOf(*a.target_poses, "target_poses");
+    if (robot.size() != target.size())
+      throw InputError("robot_poses has " + std::to_string(robot.size()) + " poses and target_poses " +
+                       std::to_string(target.size()) + ": one of each per sample");
+  }
+  if (a.ids && a.ids->size() != robot.size())
+    throw InputError("ids has " + std::to_string(a.ids->size()) + " entries for " + std::to_string(robot.size()) +
                      " samples");
-  evaluation::DatasetInputs in;
-  in.poses = evaluation::Observations{};
-  in.poses->target_source = "arrays";
+  if (a.point_ids && !a.points) throw InputError("point_ids without points: the ids of which points?");
+  std::optional<TargetSpec> spec;
+  if (a.target) {
+    spec.emplace();
+    std::string why;
+    if (!ParseTargetSpec(*a.target, &*spec, &why)) throw InputError("target: " + why);
+  }
+  // Robot and target poses per sample (the target pose the identity where there is none: it is
+  // then not part of any input).
+  std::vector<PoseSample> samples;
   for (std::size_t k = 0; k < robot.size(); ++k)
-    in.poses->samples.push_back({ids ? (*ids)[k] : std::to_string(k + 1), robot[k], target[k]});
-  in.no_points = "calibrate() on arrays takes target poses";
-  in.no_corners = "calibrate() on arrays takes target poses";
+    samples.push_back({a.ids ? (*a.ids)[k] : std::to_string(k + 1), robot[k], a.target_poses ? target[k] : Pose::Identity()});
+  evaluation::DatasetInputs in;
+  if (a.target_poses) {
+    in.poses = evaluation::Observations{};
+    in.poses->target_source = "arrays";
+    in.poses->samples = samples;
+  } else {
+    in.no_poses = "no target poses given (target_poses=)";
+  }
+  if (a.points) {
+    in.points = PointArrays(a, samples, a.target_poses.has_value());
+  } else if (in.poses && spec) {
+    // As the command on a dataset without point files: the target's points from the target poses.
+    in.points = evaluation::FixedPointsFromTargetPoses(*in.poses, spec);
+  } else {
+    in.no_points = in.poses ? "no points given (points=, or target= to take the target's points from the target poses)"
+                            : "no points given (points=)";
+  }
+  in.no_corners = "calibrate() on arrays takes target poses or points, not corner pixels";
   return in;
 }
 

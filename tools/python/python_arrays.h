@@ -48,11 +48,37 @@ pybind11::array_t<double> RobotPoseArray(const evaluation::DatasetInputs& inputs
 pybind11::array_t<double> TargetPoseArray(const evaluation::DatasetInputs& inputs);  // n x 4 x 4
 std::vector<std::pair<std::string, std::string>> DroppedSamples(const evaluation::DatasetInputs& inputs);
 
-// The inputs of the target-pose methods from two n x 4 x 4 arrays (base_from_flange,
-// cam_from_target) and the sample ids ("1".."n" when not given). InputError naming the array and
-// the sample for a wrong shape, a non-finite entry or a last row other than 0 0 0 1.
-evaluation::DatasetInputs PoseInputs(const pybind11::array_t<double>& robot_poses,
-                                     const pybind11::array_t<double>& target_poses,
-                                     const std::optional<std::vector<std::string>>& ids);
+// The fixed points of a loaded dataset as calibrate()'s keyword arguments: ids, robot_poses,
+// points (k_i x 3 each), point_ids (k_i ints each), target_poses when every sample has one, and
+// focal_px when the dataset gives a focal length; None without fixed points.
+pybind11::object FixedPointArrays(const evaluation::DatasetInputs& inputs, std::optional<double> focal_px);
+
+// What calibrate() and check() take as numpy arrays (metres): base_from_flange (n x 4 x 4), and
+// cam_from_target (n x 4 x 4), the fixed points of every sample (one k_i x 3 array per sample,
+// camera frame, with their point ids; default 0..k_i-1), or both; the target model turns target
+// poses into fixed points for the point methods when no points are given.
+struct ArrayInput {
+  pybind11::array_t<double> robot_poses;
+  std::optional<pybind11::array_t<double>> target_poses;
+  std::optional<std::vector<pybind11::array_t<double>>> points;
+  std::optional<std::vector<pybind11::array_t<double>>> point_ids;
+  std::optional<std::string> target;  // "chessboard:9x6:0.025" (geometry/target_spec.h)
+  std::optional<std::vector<std::string>> ids;  // "1".."n" when not given
+};
+
+// The inputs of the methods from arrays. InputError naming the array, its index and the sample for
+// a wrong shape or count, a non-finite entry, a last row other than 0 0 0 1, a point id that is
+// not a non-negative integer or is given twice in a sample, or points no depth sensor measures
+// (the checks of points_<i>.txt, io/points.h).
+evaluation::DatasetInputs ArrayInputs(const ArrayInput& input);
+
+// The fixed points of a sample from its k x 3 array and its ids (point_ids[index]); `index` is the
+// sample's position, `sample_id` its id. InputError as ArrayInputs.
+std::vector<PointObservation> SamplePoints(const pybind11::array_t<double>& points,
+                                           const pybind11::array_t<double>* point_ids, std::size_t index,
+                                           const std::string& sample_id);
+
+// "(8, 3, 4)": the shape of `a` as numpy prints it.
+std::string ShapeText(const pybind11::array& a);
 
 }  // namespace handeye::python
