@@ -3,7 +3,7 @@
 include(HandeyePython)
 handeye_find_python(HANDEYE_TEST_PYTHON MODULES numpy pytest)
 set(env "HANDEYE_BIN=$<TARGET_FILE:handeye>;HANDEYE_BUNDLED_DATASETS=${CMAKE_SOURCE_DIR}/datasets")
-foreach(name exports module)
+foreach(name exports module arrays)
   if(HANDEYE_TEST_PYTHON)
     add_test(NAME python/${name}
              COMMAND ${HANDEYE_TEST_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)

@@ -15,49 +15,7 @@ import numpy as np
 import pytest
 
 import handeye
-
-HANDEYE = os.environ["HANDEYE_BIN"]
-DATASETS = os.environ["HANDEYE_BUNDLED_DATASETS"]
-SETUPS = ["eye-in-hand", "eye-to-hand"]
-
-
-def command(*args):
-    return subprocess.run([HANDEYE, *args], capture_output=True, text=True)
-
-
-def command_results(dataset, methods, out):
-    run = command("calibrate", "--dataset", dataset, "--out", str(out), "--method", ",".join(methods))
-    assert run.returncode == 0, run.stderr
-    results = {}
-    for m in methods:
-        with open(os.path.join(out, m, "result.json")) as f:
-            results[m] = json.load(f)
-    return results
-
-
-def mounts(setup):
-    return ("flange_from_cam", "base_from_target") if setup == "eye-in-hand" else ("base_from_cam", "flange_from_target")
-
-
-def assert_same(result, record, setup):
-    assert result.method == record["method"]
-    assert result.status == record["status"]
-    assert result.usable == record["usable"]
-    if not record["usable"]:
-        return
-    camera, target = mounts(setup)
-    # Exactly: result.json's numbers read back to the doubles the library computed.
-    np.testing.assert_array_equal(result.camera_mount, np.array(record[camera]["matrix"]))
-    if target in record:
-        np.testing.assert_array_equal(result.target_mount, np.array(record[target]["matrix"]))
-    assert result.residual_ids == [r["id"] for r in record["residuals"]]
-    np.testing.assert_array_equal(result.residuals,
-                                  np.array([[r["rotation_deg"], r["translation_m"]] for r in record["residuals"]]).reshape(-1, 2))
-    u = record["uncertainty"]
-    assert result.sigma_available == u["available"]
-    if u["available"]:
-        assert result.rotation_sigma_deg == u["rotation_sigma_deg"]
-        assert result.translation_sigma_m * 1000.0 == u["translation_sigma_mm"]  # the command's own product
+from command_support import DATASETS, SETUPS, assert_same, command, command_results, stderr_message
 
 
 def runnable_methods():
@@ -104,14 +62,6 @@ def test_methods_are_the_commands():
     assert run.returncode == 0
     listed = [line for line in run.stdout.splitlines() if line and not line.startswith(" ")]
     assert [m["name"] for m in handeye.methods()] == listed
-
-
-def stderr_message(args):
-    run = command(*args)
-    assert run.returncode == 2, run.stdout
-    prefix = "handeye calibrate: "
-    assert run.stderr.startswith(prefix), run.stderr
-    return run.stderr[len(prefix):].strip()
 
 
 def test_bad_input_raises_the_commands_message(tmp_path):
@@ -163,30 +113,6 @@ def test_a_contradicted_reading_raises_the_commands_message(tmp_path):
     assert run.returncode == 0, run.stderr
     with open(tmp_path / "n" / "park" / "result.json") as f:
         assert_same(handeye.calibrate(ds, "park", check=False), json.load(f), "eye-in-hand")
-
-
-def test_bad_arrays_raise_naming_the_sample():
-    ds = handeye.load_dataset(os.path.join(DATASETS, "sim-eye-in-hand"))
-    robot, target = ds.robot_poses.copy(), ds.target_poses.copy()
-    with pytest.raises(handeye.Error, match=r"robot_poses: expected an n x 4 x 4 array"):
-        handeye.calibrate(robot[:, :3, :], target)
-    with pytest.raises(handeye.Error, match=r"robot_poses has 8 poses and target_poses 7"):
-        handeye.calibrate(robot[:8], target[:7])
-    bad = robot.copy()
-    bad[2, 0, 1] = np.nan
-    with pytest.raises(handeye.Error, match=r"robot_poses\[2\]: has a non-finite entry"):
-        handeye.calibrate(bad, target)
-    bad = target.copy()
-    bad[3, 3, 0] = 0.5
-    with pytest.raises(handeye.Error, match=r"target_poses\[3\]: the last row must be 0 0 0 1"):
-        handeye.calibrate(robot, bad)
-    # A rotation that is not one: the library's input check, as the command reports it.
-    bad = robot.copy()
-    bad[1, :3, :3] *= 1.01
-    with pytest.raises(handeye.Error, match=r"no method produced a calibration: .*sample 2"):
-        handeye.calibrate(bad, target, method="park", ids=[str(i + 1) for i in range(len(robot))])
-    with pytest.raises(handeye.Error, match="setup 'eye-on-hand'"):
-        handeye.calibrate(robot, target, setup="eye-on-hand")
 
 
 def test_example_script_runs():

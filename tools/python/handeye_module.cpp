@@ -170,6 +170,11 @@ void DefineDataset(py::module_& m) {
       .def_property_readonly("dir", [](const PyDataset& d) { return d.dataset.dir; })
       .def_property_readonly("layout", [](const PyDataset& d) { return d.dataset.layout; })
       .def_property_readonly("setup", [](const PyDataset& d) { return std::string(ToString(d.dataset.setup)); })
+      .def_property_readonly("target", [](const PyDataset& d) -> std::optional<std::string> {
+        const std::optional<TargetSpec> t = d.dataset.Target();
+        if (!t) return std::nullopt;
+        return t->ToText();
+      }, "the target as calibrate()'s target= takes it ('chessboard:9x6:0.025'), None when unknown")
       .def_property_readonly("ids", [](const PyDataset& d) { return PoseSampleIds(d.inputs); },
                              "ids of the samples with a target pose, in order")
       .def_property_readonly("robot_poses", [](const PyDataset& d) { return RobotPoseArray(d.inputs); },
@@ -208,7 +213,7 @@ void DefineArrayCalls(py::module_& m) {
                     const Arrays& points, const Arrays& point_ids, const std::string& setup,
                     const std::optional<std::vector<std::string>>& ids) {
     const Setup s = SetupByName(setup);
-    const evaluation::DatasetInputs in = ArrayInputs({robot_poses, target_poses, points, point_ids, std::nullopt, ids});
+    const evaluation::DatasetInputs in = ArrayInputs({robot_poses, target_poses, points, point_ids, std::nullopt, ids}, true);
     return JsonToPython(ArrayCheckJson(CheckArrays(in, s)));
   }, py::arg("robot_poses"), py::arg("target_poses") = py::none(), py::kw_only(), py::arg("points") = py::none(),
      py::arg("point_ids") = py::none(), py::arg("setup") = "eye-in-hand", py::arg("ids") = py::none(),

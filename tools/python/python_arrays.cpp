@@ -71,19 +71,26 @@ py::array_t<double> StackPoses(const std::vector<Pose>& poses) {
   return a;
 }
 
-// The n x 4 x 4 array `a` as poses; InputError naming `name` and the sample otherwise.
-std::vector<Pose> PosesOf(const py::array_t<double>& a, const std::string& name) {
+// The n x 4 x 4 array `a` as poses; InputError naming `name`, the index and the sample otherwise.
+std::vector<Pose> PosesOf(const py::array_t<double>& a, const std::string& name,
+                          const std::optional<std::vector<std::string>>& ids, bool last_row = true) {
   if (a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4)
     throw InputError(name + ": expected an n x 4 x 4 array of homogeneous transforms, got shape " + ShapeText(a));
   const auto v = a.unchecked<3>();
   std::vector<Pose> poses;
   for (py::ssize_t k = 0; k < a.shape(0); ++k) {
+    const auto index = static_cast<std::size_t>(k);
+    const std::string where = name + "[" + std::to_string(k) + "] (sample " +
+                              (ids && index < ids->size() ? (*ids)[index] : std::to_string(k + 1)) + ")";
     Eigen::Matrix4d m;
     for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) m(r, c) = v(k, r, c);
-    const std::string where = name + "[" + std::to_string(k) + "]";
-    if (!m.allFinite()) throw InputError(where + ": has a non-finite entry");
-    if (m(3, 0) != 0.0 || m(3, 1) != 0.0 || m(3, 2) != 0.0 || m(3, 3) != 1.0)
+      for (int c = 0; c < 4; ++c) {
+        m(r, c) = v(k, r, c);
+        if (!std::isfinite(m(r, c)))
+          throw InputError(where + ": entry [" + std::to_string(r) + ", " + std::to_string(c) + "] is " +
+                           (std::isnan(m(r, c)) ? "NaN" : "infinite"));
+      }
+    if (last_row && (m(3, 0) != 0.0 || m(3, 1) != 0.0 || m(3, 2) != 0.0 || m(3, 3) != 1.0))
       throw InputError(where + ": the last row must be 0 0 0 1");
     Pose p = Pose::Identity();
     p.matrix() = m;
@@ -185,11 +192,11 @@ evaluation::FixedPointObservations PointArrays(const ArrayInput& a, const std::v
 
 }  // namespace
 
-evaluation::DatasetInputs ArrayInputs(const ArrayInput& a) {
-  const std::vector<Pose> robot = PosesOf(a.robot_poses, "robot_poses");
+evaluation::DatasetInputs ArrayInputs(const ArrayInput& a, bool robot_as_values) {
+  const std::vector<Pose> robot = PosesOf(a.robot_poses, "robot_poses", a.ids, !robot_as_values);
   std::vector<Pose> target;
   if (a.target_poses) {
-    target = PosesOf(*a.target_poses, "target_poses");
+    target = PosesOf(*a.target_poses, "target_poses", a.ids);
     if (robot.size() != target.size())
       throw InputError("robot_poses has " + std::to_string(robot.size()) + " poses and target_poses " +
                        std::to_string(target.size()) + ": one of each per sample");

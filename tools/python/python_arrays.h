@@ -69,8 +69,10 @@ struct ArrayInput {
 // The inputs of the methods from arrays. InputError naming the array, its index and the sample for
 // a wrong shape or count, a non-finite entry, a last row other than 0 0 0 1, a point id that is
 // not a non-negative integer or is given twice in a sample, or points no depth sensor measures
-// (the checks of points_<i>.txt, io/points.h).
-evaluation::DatasetInputs ArrayInputs(const ArrayInput& input);
+// (the checks of points_<i>.txt, io/points.h). `robot_as_values`: the robot poses are values the
+// convention check reads in every candidate reading (a transposed matrix is one), so their last
+// row is not required to be 0 0 0 1.
+evaluation::DatasetInputs ArrayInputs(const ArrayInput& input, bool robot_as_values = false);
 
 // The fixed points of a sample from its k x 3 array and its ids (point_ids[index]); `index` is the
 // sample's position, `sample_id` its id. InputError as ArrayInputs.

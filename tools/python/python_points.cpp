@@ -61,7 +61,7 @@ std::vector<PointObservation> SamplePoints(const py::array_t<double>& points, co
     for (int c = 0; c < 3; ++c) {
       const double x = v(r, c);
       if (!std::isfinite(x))
-        throw InputError(Index("points", index) + "[" + std::to_string(r) + ", " + std::to_string(c) + "]" + of + " is " +
+        throw InputError(where + ": entry [" + std::to_string(r) + ", " + std::to_string(c) + "] is " +
                          (std::isnan(x) ? "NaN" : "infinite"));
       p.p_in_cam[c] = x;
     }
