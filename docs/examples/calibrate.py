@@ -20,13 +20,25 @@ r = handeye.calibrate(ds, "park")
 print(r, "camera mount (4x4, metres):", np.array2string(r.camera_mount, precision=6), sep="\n")
 
 # The same from numpy arrays: base_from_flange and cam_from_target, n x 4 x 4, metres.
-r2 = handeye.calibrate(ds.robot_poses, ds.target_poses, method="park", setup=ds.setup, ids=ds.ids)
+robot, target = ds.robot_poses, ds.target_poses
+r2 = handeye.calibrate(robot, target, method="park", setup=ds.setup, ids=ds.ids)
 assert np.array_equal(r.camera_mount, r2.camera_mount)
 
-# A method with an uncertainty, and the error a bad input raises.
-c = handeye.calibrate(ds, "closed-loop")
+# The check on arrays: the robot poses are declared 4x4 row-major base_from_flange in metres.
+print("check on arrays:", handeye.check(robot, target, setup=ds.setup)["verdict"])
+inverted = handeye.check(np.linalg.inv(robot), target, setup=ds.setup)
+print("inverted robot poses:", inverted["verdict"], "; fix:", inverted["fix"].splitlines()[1].strip())
+
+# A fixed-point method on arrays: the points of every sample (k x 3, camera frame, metres) and
+# their ids, here the board corners the loaded dataset gives the point methods.
+fp = ds.fixed_points
+c = handeye.calibrate(fp["robot_poses"], points=fp["points"], point_ids=fp["point_ids"], method="closed-loop",
+                      setup=ds.setup, ids=fp["ids"], focal_px=fp["focal_px"])
 print(f"closed-loop: 1-sigma {c.rotation_sigma_deg:.4f} deg, {1000 * c.translation_sigma_m:.3f} mm")
+assert np.array_equal(c.camera_mount, handeye.calibrate(ds, "closed-loop").camera_mount)
+
+# The error a bad input raises.
 try:
-    handeye.calibrate(ds.robot_poses[:3], ds.target_poses)
+    handeye.calibrate(robot[:3], target)
 except handeye.Error as e:
     print("handeye.Error:", e)

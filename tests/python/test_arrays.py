@@ -56,6 +56,11 @@ def test_point_arrays_equal_the_command(setup, tmp_path):
         r = handeye.calibrate(ds.robot_poses, ds.target_poses, target=ds.target, method=m, setup=setup,
                               ids=ds.ids, focal_px=fp["focal_px"])
         assert_same(r, records[m], setup)
+    # One n x k x 3 array, the ids by default the rows (every corner of the board in every view).
+    assert all(np.array_equal(i, np.arange(54)) for i in fp["point_ids"])
+    r = handeye.calibrate(fp["robot_poses"], fp["target_poses"], points=np.stack(fp["points"]), method="closed-loop",
+                          setup=setup, focal_px=fp["focal_px"])
+    assert_same(r, records["closed-loop"], setup)
 
 
 def write_point_files(path, fp, scale=1.0, edit=None):

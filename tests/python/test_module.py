@@ -121,4 +121,6 @@ def test_example_script_runs():
                          capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     assert "convention check: consistent" in run.stdout
+    assert "check on arrays: consistent" in run.stdout
+    assert "inverted robot poses: inconsistent ; fix: robot_poses = np.linalg.inv(robot_poses)" in run.stdout
     assert "handeye.Error: robot_poses has 3 poses and target_poses" in run.stdout
