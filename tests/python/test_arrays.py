@@ -225,6 +225,11 @@ def test_bad_input_raises_the_commands_message(tmp_path):
         with pytest.raises(handeye.Error) as e:
             call()
         assert str(e.value) == expected.replace("--setup", "setup")
+    # A board that is none: the command's message with --board spelled board.
+    expected = stderr_message(["calibrate", "--dataset", bundled("eye-in-hand"), "--board", "2x6", "--out", out])
+    with pytest.raises(handeye.Error) as e:
+        handeye.load_dataset(bundled("eye-in-hand"), board="2x6")
+    assert str(e.value) == expected.replace("--board", "board")
     # Too few samples, for a pose method and a point method: the command's last line (its head
     # lines describe the dataset, which arrays do not have).
     two = copy_dataset("eye-in-hand", tmp_path / "two", keep={"1", "2"})

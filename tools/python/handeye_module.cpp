@@ -1,16 +1,16 @@
 // The Python module `handeye` (pybind11; docs/PYTHON.md): load a dataset, list the methods, run a
-// method on numpy arrays or on a loaded dataset, and get the result with numpy transforms. The
-// calls are the ones `handeye calibrate` makes (lib/evaluation compare.h: PrepareInputs, WhyNotRun,
-// RunMethod), so a dataset calibrated here gives the numbers of the command's result.json. Bad
-// input raises handeye.Error (a ValueError) with the message the command prints after
-// "handeye calibrate: ".
+// method or the convention check on a loaded dataset or on numpy arrays (python_arrays.h,
+// python_check.h), and get the result with numpy transforms. The calls are the ones `handeye
+// calibrate` and `handeye check` make (lib/evaluation compare.h: PrepareInputs, WhyNotRun,
+// RunMethod; tools/cli/src/check.h), so a dataset calibrated here gives the numbers of the
+// command's result.json. Bad input raises handeye.Error (a ValueError) with the message the command
+// prints after "handeye calibrate: ", its flags spelled as the arguments here.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <cmath>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -36,8 +36,20 @@ struct PyDataset {
   evaluation::DatasetInputs inputs;
 };
 
-// The command's messages (tools/cli/src/common.cpp SelectMethods, ParseSetupFlag), with its flags
-// spelled as the arguments here: one method, so no "(or 'all')"; setup= for --setup.
+// A parser of the command's flags, its message with the flag spelled as the argument here.
+template <class Parse>
+auto AsArgument(const std::string& flag, const std::string& argument, Parse parse) {
+  try {
+    return parse();
+  } catch (const cli::InputError& e) {
+    std::string message = e.what();
+    for (std::size_t at = message.find(flag); at != std::string::npos; at = message.find(flag, at + argument.size()))
+      message.replace(at, flag.size(), argument);
+    throw InputError(message);
+  }
+}
+
+// The command's message (tools/cli/src/common.cpp SelectMethods) for one method: no "(or 'all')".
 const MethodInfo& MethodByName(const std::string& name) {
   const MethodInfo* m = FindMethod(name);
   if (m == nullptr) {
@@ -49,18 +61,14 @@ const MethodInfo& MethodByName(const std::string& name) {
 }
 
 Setup SetupByName(const std::string& name) {
-  const std::optional<Setup> s = ParseSetup(name);
-  if (!s) throw InputError("setup must be eye-in-hand or eye-to-hand; got '" + name + "'");
-  return *s;
+  return AsArgument("--setup", "setup", [&] { return cli::ParseSetupFlag(name); });
 }
 
-// The solver options of `handeye calibrate` with its default flags on this input: the focal length
-// of the fixed-point noise model is the camera's fx (or focal_px for arrays), else the default.
-SolverOptions CalibrateOptions(Setup setup, const std::optional<CameraIntrinsics>& camera,
-                               std::optional<double> focal_px = std::nullopt) {
+// The solver options of `handeye calibrate` with its default flags: the focal length of the
+// fixed-point noise model is the dataset's fx (focal_px here) when there is one, else the default.
+SolverOptions CalibrateOptions(Setup setup, std::optional<double> focal_px) {
   SolverOptions o;
   o.setup = setup;
-  if (camera && camera->fx_px > 0.0) o.fixed_point->focal_px = camera->fx_px;
   if (focal_px) {
     if (!(std::isfinite(*focal_px) && *focal_px > 0.0)) throw InputError("focal_px must be positive");
     o.fixed_point->focal_px = *focal_px;
@@ -104,10 +112,7 @@ PyDataset LoadDataset(const std::string& dir, const std::optional<std::string>& 
   if (setup) lo.setup = SetupByName(*setup);
   if (board) {
     int cols = 0, rows = 0;
-    char x = 0;
-    std::istringstream is(*board);
-    if (!(is >> cols >> x >> rows) || (x != 'x' && x != 'X') || cols < 2 || rows < 2 || !is.eof())
-      throw InputError("board '" + *board + "': expected COLSxROWS inner corners, e.g. 9x6");
+    AsArgument("--board", "board", [&] { cli::ParseBoardFlag(*board, &cols, &rows); return 0; });
     lo.board_cols = cols;
     lo.board_rows = rows;
   }
@@ -198,7 +203,7 @@ void DefineArrayCalls(py::module_& m) {
                         std::optional<double> focal_px, bool check) {
     const MethodInfo& info = MethodByName(method);
     const Setup s = SetupByName(setup);
-    const SolverOptions options = CalibrateOptions(s, std::nullopt, focal_px);
+    const SolverOptions options = CalibrateOptions(s, focal_px);
     const evaluation::DatasetInputs in = ArrayInputs({robot_poses, target_poses, points, point_ids, target, ids});
     if (check) StopIfInconsistent(CheckArrays(in, s));
     return Run(info, in, options);
@@ -256,7 +261,7 @@ PYBIND11_MODULE(handeye, m) {
   m.def("calibrate", [](const PyDataset& d, const std::string& method, bool check) {
     const MethodInfo& info = MethodByName(method);
     if (check) StopIfInconsistent(d);
-    return Run(info, d.inputs, CalibrateOptions(d.dataset.setup, std::nullopt, DatasetFocal(d)));
+    return Run(info, d.inputs, CalibrateOptions(d.dataset.setup, DatasetFocal(d)));
   }, py::arg("dataset"), py::arg("method"), py::arg("check") = true,
      "Calibrates a loaded dataset as `handeye calibrate --method METHOD` (check=False: as --no-check)");
   m.def("check", [](const PyDataset& d) {
