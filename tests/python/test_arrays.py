@@ -1,7 +1,8 @@
 """calibrate() and check() of the Python module on numpy arrays, against the command:
 - the point methods on fixed-point arrays (points=, point_ids=, or target= with the target poses)
   give exactly the numbers of `handeye calibrate` on the bundled datasets, and on the same arrays
-  written as points_<i>.txt files;
+  written as points_<i>.txt files; the reprojection method on corner-pixel arrays (pixels=,
+  camera=, target=) those of the command on rendered images;
 - check() on arrays gives the record of `handeye check` on a dataset holding the same numbers (a
   robot_poses table of 4x4 row-major matrices), consistent or not, and calibrate() on arrays stops
   on a contradicted reading with the command's message;
@@ -61,6 +62,59 @@ def test_point_arrays_equal_the_command(setup, tmp_path):
     r = handeye.calibrate(fp["robot_poses"], fp["target_poses"], points=np.stack(fp["points"]), method="closed-loop",
                           setup=setup, focal_px=fp["focal_px"])
     assert_same(r, records["closed-loop"], setup)
+
+
+def test_corner_pixel_arrays_equal_the_command(tmp_path):
+    # Rendered images (no bundled dataset has images): the command detects the corners, the module
+    # gets the same pixels from the loaded dataset and runs reprojection on them as arrays.
+    path = str(tmp_path / "images")
+    run = command("simulate", "--out", path, "--samples", "8", "--images", "--seed", "3")
+    assert run.returncode == 0, run.stderr
+    records = command_results(path, ["reprojection", "closed-loop", "park"], tmp_path / "out")
+    ds = handeye.load_dataset(path)
+    cp = ds.corner_pixels
+    assert len(cp["pixels"]) == 8 and cp["pixels"][0].shape == (54, 2) and "pixel_ids" not in cp
+    assert cp["target"] == ds.target and cp["camera"]["fx"] > 0
+    assert records["reprojection"]["usable"]
+    assert_same(handeye.calibrate(ds, "reprojection"), records["reprojection"], "eye-in-hand")
+    assert_same(handeye.calibrate(**cp, method="reprojection"), records["reprojection"], "eye-in-hand")
+    # The ids spelled out (every point, model order) change nothing.
+    ids = [np.arange(54)] * 8
+    assert_same(handeye.calibrate(**cp, pixel_ids=ids, method="reprojection"), records["reprojection"], "eye-in-hand")
+    # The camera's fx is the point methods' focal length, as the command takes it.
+    fp = ds.fixed_points
+    assert fp["focal_px"] == cp["camera"]["fx"]
+    assert_same(handeye.calibrate(**fp, method="closed-loop"), records["closed-loop"], "eye-in-hand")
+    assert_same(handeye.calibrate(cp["robot_poses"], cp["target_poses"], method="park"), records["park"], "eye-in-hand")
+    # Bad corner input: what is missing, the shapes, and the solver's own check of the values.
+    robot, target, px, cam = cp["robot_poses"], cp["target_poses"], cp["pixels"], cp["camera"]
+    kw = dict(camera=cam, target=cp["target"], method="reprojection")
+    raises(r"pixels need target_poses", robot, pixels=px, **kw)
+    raises(r"pixels need target=", robot, target, pixels=px, camera=cam, method="reprojection")
+    raises(r"pixels need camera=", robot, target, pixels=px, target=cp["target"], method="reprojection")
+    raises(r"pixel_ids without pixels", robot, target, pixel_ids=ids, method="reprojection")
+    raises(r"needs the corner pixels|no corner pixels given \(pixels=, with camera= and target=\)", robot, target, method="reprojection")
+    raises(r"pixels has 7 entries for 8 robot poses: one k x 2 array per sample", robot, target, pixels=px[:7], **kw)
+    raises(r"pixels\[2\] \(sample 3\): expected a k x 2 array \(u v, pixels\), got shape \(54, 3\)", robot, target,
+           pixels=px[:2] + [np.zeros((54, 3))] + px[3:], **kw)
+    raises(r"camera: unknown key 'f' \(fx, fy, cx, cy, width, height, distortion\)", robot, target, pixels=px,
+           **{**kw, "camera": {**cam, "f": 1.0}})
+    raises(r"camera: missing 'cy'", robot, target, pixels=px, **{**kw, "camera": {k: v for k, v in cam.items() if k != "cy"}})
+    raises(r"camera\['distortion'\]: expected up to 5 numbers", robot, target, pixels=px,
+           **{**kw, "camera": {**cam, "distortion": [0.0] * 6}})
+    raises(r"^no method produced a calibration: camera intrinsics: focal lengths must be positive", robot, target, pixels=px,
+           **{**kw, "camera": {**cam, "fx": -1.0}})
+    bad = [p.copy() for p in px]
+    bad[4][10, 1] = np.nan
+    raises(r"^no method produced a calibration: sample 5: corner 10 has a non-finite pixel", robot, target, pixels=bad, **kw)
+    raises(r"^no method produced a calibration: sample 1: 53 corner pixels for 54 model points", robot, target,
+           pixels=[px[0][:53]] + px[1:], **kw)
+    twice = [np.arange(54)] * 8
+    twice[6] = np.r_[np.arange(53), 3]
+    raises(r"^no method produced a calibration: sample 7: point id 3 is not a model point or is given twice", robot, target,
+           pixels=px, pixel_ids=twice, **kw)
+    raises(r"pixel_ids\[1\]\[0\] \(sample 2\): point id -1.0 is not a non-negative integer", robot, target, pixels=px,
+           pixel_ids=[ids[0], np.r_[-1, np.arange(1, 54)]] + ids[2:], **kw)
 
 
 def write_point_files(path, fp, scale=1.0, edit=None):

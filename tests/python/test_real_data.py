@@ -51,6 +51,8 @@ def test_visp_recording_with_images(tmp_path):
     fp = ds.fixed_points
     for m in by_input("fixed points"):
         assert_same(handeye.calibrate(**fp, method=m), records[m], "eye-in-hand")
+    for m in by_input("corner pixels"):
+        assert_same(handeye.calibrate(**ds.corner_pixels, method=m), records[m], "eye-in-hand")
 
 
 def test_depth_camera_point_files(tmp_path):

@@ -11,7 +11,8 @@ if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 CONFIG REQUIRED)
-pybind11_add_module(handeye_python MODULE handeye_module.cpp python_arrays.cpp python_check.cpp python_points.cpp)
+pybind11_add_module(handeye_python MODULE handeye_module.cpp python_arrays.cpp python_check.cpp python_corners.cpp
+                    python_points.cpp)
 set_target_properties(handeye_python PROPERTIES OUTPUT_NAME handeye
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 # The tool library, for the convention check exactly as the commands run it (tools/cli/src/check.h).

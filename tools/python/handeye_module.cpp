@@ -191,6 +191,9 @@ void DefineDataset(py::module_& m) {
       .def_property_readonly("fixed_points", [](const PyDataset& d) { return FixedPointArrays(d.inputs, DatasetFocal(d)); },
                              "the input of the point methods as calibrate()'s arguments (calibrate(**ds.fixed_points, "
                              "method=..., setup=ds.setup)), None when the dataset has no fixed points")
+      .def_property_readonly("corner_pixels", [](const PyDataset& d) { return CornerPixelArrays(d.inputs, d.dataset.Target()); },
+                             "the input of the reprojection method as calibrate()'s arguments "
+                             "(calibrate(**ds.corner_pixels, method='reprojection', setup=ds.setup)), None without images")
       .def("__repr__", [](const PyDataset& d) { return "<handeye.Dataset " + d.dataset.dir + ">"; });
 }
 
@@ -198,27 +201,34 @@ void DefineDataset(py::module_& m) {
 void DefineArrayCalls(py::module_& m) {
   using Arrays = std::optional<std::vector<py::array_t<double>>>;
   m.def("calibrate", [](const py::array_t<double>& robot_poses, const std::optional<py::array_t<double>>& target_poses,
-                        const Arrays& points, const Arrays& point_ids, const std::optional<std::string>& target,
+                        const Arrays& points, const Arrays& point_ids, const Arrays& pixels, const Arrays& pixel_ids,
+                        const std::optional<py::dict>& camera, const std::optional<std::string>& target,
                         const std::string& method, const std::string& setup, const std::optional<std::vector<std::string>>& ids,
                         std::optional<double> focal_px, bool check) {
     const MethodInfo& info = MethodByName(method);
     const Setup s = SetupByName(setup);
+    const evaluation::DatasetInputs in =
+        ArrayInputs({robot_poses, target_poses, points, point_ids, target, ids, pixels, pixel_ids, camera});
+    // As the command: the focal length of the fixed-point noise model is the camera's fx.
+    if (!focal_px && in.corners && in.corners->data.camera.fx_px > 0.0) focal_px = in.corners->data.camera.fx_px;
     const SolverOptions options = CalibrateOptions(s, focal_px);
-    const evaluation::DatasetInputs in = ArrayInputs({robot_poses, target_poses, points, point_ids, target, ids});
     if (check) StopIfInconsistent(CheckArrays(in, s));
     return Run(info, in, options);
   }, py::arg("robot_poses"), py::arg("target_poses") = py::none(), py::kw_only(), py::arg("points") = py::none(),
-     py::arg("point_ids") = py::none(), py::arg("target") = py::none(), py::arg("method") = "park",
+     py::arg("point_ids") = py::none(), py::arg("pixels") = py::none(), py::arg("pixel_ids") = py::none(),
+     py::arg("camera") = py::none(), py::arg("target") = py::none(), py::arg("method") = "park",
      py::arg("setup") = "eye-in-hand", py::arg("ids") = py::none(), py::arg("focal_px") = py::none(),
      py::arg("check") = true,
-     "Runs a method on arrays (metres): base_from_flange and cam_from_target (n x 4 x 4), and/or the fixed points "
-     "of every sample (one k x 3 array each, camera frame, ids in point_ids, default 0..k-1); target='chessboard:9x6:0.025' "
-     "gives the point methods the target's points from the target poses. check=False: as --no-check");
+     "Runs a method on arrays (metres): base_from_flange and cam_from_target (n x 4 x 4), the fixed points of every "
+     "sample (one k x 3 array each, camera frame, ids in point_ids, default 0..k-1), the corner pixels of every image "
+     "(one k x 2 array each, model point ids in pixel_ids, default every point in order) with camera= and target=; "
+     "target='chessboard:9x6:0.025' also gives the point methods the target's points from the target poses. "
+     "check=False: as --no-check");
   m.def("check", [](const py::array_t<double>& robot_poses, const std::optional<py::array_t<double>>& target_poses,
                     const Arrays& points, const Arrays& point_ids, const std::string& setup,
                     const std::optional<std::vector<std::string>>& ids) {
     const Setup s = SetupByName(setup);
-    const evaluation::DatasetInputs in = ArrayInputs({robot_poses, target_poses, points, point_ids, std::nullopt, ids}, true);
+    const evaluation::DatasetInputs in = ArrayInputs({robot_poses, target_poses, points, point_ids, std::nullopt, ids, std::nullopt, std::nullopt, std::nullopt}, true);
     return JsonToPython(ArrayCheckJson(CheckArrays(in, s)));
   }, py::arg("robot_poses"), py::arg("target_poses") = py::none(), py::kw_only(), py::arg("points") = py::none(),
      py::arg("point_ids") = py::none(), py::arg("setup") = "eye-in-hand", py::arg("ids") = py::none(),

@@ -55,13 +55,6 @@ py::array_t<double> MatrixArray(const Eigen::MatrixXd& m) {
 
 py::array_t<double> PoseArray(const Pose& pose) { return MatrixArray(pose.matrix()); }
 
-namespace {
-
-const std::vector<PoseSample>& PoseSamples(const evaluation::DatasetInputs& in) {
-  static const std::vector<PoseSample> none;
-  return in.poses ? in.poses->samples : none;
-}
-
 py::array_t<double> StackPoses(const std::vector<Pose>& poses) {
   py::array_t<double> a({static_cast<py::ssize_t>(poses.size()), py::ssize_t{4}, py::ssize_t{4}});
   auto v = a.mutable_unchecked<3>();
@@ -70,6 +63,14 @@ py::array_t<double> StackPoses(const std::vector<Pose>& poses) {
       for (int c = 0; c < 4; ++c) v(static_cast<py::ssize_t>(k), r, c) = poses[k].matrix()(r, c);
   return a;
 }
+
+namespace {
+
+const std::vector<PoseSample>& PoseSamples(const evaluation::DatasetInputs& in) {
+  static const std::vector<PoseSample> none;
+  return in.poses ? in.poses->samples : none;
+}
+
 
 // The n x 4 x 4 array `a` as poses; InputError naming `name`, the index and the sample otherwise.
 std::vector<Pose> PosesOf(const py::array_t<double>& a, const std::string& name,
@@ -233,7 +234,17 @@ evaluation::DatasetInputs ArrayInputs(const ArrayInput& a, bool robot_as_values)
     in.no_points = in.poses ? "no points given (points=, or target= to take the target's points from the target poses)"
                             : "no points given (points=)";
   }
-  in.no_corners = "calibrate() on arrays takes target poses or points, not corner pixels";
+  if (a.pixel_ids && !a.pixels) throw InputError("pixel_ids without pixels: the ids of which pixels?");
+  if (a.pixels) {
+    if (!a.target_poses)
+      throw InputError("pixels need target_poses: the pose of the target in each image (e.g. from PnP), where the "
+                       "reprojection method starts");
+    if (!spec) throw InputError("pixels need target= (the target model whose points the pixels show)");
+    if (!a.camera) throw InputError("pixels need camera= (the intrinsics the pixels refer to: fx, fy, cx, cy, distortion)");
+    in.corners = CornerArrays(a, samples, *spec);
+  } else {
+    in.no_corners = "no corner pixels given (pixels=, with camera= and target=)";
+  }
   return in;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "handeye/evaluation/compare.h"
+#include "handeye/geometry/target_spec.h"
 #include "handeye/solvers/registry.h"
 
 namespace handeye::python {
@@ -43,6 +44,7 @@ const char* InputName(MethodInput input);  // "target poses", "fixed points", "c
 
 pybind11::array_t<double> PoseArray(const Pose& pose);             // 4 x 4
 pybind11::array_t<double> MatrixArray(const Eigen::MatrixXd& m);   // rows x cols
+pybind11::array_t<double> StackPoses(const std::vector<Pose>& poses);  // n x 4 x 4
 std::vector<std::string> PoseSampleIds(const evaluation::DatasetInputs& inputs);
 pybind11::array_t<double> RobotPoseArray(const evaluation::DatasetInputs& inputs);   // n x 4 x 4
 pybind11::array_t<double> TargetPoseArray(const evaluation::DatasetInputs& inputs);  // n x 4 x 4
@@ -56,7 +58,9 @@ pybind11::object FixedPointArrays(const evaluation::DatasetInputs& inputs, std::
 // What calibrate() and check() take as numpy arrays (metres): base_from_flange (n x 4 x 4), and
 // cam_from_target (n x 4 x 4), the fixed points of every sample (one k_i x 3 array per sample,
 // camera frame, with their point ids; default 0..k_i-1), or both; the target model turns target
-// poses into fixed points for the point methods when no points are given.
+// poses into fixed points for the point methods when no points are given. The corner pixels of
+// every image (one k_i x 2 array per sample, with the model point ids; default every point in model
+// order) with the camera and the target model are the reprojection method's input.
 struct ArrayInput {
   pybind11::array_t<double> robot_poses;
   std::optional<pybind11::array_t<double>> target_poses;
@@ -64,6 +68,9 @@ struct ArrayInput {
   std::optional<std::vector<pybind11::array_t<double>>> point_ids;
   std::optional<std::string> target;  // "chessboard:9x6:0.025" (geometry/target_spec.h)
   std::optional<std::vector<std::string>> ids;  // "1".."n" when not given
+  std::optional<std::vector<pybind11::array_t<double>>> pixels;
+  std::optional<std::vector<pybind11::array_t<double>>> pixel_ids;
+  std::optional<pybind11::dict> camera;  // fx, fy, cx, cy, width, height, distortion
 };
 
 // The inputs of the methods from arrays. InputError naming the array, its index and the sample for
@@ -79,6 +86,21 @@ evaluation::DatasetInputs ArrayInputs(const ArrayInput& input, bool robot_as_val
 std::vector<PointObservation> SamplePoints(const pybind11::array_t<double>& points,
                                            const pybind11::array_t<double>* point_ids, std::size_t index,
                                            const std::string& sample_id);
+
+// Intrinsics from a dict (fx, fy, cx, cy [px], width, height, distortion k1 k2 p1 p2 k3) and back.
+// InputError for an unknown or missing key or a value that is not a number.
+CameraIntrinsics CameraOf(const pybind11::dict& camera);
+pybind11::dict CameraDict(const CameraIntrinsics& camera);
+
+// The corner pixels of every sample (pixels=, pixel_ids=) paired with `samples` by position, with
+// the camera of `input` and the model points of `target`.
+evaluation::CornerObservations CornerArrays(const ArrayInput& input, const std::vector<PoseSample>& samples,
+                                            const TargetSpec& target);
+
+// The corner pixels of a loaded dataset as calibrate()'s keyword arguments: ids, robot_poses,
+// target_poses, pixels, pixel_ids (when the images show part of the target), camera, target; None
+// without corner pixels.
+pybind11::object CornerPixelArrays(const evaluation::DatasetInputs& inputs, const std::optional<TargetSpec>& target);
 
 // "(8, 3, 4)": the shape of `a` as numpy prints it.
 std::string ShapeText(const pybind11::array& a);
