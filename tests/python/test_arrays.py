@@ -93,7 +93,8 @@ def test_corner_pixel_arrays_equal_the_command(tmp_path):
     raises(r"pixels need target=", robot, target, pixels=px, camera=cam, method="reprojection")
     raises(r"pixels need camera=", robot, target, pixels=px, target=cp["target"], method="reprojection")
     raises(r"pixel_ids without pixels", robot, target, pixel_ids=ids, method="reprojection")
-    raises(r"needs the corner pixels|no corner pixels given \(pixels=, with camera= and target=\)", robot, target, method="reprojection")
+    raises(r"^no method can run on this dataset: no corner pixels given \(pixels=, with camera= and target=\)$", robot, target,
+           method="reprojection")
     raises(r"pixels has 7 entries for 8 robot poses: one k x 2 array per sample", robot, target, pixels=px[:7], **kw)
     raises(r"pixels\[2\] \(sample 3\): expected a k x 2 array \(u v, pixels\), got shape \(54, 3\)", robot, target,
            pixels=px[:2] + [np.zeros((54, 3))] + px[3:], **kw)
