@@ -78,7 +78,9 @@ def test_corner_pixel_arrays_equal_the_command(tmp_path):
     assert records["reprojection"]["usable"]
     assert_same(handeye.calibrate(ds, "reprojection"), records["reprojection"], "eye-in-hand")
     assert_same(handeye.calibrate(**cp, method="reprojection"), records["reprojection"], "eye-in-hand")
-    # The ids spelled out (every point, model order) change nothing.
+    # One n x k x 2 array, and the ids spelled out (every point, model order): the same.
+    assert_same(handeye.calibrate(**{**cp, "pixels": np.stack(cp["pixels"])}, method="reprojection"), records["reprojection"],
+                "eye-in-hand")
     ids = [np.arange(54)] * 8
     assert_same(handeye.calibrate(**cp, pixel_ids=ids, method="reprojection"), records["reprojection"], "eye-in-hand")
     # The camera's fx is the point methods' focal length, as the command takes it.
