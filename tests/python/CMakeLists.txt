@@ -3,8 +3,14 @@
 include(HandeyePython)
 handeye_find_python(HANDEYE_TEST_PYTHON MODULES numpy pytest)
 set(env "HANDEYE_BIN=$<TARGET_FILE:handeye>;HANDEYE_BUNDLED_DATASETS=${CMAKE_SOURCE_DIR}/datasets")
-# real_data reads ../shared/datasets (skips without them, fails then when CI=true).
-foreach(name exports module arrays real_data)
+# real_data reads ../shared/datasets (skips without them, fails then when CI=true). The tests that
+# import the module exist beside it (not with -DHANDEYE_BUILD_PYTHON=OFF, nor in the sanitizer
+# build: tools/python/CMakeLists.txt); exports reads the command's files only.
+set(names exports)
+if(TARGET handeye_python)
+  list(APPEND names module arrays real_data)
+endif()
+foreach(name ${names})
   set(label fast)
   if(name STREQUAL "real_data")
     set(label real-data)

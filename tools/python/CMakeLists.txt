@@ -4,6 +4,14 @@ option(HANDEYE_BUILD_PYTHON "Build the Python module (pybind11)" ON)
 if(NOT HANDEYE_BUILD_PYTHON)
   return()
 endif()
+# Built with the sanitizers (scripts/sanitize.sh links with -fsanitize), the module cannot be
+# imported by Debian's uninstrumented python3 ("undefined symbol: __ubsan_vptr_type_cache": the
+# sanitizer runtime is not in the interpreter), so that build leaves it out, and its tests with it
+# (tests/python registers them only beside the target).
+if(CMAKE_SHARED_LINKER_FLAGS MATCHES "-fsanitize" OR CMAKE_MODULE_LINKER_FLAGS MATCHES "-fsanitize")
+  message(STATUS "handeye_python: left out of a sanitizer build (an uninstrumented python3 cannot import it)")
+  return()
+endif()
 # Debian's interpreter, whose headers python3-dev installs (a python3 earlier on PATH, such as
 # pyenv's, may have none); Python_EXECUTABLE set by the user wins.
 if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
