@@ -1,62 +1,114 @@
 #include "handeye/detection/charuco.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <numeric>
+#include <optional>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "handeye/detection/harris.h"
+
 namespace handeye::detection {
 namespace {
 
-// Drops the corners that their neighbourhood on the board contradicts: for each corner, a
-// homography (RANSAC) from the board positions of the other corners within two squares to their
-// pixels predicts it; a corner farther than a quarter of a square (in the image) from its
-// prediction is not where its id says. Local, so lens distortion (smooth across a few squares)
-// is no outlier; robust, so one wrong marker's corners do not hide each other. A corner with
-// fewer than 6 such neighbours, or with neighbours on one line, is kept as found. Returns the number dropped.
-int DropInconsistentCorners(const TargetSpec& target, std::vector<cv::Point2f>* corners, std::vector<int>* ids) {
-  const int n = static_cast<int>(ids->size()), row = target.cols - 1;
-  if (n < 7) return 0;
+// Gaussian smoothing (1 sigma, px) of the image the saddle is fitted on: enough to make the
+// junction smooth over the fitted window, small against the white margin of common boards.
+constexpr double kSaddleSmoothingPx = 1.0;
+
+// Where its neighbourhood on the board puts each corner: a homography (RANSAC, threshold
+// `limit_px`) from the board positions of the other corners within two squares to their pixels.
+// Local, so lens distortion (smooth across a few squares) does not bias it; robust, so one wrong
+// marker's corners do not hide each other. No prediction (nullopt) for a corner with fewer than 6
+// such neighbours or with neighbours on one line. *limit_px: a quarter of the median image
+// distance of grid neighbours (0 when there are too few of them to tell).
+std::vector<std::optional<cv::Point2f>> NeighbourPredictions(const TargetSpec& target, const std::vector<cv::Point2f>& corners,
+                                                             const std::vector<int>& ids, double* limit_px) {
+  const int n = static_cast<int>(ids.size()), row = target.cols - 1;
+  std::vector<std::optional<cv::Point2f>> predicted(ids.size());
+  *limit_px = 0;
+  if (n < 7) return predicted;
   std::vector<double> steps;  // image distance of grid neighbours
   std::vector<int> at(static_cast<std::size_t>(target.PointCount()), -1);
-  for (int k = 0; k < n; ++k) at[static_cast<std::size_t>((*ids)[static_cast<std::size_t>(k)])] = k;
+  for (int k = 0; k < n; ++k) at[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])] = k;
   for (int k = 0; k < n; ++k) {
-    const int id = (*ids)[static_cast<std::size_t>(k)];
+    const int id = ids[static_cast<std::size_t>(k)];
     if (id % row + 1 < row && at[static_cast<std::size_t>(id + 1)] >= 0)
-      steps.push_back(cv::norm((*corners)[static_cast<std::size_t>(k)] - (*corners)[static_cast<std::size_t>(at[static_cast<std::size_t>(id + 1)])]));
+      steps.push_back(cv::norm(corners[static_cast<std::size_t>(k)] - corners[static_cast<std::size_t>(at[static_cast<std::size_t>(id + 1)])]));
   }
-  if (steps.size() < 3) return 0;
+  if (steps.size() < 3) return predicted;
   std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
-  const double limit = 0.25 * steps[steps.size() / 2];
-  std::vector<bool> keep(static_cast<std::size_t>(n), true);
+  *limit_px = 0.25 * steps[steps.size() / 2];
   for (int k = 0; k < n; ++k) {
-    const int id = (*ids)[static_cast<std::size_t>(k)];
+    const int id = ids[static_cast<std::size_t>(k)];
     std::vector<cv::Point2f> board, image;
     for (int j = 0; j < n; ++j) {
-      const int other = (*ids)[static_cast<std::size_t>(j)];
+      const int other = ids[static_cast<std::size_t>(j)];
       if (j == k || std::abs(other % row - id % row) > 2 || std::abs(other / row - id / row) > 2) continue;
       board.emplace_back(static_cast<float>(other % row), static_cast<float>(other / row));
-      image.push_back((*corners)[static_cast<std::size_t>(j)]);
+      image.push_back(corners[static_cast<std::size_t>(j)]);
     }
+    if (board.size() < 6) continue;
     const auto [xmin, xmax] = std::minmax_element(board.begin(), board.end(), [](auto& a, auto& b) { return a.x < b.x; });
     const auto [ymin, ymax] = std::minmax_element(board.begin(), board.end(), [](auto& a, auto& b) { return a.y < b.y; });
-    if (board.size() < 6 || xmax->x - xmin->x < 1 || ymax->y - ymin->y < 1) continue;  // none on a line
-    const cv::Mat h = cv::findHomography(board, image, cv::RANSAC, limit);
+    if (xmax->x - xmin->x < 1 || ymax->y - ymin->y < 1) continue;  // all on a line
+    const cv::Mat h = cv::findHomography(board, image, cv::RANSAC, *limit_px);
     if (h.empty()) continue;
-    std::vector<cv::Point2f> predicted;
-    cv::perspectiveTransform(std::vector<cv::Point2f>{cv::Point2f(static_cast<float>(id % row), static_cast<float>(id / row))},
-                             predicted, h);
-    if (cv::norm(predicted[0] - (*corners)[static_cast<std::size_t>(k)]) > limit) keep[static_cast<std::size_t>(k)] = false;
+    std::vector<cv::Point2f> out;
+    cv::perspectiveTransform(std::vector<cv::Point2f>{cv::Point2f(static_cast<float>(id % row), static_cast<float>(id / row))}, out, h);
+    predicted[static_cast<std::size_t>(k)] = out[0];
   }
+  return predicted;
+}
+
+// One corner onto the X-junction: cornerSubPix in the white margin (from OpenCV's interpolated
+// corner, 0.5 px off), then the saddle point of the smoothed image in the same window
+// (harris.h RefineSaddlePoint). cornerSubPix alone, in a window of 2-5 px, keeps a bias of up to
+// 0.3 px that depends on where the corner falls in its pixel (its bilinear samples of a sharp
+// junction are not symmetric about it); the smoothed junction is point-symmetric about the
+// corner (the markers' black borders, too, sit symmetrically about it), so the fitted saddle is
+// unbiased. When the fit is not a saddle or moves further than the window, cornerSubPix's corner
+// stays (the neighbourhood check below judges it).
+void RefineCorners(const cv::Mat& gray, const cv::Mat& smoothed, int w, const DetectorOptions& options,
+                   std::vector<cv::Point2f>* corners) {
+  if (corners->empty()) return;
+  cv::cornerSubPix(gray, *corners, cv::Size(w, w), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, std::max(1, options.subpix_max_iterations),
+                                    options.subpix_epsilon_px));
+  for (cv::Point2f& c : *corners) {
+    Eigen::Vector2d p(c.x, c.y);
+    if (RefineSaddlePoint(smoothed, w, 0.1 * options.subpix_epsilon_px, std::max(1, options.subpix_max_iterations), w, &p, nullptr))
+      c = cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  }
+}
+
+// The corners against their neighbourhood (NeighbourPredictions): a corner more than a pixel from
+// where its neighbours put it (OpenCV's interpolation occasionally starts one 2-4 px along an
+// edge, where the small window cannot bring it back) is refined again from that prediction; a
+// corner still more than a quarter of a square from it is not where its id says and is dropped.
+// Returns the number dropped.
+int CheckAgainstNeighbours(const TargetSpec& target, const cv::Mat& gray, const cv::Mat& smoothed, int w,
+                           const DetectorOptions& options, std::vector<cv::Point2f>* corners, std::vector<int>* ids) {
+  double limit = 0;
+  std::vector<std::optional<cv::Point2f>> predicted = NeighbourPredictions(target, *corners, *ids, &limit);
+  bool reseeded = false;
+  for (std::size_t k = 0; k < ids->size(); ++k) {
+    if (!predicted[k] || cv::norm(*predicted[k] - (*corners)[k]) <= 1.0) continue;
+    std::vector<cv::Point2f> again{*predicted[k]};
+    RefineCorners(gray, smoothed, w, options, &again);
+    (*corners)[k] = again[0];
+    reseeded = true;
+  }
+  if (reseeded) predicted = NeighbourPredictions(target, *corners, *ids, &limit);
   std::vector<cv::Point2f> kept_corners;
   std::vector<int> kept_ids;
-  for (int k = 0; k < n; ++k) {
-    if (!keep[static_cast<std::size_t>(k)]) continue;
-    kept_corners.push_back((*corners)[static_cast<std::size_t>(k)]);
-    kept_ids.push_back((*ids)[static_cast<std::size_t>(k)]);
+  for (std::size_t k = 0; k < ids->size(); ++k) {
+    if (predicted[k] && cv::norm(*predicted[k] - (*corners)[k]) > limit) continue;
+    kept_corners.push_back((*corners)[k]);
+    kept_ids.push_back((*ids)[k]);
   }
-  const int dropped = n - static_cast<int>(kept_ids.size());
+  const int dropped = static_cast<int>(ids->size() - kept_ids.size());
   *corners = std::move(kept_corners);
   *ids = std::move(kept_ids);
   return dropped;
@@ -102,24 +154,24 @@ CornerDetection DetectCharuco(const cv::Mat& image, const TargetSpec& target, co
     result.reason = std::string("ChArUco detection failed: ") + e.what();
     return result;
   }
+  int w = 2;
+  cv::Mat smoothed;
   if (!corners.empty()) {
-    // interpolateCornersCharuco's corners sit about 0.5 px off the X-junction on exact renders
-    // (OpenCV 4.6; tests/detection/charuco_test.cpp): refine them again with cornerSubPix, in a
-    // window that stays inside the white margin between the corner and the markers around it.
+    // The window stays inside the white margin between the corner and the markers around it:
+    // 0.8 of the margin's width in pixels, from the markers' size in the image.
     double marker_px = 0;
     for (const std::vector<cv::Point2f>& m : markers)
       for (std::size_t k = 0; k < 4; ++k) marker_px += cv::norm(m[k] - m[(k + 1) % 4]) / (4.0 * markers.size());
     const double gap_px = marker_px * (target.pitch_m - target.size_m) / (2.0 * target.size_m);
-    const int w = options.subpix_window_px > 0 ? options.subpix_window_px
-                                               : std::clamp(static_cast<int>(std::lround(0.8 * gap_px)), 2, 15);
-    cv::cornerSubPix(gray, corners, cv::Size(w, w), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, std::max(1, options.subpix_max_iterations),
-                                      options.subpix_epsilon_px));
+    w = options.subpix_window_px > 0 ? options.subpix_window_px : std::clamp(static_cast<int>(std::lround(0.8 * gap_px)), 2, 15);
+    gray.convertTo(smoothed, CV_32F);
+    cv::GaussianBlur(smoothed, smoothed, cv::Size(0, 0), kSaddleSmoothingPx);
+    RefineCorners(gray, smoothed, w, options, &corners);
   }
   // Ids out of range are reported below; the check needs valid ones.
   int dropped = 0;
   if (std::all_of(ids.begin(), ids.end(), [&](int id) { return id >= 0 && id < target.PointCount(); }))
-    dropped = DropInconsistentCorners(target, &corners, &ids);
+    dropped = CheckAgainstNeighbours(target, gray, smoothed, w, options, &corners, &ids);
   const int needed = std::max(4, options.min_charuco_corners);
   if (static_cast<int>(ids.size()) < needed) {
     result.reason = "only " + std::to_string(ids.size()) + " ChArUco corners of the " + target.ToText() + " board found (" +
