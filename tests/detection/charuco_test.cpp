@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/aruco/charuco.hpp>
+#include <opencv2/imgproc.hpp>
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "handeye/detection/charuco.h"
@@ -110,6 +112,95 @@ TEST(Charuco, PartialViewGivesTheCornersItShows) {
   const TargetPoseEstimate est = EstimateTargetPose(det.corners_px, det.point_ids, t, camera);
   ASSERT_TRUE(est.ok) << est.reason;
   EXPECT_TRUE(test::IsNearPose(est.cam_from_target, pose, 0.1, 0.001));
+}
+
+// Views of a 12x9 board of 30 mm squares and 22 mm markers from 0.4 to 0.62 m, tilted up to 35
+// deg (markers of 18-32 px, white margins of 3-6 px): the corner grid rendered sharp.
+std::vector<Pose> TiltedViews(const TargetSpec& t) {
+  std::vector<Pose> poses;
+  const double d2r = M_PI / 180.0;
+  int k = 0;
+  for (const double distance : {0.4, 0.48, 0.55, 0.62}) {
+    for (const double tilt : {-35.0, 20.0}) {
+      const Eigen::Matrix3d r = ExpSO3(Eigen::Vector3d(0, 0, 40.0 * k++ * d2r)) * ExpSO3(Eigen::Vector3d(tilt * d2r, 0.3 * tilt * d2r, 0));
+      poses.push_back(MakePose(r, Eigen::Vector3d(0.003, -0.002, distance) - r * t.Centre()));
+    }
+  }
+  return poses;
+}
+
+TEST(Charuco, CornersSitAtTheirJunctionsOnSharpRenders) {
+  // Noise-free renders with no blur: each corner against its true projection. cornerSubPix in
+  // the white margin's window (2-5 px), started at the truth, stays where its bilinear samples of
+  // the sharp junction balance, which depends on where the corner falls in its pixel; the saddle
+  // of the smoothed image does not (charuco.h). Measured: 0.0095 px RMS (most of it the 8-bit
+  // rounding, which sensor noise dithers away) and 0.048 px at most for the detector, 0.055 px
+  // RMS and 0.29 px at most for cornerSubPix alone.
+  const TargetSpec t = Charuco("charuco:DICT_5X5_250:12x9:0.03:0.022");
+  const CameraIntrinsics camera = test::PinholeCamera(640, 480, 600.0, 600.0, 319.5, 239.5);
+  sim::ImageRenderOptions o;
+  o.colour = false;
+  std::mt19937_64 rng(9);
+  double ss = 0, ss_subpix = 0, worst = 0, worst_subpix = 0;
+  int n = 0;
+  for (const Pose& pose : TiltedViews(t)) {
+    const cv::Mat image = sim::RenderTargetImage(camera, t, pose, o, rng);
+    const CornerDetection det = DetectCharuco(image, t);
+    ASSERT_TRUE(det.found) << det.reason;
+    ASSERT_GT(det.point_ids.size(), 40u);
+    // The window DetectCharuco uses: 0.8 of the white margin in pixels, here from the truth.
+    const Eigen::Vector2d a = camera.Project(pose * t.Point(0)), b = camera.Project(pose * t.Point(1));
+    const int w = std::clamp(static_cast<int>(std::lround(0.8 * (a - b).norm() * (t.pitch_m - t.size_m) / (2 * t.pitch_m))), 2, 15);
+    std::vector<cv::Point2f> subpix;
+    for (int id : det.point_ids) {
+      const Eigen::Vector2d uv = camera.Project(pose * t.Point(id));
+      subpix.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    }
+    cv::cornerSubPix(image, subpix, cv::Size(w, w), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-3));
+    for (std::size_t k = 0; k < det.point_ids.size(); ++k) {
+      const Eigen::Vector2d uv = camera.Project(pose * t.Point(det.point_ids[k]));
+      const double e = (det.corners_px[k] - uv).norm();
+      const double e_subpix = (Eigen::Vector2d(subpix[k].x, subpix[k].y) - uv).norm();
+      ss += e * e;
+      ss_subpix += e_subpix * e_subpix;
+      worst = std::max(worst, e);
+      worst_subpix = std::max(worst_subpix, e_subpix);
+      ++n;
+    }
+  }
+  const double rms = std::sqrt(ss / n), rms_subpix = std::sqrt(ss_subpix / n);
+  ::testing::Test::RecordProperty("rms_error_px", std::to_string(rms));
+  ::testing::Test::RecordProperty("max_error_px", std::to_string(worst));
+  ::testing::Test::RecordProperty("cornersubpix_rms_error_px", std::to_string(rms_subpix));
+  ::testing::Test::RecordProperty("cornersubpix_max_error_px", std::to_string(worst_subpix));
+  EXPECT_LT(rms, 0.015);
+  EXPECT_LT(worst, 0.07);
+  EXPECT_LT(3 * rms, rms_subpix) << "the saddle refinement no longer improves on cornerSubPix";
+}
+
+TEST(Charuco, NoCornerStraysUnderSensorNoise) {
+  // 20 images of one tilted view under 8 DN of noise. OpenCV's interpolated corners at times sit
+  // 2-4 px along an edge, where the small window cannot bring them back (2 corners of these 20
+  // images, 2.5 px off); DetectCharuco refines those again from where their neighbours put them.
+  // Every corner within 0.25 px of its true projection (measured: 0.15 px at most; the corner
+  // noise here is 0.03-0.05 px).
+  const TargetSpec t = Charuco("charuco:DICT_5X5_250:12x9:0.03:0.022");
+  const CameraIntrinsics camera = test::PinholeCamera(640, 480, 600.0, 600.0, 319.5, 239.5);
+  const Pose pose = TiltedViews(t)[5];
+  sim::ImageRenderOptions o;
+  o.colour = false;
+  o.noise_sigma_dn = 8.0;
+  std::mt19937_64 rng(10);
+  double worst = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const CornerDetection det = DetectCharuco(sim::RenderTargetImage(camera, t, pose, o, rng), t);
+    ASSERT_TRUE(det.found) << det.reason;
+    for (std::size_t k = 0; k < det.point_ids.size(); ++k)
+      worst = std::max(worst, (det.corners_px[k] - camera.Project(pose * t.Point(det.point_ids[k]))).norm());
+  }
+  ::testing::Test::RecordProperty("max_error_px", std::to_string(worst));
+  EXPECT_LT(worst, 0.25);
 }
 
 TEST(Charuco, TooFewCornersOrOneRowIsRejectedWithTheCount) {

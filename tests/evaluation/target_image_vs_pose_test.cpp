@@ -259,11 +259,9 @@ TEST(TargetImageVsPose, SymmetricLightOnDarkCircleGridPark) {
   RunScenario({"circles:7x5:0.03:light-on-dark", 8.0, 90, 18, std::nullopt, 0, 0.015}, 32);
 }
 
-// Disabled (ctest lists it as not run): the image level does not agree with the pose level on
-// ChArUco. Measured (K = 90, M = 900): rotation RMS 0.0332 deg against 0.0137 deg (ratio 2.43),
-// the detector's bias alone 0.027 deg (inflation 2.24 of the 1.1 allowed), translation inflation
-// 1.13: the ChArUco corners carry a bias under sensor noise that iid pixel noise does not model.
-TEST(TargetImageVsPose, DISABLED_CharucoPartialViewsPark) {
+// The corners at the saddle of the smoothed junction (charuco.h): their mean error over the
+// trials is 0.005 px RMS against 0.031 px of noise (docs/IMAGES_AND_DEPTH.md has the figures).
+TEST(TargetImageVsPose, CharucoPartialViewsPark) {
   // A 12x9 ChArUco board of 30 mm squares (0.36 x 0.27 m) of which the scene keeps only the
   // 0.15 x 0.12 m around its first corners in view: most views show part of the board.
   RunScenario({"charuco:DICT_5X5_250:12x9:0.03:0.022", 8.0, 90, 18, BoardSpec{6, 5, 0.03}, 4, 0}, 33);

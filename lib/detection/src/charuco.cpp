@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <optional>
 #include <opencv2/aruco/charuco.hpp>
@@ -62,6 +63,37 @@ std::vector<std::optional<cv::Point2f>> NeighbourPredictions(const TargetSpec& t
   return predicted;
 }
 
+// Each corner's refinement window (half-size, px): 0.8 of the white margin between the corner
+// and its markers, clamped to [2, 15]. The margin's width is taken from the distance to the
+// nearest corner of each of its markers found (the width times sqrt 2 on the board), so the
+// window follows the local scale of a tilted board, and at most from the median marker side (a
+// marker found in the wrong place must not open a corner's window onto the markers).
+// options.subpix_window_px > 0 sets every window.
+std::vector<int> RefinementWindows(const TargetSpec& target, const cv::aruco::CharucoBoard& board,
+                                   const std::vector<std::vector<cv::Point2f>>& markers, const std::vector<int>& marker_ids,
+                                   const std::vector<cv::Point2f>& corners, const std::vector<int>& ids, const DetectorOptions& options) {
+  std::vector<int> windows(ids.size(), options.subpix_window_px);
+  if (options.subpix_window_px > 0) return windows;
+  std::vector<double> sides;
+  for (const std::vector<cv::Point2f>& m : markers)
+    for (std::size_t k = 0; k < 4; ++k) sides.push_back(cv::norm(m[k] - m[(k + 1) % 4]));
+  std::nth_element(sides.begin(), sides.begin() + static_cast<long>(sides.size() / 2), sides.end());
+  const double median_gap_px = sides.empty() ? 0 : sides[sides.size() / 2] * (target.pitch_m - target.size_m) / (2.0 * target.size_m);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    double gap_px = median_gap_px;
+    const std::size_t id = static_cast<std::size_t>(ids[k]);
+    for (std::size_t j = 0; id < board.nearestMarkerIdx.size() && j < board.nearestMarkerIdx[id].size(); ++j) {
+      const int marker = board.ids[static_cast<std::size_t>(board.nearestMarkerIdx[id][j])];
+      const auto it = std::find(marker_ids.begin(), marker_ids.end(), marker);
+      if (it == marker_ids.end()) continue;
+      const cv::Point2f& c = markers[static_cast<std::size_t>(it - marker_ids.begin())][static_cast<std::size_t>(board.nearestMarkerCorners[id][j])];
+      gap_px = std::min(gap_px, cv::norm(c - corners[k]) / std::sqrt(2.0));
+    }
+    windows[k] = std::clamp(static_cast<int>(std::lround(0.8 * gap_px)), 2, 15);
+  }
+  return windows;
+}
+
 // One corner onto the X-junction: cornerSubPix in the white margin (from OpenCV's interpolated
 // corner, 0.5 px off), then the saddle point of the smoothed image in the same window
 // (harris.h RefineSaddlePoint). cornerSubPix alone, in a window of 2-5 px, keeps a bias of up to
@@ -70,17 +102,15 @@ std::vector<std::optional<cv::Point2f>> NeighbourPredictions(const TargetSpec& t
 // corner (the markers' black borders, too, sit symmetrically about it), so the fitted saddle is
 // unbiased. When the fit is not a saddle or moves further than the window, cornerSubPix's corner
 // stays (the neighbourhood check below judges it).
-void RefineCorners(const cv::Mat& gray, const cv::Mat& smoothed, int w, const DetectorOptions& options,
-                   std::vector<cv::Point2f>* corners) {
-  if (corners->empty()) return;
-  cv::cornerSubPix(gray, *corners, cv::Size(w, w), cv::Size(-1, -1),
+cv::Point2f RefineCorner(const cv::Mat& gray, const cv::Mat& smoothed, int w, const DetectorOptions& options, cv::Point2f corner) {
+  std::vector<cv::Point2f> one{corner};
+  cv::cornerSubPix(gray, one, cv::Size(w, w), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, std::max(1, options.subpix_max_iterations),
                                     options.subpix_epsilon_px));
-  for (cv::Point2f& c : *corners) {
-    Eigen::Vector2d p(c.x, c.y);
-    if (RefineSaddlePoint(smoothed, w, 0.1 * options.subpix_epsilon_px, std::max(1, options.subpix_max_iterations), w, &p, nullptr))
-      c = cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y()));
-  }
+  Eigen::Vector2d p(one[0].x, one[0].y);
+  if (RefineSaddlePoint(smoothed, w, 0.1 * options.subpix_epsilon_px, std::max(1, options.subpix_max_iterations), w, &p, nullptr))
+    return cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y()));
+  return one[0];
 }
 
 // The corners against their neighbourhood (NeighbourPredictions): a corner more than a pixel from
@@ -88,16 +118,14 @@ void RefineCorners(const cv::Mat& gray, const cv::Mat& smoothed, int w, const De
 // edge, where the small window cannot bring it back) is refined again from that prediction; a
 // corner still more than a quarter of a square from it is not where its id says and is dropped.
 // Returns the number dropped.
-int CheckAgainstNeighbours(const TargetSpec& target, const cv::Mat& gray, const cv::Mat& smoothed, int w,
+int CheckAgainstNeighbours(const TargetSpec& target, const cv::Mat& gray, const cv::Mat& smoothed, const std::vector<int>& windows,
                            const DetectorOptions& options, std::vector<cv::Point2f>* corners, std::vector<int>* ids) {
   double limit = 0;
   std::vector<std::optional<cv::Point2f>> predicted = NeighbourPredictions(target, *corners, *ids, &limit);
   bool reseeded = false;
   for (std::size_t k = 0; k < ids->size(); ++k) {
     if (!predicted[k] || cv::norm(*predicted[k] - (*corners)[k]) <= 1.0) continue;
-    std::vector<cv::Point2f> again{*predicted[k]};
-    RefineCorners(gray, smoothed, w, options, &again);
-    (*corners)[k] = again[0];
+    (*corners)[k] = RefineCorner(gray, smoothed, windows[k], options, *predicted[k]);
     reseeded = true;
   }
   if (reseeded) predicted = NeighbourPredictions(target, *corners, *ids, &limit);
@@ -140,9 +168,10 @@ CornerDetection DetectCharuco(const cv::Mat& image, const TargetSpec& target, co
   std::vector<std::vector<cv::Point2f>> markers, rejected;
   std::vector<cv::Point2f> corners;
   std::vector<int> ids;
+  cv::Ptr<cv::aruco::CharucoBoard> board;
   try {
     const cv::Ptr<cv::aruco::Dictionary> dictionary = cv::aruco::getPredefinedDictionary(target.OpenCvDictionaryId());
-    const cv::Ptr<cv::aruco::CharucoBoard> board = cv::aruco::CharucoBoard::create(
+    board = cv::aruco::CharucoBoard::create(
         target.cols, target.rows, static_cast<float>(target.pitch_m), static_cast<float>(target.size_m), dictionary);
     const cv::Ptr<cv::aruco::DetectorParameters> params = cv::aruco::DetectorParameters::create();
     cv::aruco::detectMarkers(gray, dictionary, markers, marker_ids, params, rejected);
@@ -154,24 +183,18 @@ CornerDetection DetectCharuco(const cv::Mat& image, const TargetSpec& target, co
     result.reason = std::string("ChArUco detection failed: ") + e.what();
     return result;
   }
-  int w = 2;
+  std::vector<int> windows;
   cv::Mat smoothed;
   if (!corners.empty()) {
-    // The window stays inside the white margin between the corner and the markers around it:
-    // 0.8 of the margin's width in pixels, from the markers' size in the image.
-    double marker_px = 0;
-    for (const std::vector<cv::Point2f>& m : markers)
-      for (std::size_t k = 0; k < 4; ++k) marker_px += cv::norm(m[k] - m[(k + 1) % 4]) / (4.0 * markers.size());
-    const double gap_px = marker_px * (target.pitch_m - target.size_m) / (2.0 * target.size_m);
-    w = options.subpix_window_px > 0 ? options.subpix_window_px : std::clamp(static_cast<int>(std::lround(0.8 * gap_px)), 2, 15);
+    windows = RefinementWindows(target, *board, markers, marker_ids, corners, ids, options);
     gray.convertTo(smoothed, CV_32F);
     cv::GaussianBlur(smoothed, smoothed, cv::Size(0, 0), kSaddleSmoothingPx);
-    RefineCorners(gray, smoothed, w, options, &corners);
+    for (std::size_t k = 0; k < corners.size(); ++k) corners[k] = RefineCorner(gray, smoothed, windows[k], options, corners[k]);
   }
   // Ids out of range are reported below; the check needs valid ones.
   int dropped = 0;
   if (std::all_of(ids.begin(), ids.end(), [&](int id) { return id >= 0 && id < target.PointCount(); }))
-    dropped = CheckAgainstNeighbours(target, gray, smoothed, w, options, &corners, &ids);
+    dropped = CheckAgainstNeighbours(target, gray, smoothed, windows, options, &corners, &ids);
   const int needed = std::max(4, options.min_charuco_corners);
   if (static_cast<int>(ids.size()) < needed) {
     result.reason = "only " + std::to_string(ids.size()) + " ChArUco corners of the " + target.ToText() + " board found (" +
