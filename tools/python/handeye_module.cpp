@@ -1,16 +1,16 @@
 // The Python module `handeye` (pybind11; docs/PYTHON.md): load a dataset, list the methods, run a
-// method on numpy arrays or on a loaded dataset, and get the result with numpy transforms. The
-// calls are the ones `handeye calibrate` makes (lib/evaluation compare.h: PrepareInputs, WhyNotRun,
-// RunMethod), so a dataset calibrated here gives the numbers of the command's result.json. Bad
-// input raises handeye.Error (a ValueError) with the message the command prints after
-// "handeye calibrate: ".
+// method or the convention check on a loaded dataset or on numpy arrays (python_arrays.h,
+// python_check.h), and get the result with numpy transforms. The calls are the ones `handeye
+// calibrate` and `handeye check` make (lib/evaluation compare.h: PrepareInputs, WhyNotRun,
+// RunMethod; tools/cli/src/check.h), so a dataset calibrated here gives the numbers of the
+// command's result.json. Bad input raises handeye.Error (a ValueError) with the message the command
+// prints after "handeye calibrate: ", its flags spelled as the arguments here.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <cmath>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,6 +23,7 @@
 #include "check.h"  // tools/cli/src: the convention check as the command runs it
 #include "common.h"
 #include "python_arrays.h"
+#include "python_check.h"
 
 namespace py = pybind11;
 
@@ -35,24 +36,52 @@ struct PyDataset {
   evaluation::DatasetInputs inputs;
 };
 
+// A parser of the command's flags, its message with the flag spelled as the argument here.
+template <class Parse>
+auto AsArgument(const std::string& flag, const std::string& argument, Parse parse) {
+  try {
+    return parse();
+  } catch (const cli::InputError& e) {
+    std::string message = e.what();
+    for (std::size_t at = message.find(flag); at != std::string::npos; at = message.find(flag, at + argument.size()))
+      message.replace(at, flag.size(), argument);
+    throw InputError(message);
+  }
+}
+
+// The command's message (tools/cli/src/common.cpp SelectMethods) for one method: no "(or 'all')".
 const MethodInfo& MethodByName(const std::string& name) {
   const MethodInfo* m = FindMethod(name);
-  if (m == nullptr) throw InputError("unknown method '" + name + "' (handeye.methods() lists them)");
+  if (m == nullptr) {
+    std::string known;
+    for (const MethodInfo& k : Methods()) known += " " + k.name;
+    throw InputError("unknown method '" + name + "'; known methods:" + known);
+  }
   return *m;
 }
 
 Setup SetupByName(const std::string& name) {
-  const std::optional<Setup> s = ParseSetup(name);
-  if (!s) throw InputError("setup '" + name + "': expected eye-in-hand or eye-to-hand");
-  return *s;
+  return AsArgument("--setup", "setup", [&] { return cli::ParseSetupFlag(name); });
 }
 
-// The solver options of `handeye calibrate` with its default flags on this input.
-SolverOptions CalibrateOptions(Setup setup, const std::optional<CameraIntrinsics>& camera) {
+// The solver options of `handeye calibrate` with its default flags: the focal length of the
+// fixed-point noise model is the dataset's fx (focal_px here) when there is one, else the default.
+SolverOptions CalibrateOptions(Setup setup, std::optional<double> focal_px) {
   SolverOptions o;
   o.setup = setup;
-  if (camera && camera->fx_px > 0.0) o.fixed_point->focal_px = camera->fx_px;
+  if (focal_px) {
+    if (!(std::isfinite(*focal_px) && *focal_px > 0.0)) throw InputError("focal_px must be positive");
+    o.fixed_point->focal_px = *focal_px;
+  }
   return o;
+}
+
+// The focal length `handeye calibrate` gives the fixed-point methods on this dataset.
+std::optional<double> DatasetFocal(const PyDataset& d) {
+  const std::optional<CameraIntrinsics>& camera =
+      d.inputs.poses && d.inputs.poses->camera ? d.inputs.poses->camera : d.dataset.camera;
+  if (camera && camera->fx_px > 0.0) return camera->fx_px;
+  return std::nullopt;
 }
 
 // The convention check of `handeye check` on a loaded dataset.
@@ -63,6 +92,8 @@ cli::CheckOutcome ConventionCheck(const PyDataset& d) { return cli::RunConventio
 void StopIfInconsistent(const PyDataset& d) {
   cli::StopIfInconsistent(ConventionCheck(d), d.dataset, "calibrate", "check=False");
 }
+
+py::object JsonToPython(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 PyResult Run(const MethodInfo& m, const evaluation::DatasetInputs& inputs, const SolverOptions& options) {
   const std::string why = evaluation::WhyNotRun(m, inputs, options);
@@ -81,10 +112,7 @@ PyDataset LoadDataset(const std::string& dir, const std::optional<std::string>& 
   if (setup) lo.setup = SetupByName(*setup);
   if (board) {
     int cols = 0, rows = 0;
-    char x = 0;
-    std::istringstream is(*board);
-    if (!(is >> cols >> x >> rows) || (x != 'x' && x != 'X') || cols < 2 || rows < 2 || !is.eof())
-      throw InputError("board '" + *board + "': expected COLSxROWS inner corners, e.g. 9x6");
+    AsArgument("--board", "board", [&] { cli::ParseBoardFlag(*board, &cols, &rows); return 0; });
     lo.board_cols = cols;
     lo.board_rows = rows;
   }
@@ -147,6 +175,11 @@ void DefineDataset(py::module_& m) {
       .def_property_readonly("dir", [](const PyDataset& d) { return d.dataset.dir; })
       .def_property_readonly("layout", [](const PyDataset& d) { return d.dataset.layout; })
       .def_property_readonly("setup", [](const PyDataset& d) { return std::string(ToString(d.dataset.setup)); })
+      .def_property_readonly("target", [](const PyDataset& d) -> std::optional<std::string> {
+        const std::optional<TargetSpec> t = d.dataset.Target();
+        if (!t) return std::nullopt;
+        return t->ToText();
+      }, "the target as calibrate()'s target= takes it ('chessboard:9x6:0.025'), None when unknown")
       .def_property_readonly("ids", [](const PyDataset& d) { return PoseSampleIds(d.inputs); },
                              "ids of the samples with a target pose, in order")
       .def_property_readonly("robot_poses", [](const PyDataset& d) { return RobotPoseArray(d.inputs); },
@@ -155,7 +188,42 @@ void DefineDataset(py::module_& m) {
                              "cam_from_target of those samples (n x 4 x 4)")
       .def_property_readonly("dropped", [](const PyDataset& d) { return DroppedSamples(d.inputs); },
                              "(sample id, reason) of the samples without a target pose")
+      .def_property_readonly("fixed_points", [](const PyDataset& d) { return FixedPointArrays(d.inputs, DatasetFocal(d)); },
+                             "the input of the point methods as calibrate()'s arguments (calibrate(**ds.fixed_points, "
+                             "method=..., setup=ds.setup)), None when the dataset has no fixed points")
       .def("__repr__", [](const PyDataset& d) { return "<handeye.Dataset " + d.dataset.dir + ">"; });
+}
+
+// calibrate() and check() on numpy arrays (ArrayInput).
+void DefineArrayCalls(py::module_& m) {
+  using Arrays = std::optional<std::vector<py::array_t<double>>>;
+  m.def("calibrate", [](const py::array_t<double>& robot_poses, const std::optional<py::array_t<double>>& target_poses,
+                        const Arrays& points, const Arrays& point_ids, const std::optional<std::string>& target,
+                        const std::string& method, const std::string& setup, const std::optional<std::vector<std::string>>& ids,
+                        std::optional<double> focal_px, bool check) {
+    const MethodInfo& info = MethodByName(method);
+    const Setup s = SetupByName(setup);
+    const SolverOptions options = CalibrateOptions(s, focal_px);
+    const evaluation::DatasetInputs in = ArrayInputs({robot_poses, target_poses, points, point_ids, target, ids});
+    if (check) StopIfInconsistent(CheckArrays(in, s));
+    return Run(info, in, options);
+  }, py::arg("robot_poses"), py::arg("target_poses") = py::none(), py::kw_only(), py::arg("points") = py::none(),
+     py::arg("point_ids") = py::none(), py::arg("target") = py::none(), py::arg("method") = "park",
+     py::arg("setup") = "eye-in-hand", py::arg("ids") = py::none(), py::arg("focal_px") = py::none(),
+     py::arg("check") = true,
+     "Runs a method on arrays (metres): base_from_flange and cam_from_target (n x 4 x 4), and/or the fixed points "
+     "of every sample (one k x 3 array each, camera frame, ids in point_ids, default 0..k-1); target='chessboard:9x6:0.025' "
+     "gives the point methods the target's points from the target poses. check=False: as --no-check");
+  m.def("check", [](const py::array_t<double>& robot_poses, const std::optional<py::array_t<double>>& target_poses,
+                    const Arrays& points, const Arrays& point_ids, const std::string& setup,
+                    const std::optional<std::vector<std::string>>& ids) {
+    const Setup s = SetupByName(setup);
+    const evaluation::DatasetInputs in = ArrayInputs({robot_poses, target_poses, points, point_ids, std::nullopt, ids}, true);
+    return JsonToPython(ArrayCheckJson(CheckArrays(in, s)));
+  }, py::arg("robot_poses"), py::arg("target_poses") = py::none(), py::kw_only(), py::arg("points") = py::none(),
+     py::arg("point_ids") = py::none(), py::arg("setup") = "eye-in-hand", py::arg("ids") = py::none(),
+     "The convention and pairing check of `handeye check` on arrays: the robot poses declared base_from_flange 4x4 "
+     "row-major in metres, against the target poses (or the fixed points); the dict of the dataset form");
 }
 
 }  // namespace
@@ -193,21 +261,12 @@ PYBIND11_MODULE(handeye, m) {
   m.def("calibrate", [](const PyDataset& d, const std::string& method, bool check) {
     const MethodInfo& info = MethodByName(method);
     if (check) StopIfInconsistent(d);
-    const evaluation::DatasetInputs& in = d.inputs;
-    const std::optional<CameraIntrinsics> camera = in.poses && in.poses->camera ? in.poses->camera : d.dataset.camera;
-    return Run(info, in, CalibrateOptions(d.dataset.setup, camera));
+    return Run(info, d.inputs, CalibrateOptions(d.dataset.setup, DatasetFocal(d)));
   }, py::arg("dataset"), py::arg("method"), py::arg("check") = true,
      "Calibrates a loaded dataset as `handeye calibrate --method METHOD` (check=False: as --no-check)");
   m.def("check", [](const PyDataset& d) {
-    const std::string text = cli::ConventionCheckJson(ConventionCheck(d), d.dataset).dump();
-    return py::module_::import("json").attr("loads")(text);
+    return JsonToPython(cli::ConventionCheckJson(ConventionCheck(d), d.dataset));
   }, py::arg("dataset"),
      "The convention and pairing check of `handeye check`: the record check.json holds (without predicted_sigma), as a dict");
-  m.def("calibrate", [](const py::array_t<double>& robot_poses, const py::array_t<double>& target_poses,
-                        const std::string& method, const std::string& setup, const std::optional<std::vector<std::string>>& ids) {
-    evaluation::DatasetInputs in = PoseInputs(robot_poses, target_poses, ids);
-    return Run(MethodByName(method), in, CalibrateOptions(SetupByName(setup), std::nullopt));
-  }, py::arg("robot_poses"), py::arg("target_poses"), py::arg("method") = "park", py::arg("setup") = "eye-in-hand",
-     py::arg("ids") = py::none(),
-     "Runs a target-pose method on base_from_flange and cam_from_target arrays (n x 4 x 4, metres)");
+  DefineArrayCalls(m);
 }
