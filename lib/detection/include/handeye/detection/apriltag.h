@@ -13,12 +13,13 @@
 namespace handeye::detection {
 
 // cv::aruco::detectMarkers with the family's dictionary, then each corner refined to the
-// intersection of the tag's two outer edges through it: along the middle 70 % of every edge, the
-// edge position on normal profiles (the centroid of the intensity gradient, within 0.45 of the
-// code cell or of half the gap between tags, at least 1.5 px) and a total-least-squares line
-// through them; twice, and a corner stays as detected when the refinement would move it further
-// than that reach. Straight edges are assumed (lens distortion bends them: a bias that grows with
-// the distortion at the tag). options.subpix_window_px > 0 uses cornerSubPix with that window
+// intersection of the tag's two outer edges through it: each edge over the middle 70 % of its
+// length, within 0.45 of the code cell or of half the gap between tags (at least 1.5 px), first
+// from gradient centroids on normal profiles, then from a blurred step (erf) fitted to the
+// pixels, each repeated until the corners move less than 0.01 px; a tag whose corners do not
+// settle is dropped (docs/DETECTION.md). Straight edges are assumed (lens distortion bends
+// them: a bias that grows with the distortion at the tag). options.subpix_window_px > 0 uses
+// cornerSubPix with that window
 // instead. Tags whose id is not one of the grid's
 // (first_id .. first_id + cols * rows - 1) are ignored. corners_px and point_ids are sorted by
 // id; detector "apriltag". found = false with the reason when fewer than
