@@ -1,25 +1,33 @@
-// Benchmarks of every calibration method on simulated data (docs/benchmarks.md): time per solve
-// and memory, at n = 20, 100, 1000, 1e4, 1e5 samples; the methods that use all n(n-1)/2 pose pairs
-// (OpenCV, ViSP) only up to the n where one solve stays under a minute (measured, see the docs).
-// Each benchmark is named "<method>/<n>". Memory: counters rss_before_MB (resident set after the
-// data were made, before the first solve) and peak_rss_MB (getrusage ru_maxrss at the end); run
-// one case per process (tools/bench/run_benchmarks.sh) so the peak belongs to that case.
+// Benchmarks of every calibration method on simulated data (docs/benchmarks.md): solver time, peak
+// memory and the accuracy reached in the same run, at n = 20, 100, 1000, 1e4, 1e5 samples.
+// Each case "<method>/<n>" runs Trials() solves, every one on its own seeded scene (seeds 1, 2, ...)
+// made outside the timed region, so the time is the mean CPU time of one solve and the counters
+// rot_rms_deg / trans_rms_mm are the RMS error of the camera mount against the truth over those
+// trials. The methods that use all n(n-1)/2 pose pairs (OpenCV's AX = XB, ViSP) run only up to the
+// n where one solve stays within minutes (MaxSamples). Variants "tsai-all-pairs" and
+// "park-all-pairs" are tsai and park with every pair (--pairs all), the reference at 10^4 where
+// OpenCV does not finish. Memory: counters rss_before_MB (resident set after the first trial's data
+// were made, before its solve) and peak_rss_MB (getrusage ru_maxrss at the end); run one case per
+// process (tools/bench/run_benchmarks.py) so the peak belongs to that case.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <random>
 #include <string>
 
 #include "handeye/sim/corners.h"
 #include "handeye/sim/scene.h"
+#include "handeye/solvers/motion_pairs.h"
 #include "handeye/solvers/registry.h"
 
 namespace handeye {
 namespace {
+
+constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 
 double CurrentRssMb() {
   long pages = 0, resident = 0;
@@ -36,16 +44,17 @@ double PeakRssMb() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
-// The default simulated scene (lib/sim/scene.h) with 0.2 px corner noise and 0.05 deg / 0.5 mm
-// pose noise, seed 1; every method reads the same scene.
+// One trial's data: the default simulated scene (lib/sim/scene.h) with 0.2 px corner noise and
+// 0.05 deg / 0.5 mm target-pose noise, robot poses exact; only the input the method reads is made.
 struct Data {
   std::vector<PoseSample> poses;
   std::vector<FixedPointSample> points;  // corner 0 of the board (seed 000's single fixed point)
   CornerDataset corners;
+  Pose truth = Pose::Identity();  // flange_from_cam
 };
 
-std::unique_ptr<Data> MakeData(int n) {
-  std::mt19937_64 rng(1);
+std::unique_ptr<Data> MakeData(int n, std::uint64_t seed, MethodInput input) {
+  std::mt19937_64 rng(seed);
   sim::SceneOptions options;
   options.samples = n;
   sim::Scene scene = sim::SynthesizeScene(options, rng);
@@ -55,44 +64,107 @@ std::unique_ptr<Data> MakeData(int n) {
   noise.target_translation_sigma_m = 0.0005;
   sim::AddNoise(noise, rng, &scene);
   auto data = std::make_unique<Data>();
-  data->corners = sim::SceneCorners(scene);
+  data->truth = scene.options.flange_from_cam;
+  if (input == MethodInput::kCorners) {
+    data->corners = sim::SceneCorners(scene);
+    return data;
+  }
   const Eigen::Vector3d corner0 = scene.options.board.CornersInTarget()[0];
   for (const sim::SimSample& s : scene.samples) {
-    data->poses.push_back({s.id, s.base_from_flange, s.cam_from_target});
-    data->points.push_back({s.id, s.base_from_flange, {{0, s.cam_from_target * corner0}},
-                            s.cam_from_target});
+    if (input == MethodInput::kTargetPoses)
+      data->poses.push_back({s.id, s.base_from_flange, s.cam_from_target});
+    else
+      data->points.push_back({s.id, s.base_from_flange, {{0, s.cam_from_target * corner0}},
+                              s.cam_from_target});
   }
   return data;
 }
 
-void Run(benchmark::State& state, const MethodInfo* method) {
-  const int n = static_cast<int>(state.range(0));
-  const std::unique_ptr<Data> data = MakeData(n);
-  const double rss_before = CurrentRssMb();
+// A benchmarked method: a registry entry, with every pose pair for the "-all-pairs" variants.
+struct Case {
+  const MethodInfo* method = nullptr;
+  std::string name;
+  bool all_pairs = false;
+};
+
+HandEyeResult Solve(const Case& c, const Data& data) {
   SolverOptions options;
-  bool usable = true;
-  for (auto _ : state) {
-    const HandEyeResult r = method->input == MethodInput::kTargetPoses ? method->solve(data->poses, options)
-                            : method->input == MethodInput::kCorners  ? method->solve_corners(data->corners, options)
-                                                                      : method->solve_points(data->points, options);
-    usable = usable && r.usable();
-    benchmark::DoNotOptimize(r.flange_from_cam);
-  }
-  if (!usable) state.SkipWithError("the method returned no usable calibration");
-  state.counters["rss_before_MB"] = rss_before;
-  state.counters["peak_rss_MB"] = PeakRssMb();
-  state.SetComplexityN(n);
+  if (c.all_pairs) options.motion_pairs->pairs = MotionPairs::kAll;
+  const MethodInfo& m = *c.method;
+  if (m.input == MethodInput::kTargetPoses) return m.solve(data.poses, options);
+  if (m.input == MethodInput::kCorners) return m.solve_corners(data.corners, options);
+  return m.solve_points(data.points, options);
 }
 
-// Largest n each method runs at, so that one solve stays under a minute (measured on this
-// machine, docs/benchmarks.md): the pair-based baselines grow as n^2 (OpenCV 4.6 Tsai: 16 s CPU at
-// 1000, so about 30 min at 1e4); ViSP 3.5 takes 5 s at 100 and 78 s at 200 (DESIGN.md section 8);
-// method-a took over 2 min at 1000. closed-loop screens by deletion diagnostics on its fit (linear
-// in n, docs/METHOD_YANG2025.md section 3) and runs to 1e5.
-int MaxSamples(const std::string& name) {
-  if (name == "visp" || name == "method-a") return 100;
-  if (name.rfind("opencv-", 0) == 0) return 1000;
+void Run(benchmark::State& state, const Case& c, int n) {
+  double rss_before = 0.0, rot2 = 0.0, trans2 = 0.0;
+  int trials = 0, failures = 0;
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::unique_ptr<Data> data = MakeData(n, seed++, c.method->input);
+    if (trials + failures == 0) rss_before = CurrentRssMb();
+    state.ResumeTiming();
+    const HandEyeResult r = Solve(c, *data);
+    state.PauseTiming();
+    if (r.usable()) {
+      const double e_r = RotationDistanceRad(r.flange_from_cam, data->truth) * kDegPerRad;
+      const double e_t = 1e3 * TranslationDistanceM(r.flange_from_cam, data->truth);
+      rot2 += e_r * e_r;
+      trans2 += e_t * e_t;
+      ++trials;
+    } else {
+      ++failures;
+    }
+    data.reset();
+    state.ResumeTiming();
+  }
+  if (trials == 0) state.SkipWithError("the method returned no usable calibration");
+  state.counters["trials"] = trials;
+  state.counters["failures"] = failures;
+  state.counters["rot_rms_deg"] = trials > 0 ? std::sqrt(rot2 / trials) : 0.0;
+  state.counters["trans_rms_mm"] = trials > 0 ? std::sqrt(trans2 / trials) : 0.0;
+  state.counters["rss_before_MB"] = rss_before;
+  state.counters["peak_rss_MB"] = PeakRssMb();
+}
+
+bool UsesAllPairs(const Case& c) {
+  const std::string& m = c.method->name;
+  return c.all_pairs || m == "visp" ||
+         (m.rfind("opencv-", 0) == 0 && !c.method->estimates_target_mount);
+}
+
+// Largest n each case runs at (measured on this machine, docs/benchmarks.md): the pair-based
+// baselines grow as n^2 (OpenCV 4.6 Tsai: about 10 s at 1000, so about 20 min at 1e4); ViSP 3.5
+// takes 30 s at 100; method-a over 2 min at 1000; every pair of tsai and park 30 s at 1e4.
+int MaxSamples(const Case& c) {
+  const std::string& m = c.method->name;
+  if (m == "visp" || m == "method-a") return 100;
+  if (c.all_pairs) return 10000;
+  if (UsesAllPairs(c)) return 1000;
   return 100000;
+}
+
+// Trials per case: 100 up to 100 samples, 30 at 1000, 10 at 1e4, 3 at 1e5; the cases whose one
+// solve takes seconds or more (every pair from 1000 samples on, ViSP at 100, reprojection from 1e4
+// on) 3, reprojection at 1000 10, and reprojection at 1e5 (about 4 minutes a solve) 1. The RMS of k trials is known to
+// about 1/sqrt(2k) relative (7 % at 100, 41 % at 3).
+int Trials(const Case& c, int n) {
+  const std::string& m = c.method->name;
+  if (m == "reprojection" && n >= 100000) return 1;
+  if (m == "reprojection" && n >= 1000) return n >= 10000 ? 3 : 10;
+  if ((UsesAllPairs(c) && n >= 1000) || (m == "visp" && n >= 100)) return 3;
+  return n <= 100 ? 100 : n <= 1000 ? 30 : n <= 10000 ? 10 : 3;
+}
+
+void Register(const Case& c) {
+  for (int n : {20, 100, 1000, 10000, 100000}) {
+    if (n > MaxSamples(c) || (c.all_pairs && n < 1000)) continue;
+    const std::string name = c.name + "/" + std::to_string(n);
+    benchmark::RegisterBenchmark(name.c_str(), [c, n](benchmark::State& s) { Run(s, c, n); })
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(Trials(c, n));
+  }
 }
 
 void RegisterAll() {
@@ -101,11 +173,8 @@ void RegisterAll() {
     // rotations about one point), which the random scene is not: they would only time how long
     // they take to refuse it (at 1e5 samples, more than 15 minutes).
     if (m.needs_plan) continue;
-    benchmark::internal::Benchmark* b =
-        benchmark::RegisterBenchmark(m.name.c_str(), [&m](benchmark::State& s) { Run(s, &m); });
-    b->Unit(benchmark::kMillisecond);
-    for (int n : {20, 100, 1000, 10000, 100000})
-      if (n <= MaxSamples(m.name)) b->Arg(n);
+    Register({&m, m.name, false});
+    if (m.name == "tsai" || m.name == "park") Register({&m, m.name + "-all-pairs", true});
   }
 }
 
