@@ -19,7 +19,7 @@ import subprocess
 import sys
 
 FIELDS = ["name", "method", "n", "trials", "failures", "cpu_time_ms", "real_time_ms",
-          "rot_rms_deg", "trans_rms_mm", "peak_rss_MB", "rss_before_MB", "started_utc", "load_avg"]
+          "rot_rms_deg", "trans_rms_mm", "rot_rms_first3_deg", "trans_rms_first3_mm", "peak_rss_MB", "rss_before_MB", "started_utc", "load_avg"]
 SIZES = [20, 100, 1000, 10000, 100000]
 # The rows of the check: ours (defaults), against OpenCV's Tsai for time, OpenCV's Park for error.
 OURS = ["tsai", "park", "robot-world"]
@@ -40,7 +40,8 @@ def run_case(binary, name):
         return row
     for key in ["trials", "failures"]:
         row[key] = int(bench[key])
-    for key in ["rot_rms_deg", "trans_rms_mm", "peak_rss_MB", "rss_before_MB"]:
+    for key in ["rot_rms_deg", "trans_rms_mm", "rot_rms_first3_deg", "trans_rms_first3_mm",
+                "peak_rss_MB", "rss_before_MB"]:
         row[key] = f"{bench[key]:.6g}"
     return row
 
@@ -95,7 +96,7 @@ def size_table(rows, n):
 def check_table(rows):
     by = {(r["method"], int(r["n"])): r for r in rows if int(r["trials"] or 0) > 0}
     lines = ["| n | method | CPU ms | x faster than `opencv-tsai` | rotation / translation RMS "
-             "against the reference | reference | target met |",
+             "against the reference (same 3 trials) | reference | target met |",
              "| --- | --- | --- | --- | --- | --- | --- |"]
     for n in [1000, 10000]:
         tsai = by.get(("opencv-tsai", n))
@@ -107,17 +108,18 @@ def check_table(rows):
                 continue
             speed = num(tsai, "cpu_time_ms") / num(r, "cpu_time_ms") if tsai else None
             ratios = None
-            if ref:
-                ratios = (num(r, "rot_rms_deg") / num(ref, "rot_rms_deg"),
-                          num(r, "trans_rms_mm") / num(ref, "trans_rms_mm"))
+            if ref and num(r, "rot_rms_first3_deg") and num(ref, "rot_rms_first3_deg"):
+                # Paired: both over the same first 3 trials (seeds 1-3), the same data.
+                ratios = (num(r, "rot_rms_first3_deg") / num(ref, "rot_rms_first3_deg"),
+                          num(r, "trans_rms_first3_mm") / num(ref, "trans_rms_first3_mm"))
             met = "not measured" if speed is None or ratios is None else (
                 "yes" if speed >= 1000 and max(ratios) <= 1.0 else "no")
             if speed is None and ratios is not None:
                 met = "accuracy " + ("yes" if max(ratios) <= 1.0 else "no") + "; speed not measured"
             lines.append(f"| {n} | `{m}` | {fmt(num(r, 'cpu_time_ms'))} | "
                          f"{'-' if speed is None else f'{speed:.0f}'} | "
-                         f"{'-' if ratios is None else f'{ratios[0]:.2f} / {ratios[1]:.2f}'} | "
-                         f"`{ref_name}` ({ref['trials'] if ref else 0} trials) | {met} |")
+                         f"{'-' if ratios is None else f'{ratios[0]:.3f} / {ratios[1]:.3f}'} | "
+                         f"`{ref_name}` | {met} |")
     for m in OURS:
         r = by.get((m, 100000))
         if r is None:
@@ -167,6 +169,7 @@ def main():
         # After every case: a long run keeps what it measured.
         write_rows(a.csv, list(rows.values()))
         update_docs(a.docs, list(rows.values()))
+    update_docs(a.docs, list(rows.values()))  # also with no case run: the tables from the CSV
 
 
 if __name__ == "__main__":
