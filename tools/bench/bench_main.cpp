@@ -97,8 +97,11 @@ HandEyeResult Solve(const Case& c, const Data& data) {
 }
 
 void Run(benchmark::State& state, const Case& c, int n) {
-  double rss_before = 0.0, rot2 = 0.0, trans2 = 0.0;
-  int trials = 0, failures = 0;
+  // Also over the first kPairedTrials trials (seeds 1-3), which every case runs: the paired
+  // comparison of two methods on the same data (docs/benchmarks.md, the targets).
+  constexpr int kPairedTrials = 3;
+  double rss_before = 0.0, rot2 = 0.0, trans2 = 0.0, rot2_paired = 0.0, trans2_paired = 0.0;
+  int trials = 0, failures = 0, paired = 0;
   std::uint64_t seed = 1;
   for (auto _ : state) {
     state.PauseTiming();
@@ -112,6 +115,11 @@ void Run(benchmark::State& state, const Case& c, int n) {
       const double e_t = 1e3 * TranslationDistanceM(r.flange_from_cam, data->truth);
       rot2 += e_r * e_r;
       trans2 += e_t * e_t;
+      if (seed <= kPairedTrials + 1) {  // seed was incremented after this trial's data
+        rot2_paired += e_r * e_r;
+        trans2_paired += e_t * e_t;
+        ++paired;
+      }
       ++trials;
     } else {
       ++failures;
@@ -124,6 +132,8 @@ void Run(benchmark::State& state, const Case& c, int n) {
   state.counters["failures"] = failures;
   state.counters["rot_rms_deg"] = trials > 0 ? std::sqrt(rot2 / trials) : 0.0;
   state.counters["trans_rms_mm"] = trials > 0 ? std::sqrt(trans2 / trials) : 0.0;
+  state.counters["rot_rms_first3_deg"] = paired > 0 ? std::sqrt(rot2_paired / paired) : 0.0;
+  state.counters["trans_rms_first3_mm"] = paired > 0 ? std::sqrt(trans2_paired / paired) : 0.0;
   state.counters["rss_before_MB"] = rss_before;
   state.counters["peak_rss_MB"] = PeakRssMb();
 }
