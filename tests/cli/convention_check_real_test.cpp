@@ -9,6 +9,7 @@
 
 #include "cli_helpers.h"
 #include "handeye/test/datasets.h"
+#include "handeye/test/recordings.h"
 
 namespace handeye {
 namespace {
@@ -16,22 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 using test::RunCli;
 
-struct Recording {
-  const char* name;
-  const char* manifest;  // what the files do not say (board, intrinsics: PROVENANCE.md)
-};
-
-std::vector<Recording> Recordings() {
-  return {{"visp-panda-d435-2022", "target: {type: chessboard, inner_corners: [9, 6], square_size_m: 0.0262}\n"},
-          {"visp-franka-d435-2025", ""},
-          {"rwhe-kuka1", "target: {type: chessboard, inner_corners: [28, 17]}\ncamera: intrinsics.yaml\n"},
-          {"jin3d-eyeinhand-d415", ""}};
-}
-
-// rwhe-kuka1's intrinsics as its PROVENANCE.md gives them (calibrateCamera on its 27 images).
-const char* kRwheIntrinsics =
-    "image_width: 1928\nimage_height: 1208\ncamera_matrix: {rows: 3, cols: 3, data: [2057.7, 0, 959.6, 0, 2058.0, 610.3, 0, 0, 1]}\n"
-    "distortion_coefficients: {rows: 5, cols: 1, data: [-0.1185, 0.1766, 0.00024, 0.00005, -0.0878]}\n";
+using test::Recording;
+using test::Recordings;
 
 // A folder that links every entry of the recording and adds its manifest plus `extra` as
 // dataset.yaml.
@@ -39,7 +26,7 @@ std::string Overlay(const std::string& src, const Recording& r, const std::strin
   const std::string dir = test::ScratchDir("overlay_" + name);
   for (const auto& e : fs::directory_iterator(src)) fs::create_symlink(e.path(), fs::path(dir) / e.path().filename());
   test::WriteText(dir + "/dataset.yaml", std::string(r.manifest) + extra);
-  if (std::string(r.name) == "rwhe-kuka1") test::WriteText(dir + "/intrinsics.yaml", kRwheIntrinsics);
+  if (std::string(r.name) == "rwhe-kuka1") test::WriteText(dir + "/intrinsics.yaml", test::RwheKuka1Intrinsics());
   return dir;
 }
 

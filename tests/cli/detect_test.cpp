@@ -174,13 +174,19 @@ TEST(DetectCli, SimulateImagesRefusesPoseLevelNoiseAndKeepsThePoses) {
 
 class DetectBadInput : public test::RejectedRunTest {
  protected:
-  // 4 stations of the plain scene, one depth frame each (640x480), in this test's own folder
-  // (ctest runs the tests of this suite in parallel processes, so nothing is shared).
-  void SetUp() override {
-    MakeFolders("detect_bad");
-    const test::CliRun sim = RunCli({"simulate", "--images", "--samples", "4", "--depth-frames", "1", "--out", data_});
+  // 4 stations of the plain scene, one depth frame each (640x480), rendered once for the suite;
+  // each test damages its own copy in its own folder.
+  static void SetUpTestSuite() {
+    rendered_ = test::ScratchDir("detect_bad_rendered") + "/data";
+    const test::CliRun sim = RunCli({"simulate", "--images", "--samples", "4", "--depth-frames", "1", "--out", rendered_});
     ASSERT_EQ(sim.code, 0) << sim.err;
   }
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(rendered_ + "/image-4.png")) << "the suite's rendering failed";
+    MakeFolders("detect_bad");
+    fs::copy(rendered_, data_, fs::copy_options::recursive);
+  }
+  static inline std::string rendered_;
 };
 
 TEST_F(DetectBadInput, TruncatedImageNamesTheFile) {

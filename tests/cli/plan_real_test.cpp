@@ -16,6 +16,7 @@
 #include "handeye/io/camera_files.h"
 #include "handeye/io/dataset.h"
 #include "handeye/test/datasets.h"
+#include "handeye/test/recordings.h"
 
 namespace handeye {
 namespace {
@@ -23,28 +24,14 @@ namespace {
 namespace fs = std::filesystem;
 using test::RunCli;
 
-struct Recording {
-  const char* name;
-  const char* manifest;
-  const char* camera;  // intrinsics file in the overlay, "" without
-};
-
-const char* kRwheIntrinsics =
-    "image_width: 1928\nimage_height: 1208\ncamera_matrix: {rows: 3, cols: 3, data: [2057.7, 0, 959.6, 0, 2058.0, 610.3, 0, 0, 1]}\n"
-    "distortion_coefficients: {rows: 5, cols: 1, data: [-0.1185, 0.1766, 0.00024, 0.00005, -0.0878]}\n";
-
-std::vector<Recording> Recordings() {
-  return {{"visp-panda-d435-2022", "target: {type: chessboard, inner_corners: [9, 6], square_size_m: 0.0262}\n", "camera.xml"},
-          {"visp-franka-d435-2025", "", "franka_camera.xml"},
-          {"rwhe-kuka1", "target: {type: chessboard, inner_corners: [28, 17]}\ncamera: intrinsics.yaml\n", "intrinsics.yaml"},
-          {"jin3d-eyeinhand-d415", "", ""}};
-}
+using test::Recording;
+using test::Recordings;
 
 std::string Overlay(const std::string& src, const Recording& r) {
   const std::string dir = test::ScratchDir(std::string("plan_overlay_") + r.name);
   for (const auto& e : fs::directory_iterator(src)) fs::create_symlink(e.path(), fs::path(dir) / e.path().filename());
   if (*r.manifest) test::WriteText(dir + "/dataset.yaml", r.manifest);
-  if (std::string(r.name) == "rwhe-kuka1") test::WriteText(dir + "/intrinsics.yaml", kRwheIntrinsics);
+  if (std::string(r.name) == "rwhe-kuka1") test::WriteText(dir + "/intrinsics.yaml", test::RwheKuka1Intrinsics());
   return dir;
 }
 

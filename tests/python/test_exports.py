@@ -7,6 +7,7 @@ import ast
 import json
 import os
 import shlex
+import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 
@@ -130,11 +131,20 @@ def test_calibrate_exports_parse_back_to_the_result(tmp_path, setup):
         check_folder(str(out / method), result, setup)
 
 
+@pytest.fixture(scope="module")
+def park_result(tmp_path_factory):
+    """park's result folder on the bundled eye-in-hand dataset, calibrated once for the module:
+    each test copies it and rewrites its rotations."""
+    out = tmp_path_factory.mktemp("park") / "out"
+    run("calibrate", "--dataset", os.path.join(DATASETS, "sim-eye-in-hand"), "--out", str(out), "--method", "park")
+    return out / "park"
+
+
 @pytest.mark.parametrize("pitch_offset", [1e-3, 1e-7, 1e-10, 1e-13, 0.0])
 @pytest.mark.parametrize("sign", [1.0, -1.0])
-def test_exports_next_to_gimbal_lock(tmp_path, pitch_offset, sign):
+def test_exports_next_to_gimbal_lock(tmp_path, park_result, pitch_offset, sign):
     out = tmp_path / "out"
-    run("calibrate", "--dataset", os.path.join(DATASETS, "sim-eye-in-hand"), "--out", str(out), "--method", "park")
+    shutil.copytree(park_result, out / "park")
     result = json.load(open(out / "park" / "result.json"))
     pitch = sign * (np.pi / 2 - pitch_offset)
     for key, (roll, yaw) in (("flange_from_cam", (0.7, -2.3)), ("base_from_target", (-3.0, 1.2))):
