@@ -6,6 +6,7 @@
 #include "handeye/solvers/linear.h"
 #include "handeye/solvers/reprojection.h"
 #include "handeye/solvers/method_a.h"
+#include "handeye/solvers/robot_world.h"
 
 namespace handeye {
 namespace {
@@ -37,6 +38,31 @@ MethodInfo OpenCv(const char* name, const char* description, OpenCvMethod method
           nullptr, nullptr};
 }
 
+// `method` marked as estimating the target mount (MethodInfo::estimates_target_mount).
+MethodInfo WithTargetMount(MethodInfo method) {
+  method.estimates_target_mount = true;
+  return method;
+}
+
+// An OpenCV 4.6 cv::calibrateRobotWorldHandEye entry (AX = ZB, both mounts from OpenCV).
+MethodInfo OpenCvRobotWorld(const char* name, const char* description, OpenCvRobotWorldMethod method) {
+  return WithTargetMount({name, description, kPoseInput,
+                          "every absolute pose once (no pose pairs); both mounts from OpenCV",
+                          MethodInput::kTargetPoses, true,
+                          [method](const std::vector<PoseSample>& s, const SolverOptions& o) {
+                            return SolveOpenCvRobotWorld(s, method, o);
+                          },
+                          nullptr, nullptr});
+}
+
+// `method` declared to depend on the length unit and / or the base frame under noise
+// (MethodInfo::depends_on_length_unit, depends_on_base_frame).
+MethodInfo Depends(MethodInfo method, bool on_length_unit, bool on_base_frame) {
+  method.depends_on_length_unit = on_length_unit;
+  method.depends_on_base_frame = on_base_frame;
+  return method;
+}
+
 // `method` with the line `handeye methods` prints about its uncertainty (MethodInfo::uncertainty).
 MethodInfo WithUncertainty(MethodInfo method, const char* uncertainty) {
   method.uncertainty = uncertainty;
@@ -64,14 +90,16 @@ const std::vector<MethodInfo>& Methods() {
       OpenCv("opencv-park", "Park-Martin 1994, Lie-group least squares (OpenCV)", OpenCvMethod::kPark),
       OpenCv("opencv-horaud", "Horaud-Dornaika 1995, quaternion rotation (OpenCV)",
              OpenCvMethod::kHoraud),
-      OpenCv("opencv-andreff", "Andreff et al. 1999, linear Kronecker formulation (OpenCV)",
-             OpenCvMethod::kAndreff, "weak with few poses: prefer 15 or more"),
-      OpenCv("opencv-daniilidis", "Daniilidis 1999, dual quaternions (OpenCV)",
-             OpenCvMethod::kDaniilidis),
-      {"visp", "ViSP 3.5 vpHandEyeCalibration: Tsai + linear translation, refined by VVS",
+      Depends(OpenCv("opencv-andreff", "Andreff et al. 1999, linear Kronecker formulation (OpenCV)",
+                     OpenCvMethod::kAndreff, "weak with few poses: prefer 15 or more"),
+              true, false),
+      Depends(OpenCv("opencv-daniilidis", "Daniilidis 1999, dual quaternions (OpenCV)",
+                     OpenCvMethod::kDaniilidis),
+              true, false),
+      Depends({"visp", "ViSP 3.5 vpHandEyeCalibration: Tsai + linear translation, refined by VVS",
        kPoseInput, "uses all n(n-1)/2 pose pairs: slow beyond ~100 samples",
        MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveVisp(s, o); },
-       nullptr, nullptr},
+       nullptr, nullptr}, true, false),
       WithUncertainty(FixedPoint("yang2025",
                  "Yang et al. 2025 fixed point as printed: eq. (10) + SVD + Gram-Schmidt, Z-score "
                  "screening (|Z|>3, 2 mm range), LM over (q, t)",
@@ -106,13 +134,38 @@ const std::vector<MethodInfo>& Methods() {
       GridMethodInfo("grid-sphere", GridRotationFrom::kRegistration, GridPositionFrom::kTwoPoint, GridCompensation::kSphere),
       GridMethodInfo("grid-linear", GridRotationFrom::kRegistration, GridPositionFrom::kTwoPoint, GridCompensation::kLinear),
       {"tsai", "Tsai-Lenz 1989 in Eigen, linear time: motion pairs by --pairs, small rotations skipped",
-       kPoseInput, "pairs: all up to 200 samples, else star + consecutive (SolverOptions::motion_pairs)",
+       kPoseInput, "pairs: all up to 200 samples, else star + consecutive refined over the absolute poses by "
+       "the AX = ZB maximum likelihood (SolverOptions::motion_pairs, docs/benchmarks.md)",
        MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveTsai(s, o); },
        nullptr, nullptr},
       {"park", "Park-Martin 1994 in Eigen, linear time: motion pairs by --pairs, small rotations skipped",
-       kPoseInput, "pairs: all up to 200 samples, else star + consecutive (SolverOptions::motion_pairs)",
+       kPoseInput, "pairs: all up to 200 samples, else star + consecutive refined over the absolute poses by "
+       "the AX = ZB maximum likelihood (SolverOptions::motion_pairs, docs/benchmarks.md)",
        MethodInput::kTargetPoses, true, [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolvePark(s, o); },
        nullptr, nullptr},
+      Depends(OpenCvRobotWorld("opencv-shah",
+                               "Shah 2013 robot-world-hand-eye AX = ZB, Kronecker product (OpenCV "
+                               "4.6 cv::calibrateRobotWorldHandEye)",
+                               OpenCvRobotWorldMethod::kShah),
+              false, true),
+      Depends(OpenCvRobotWorld("opencv-li",
+                               "Li et al. 2010 robot-world-hand-eye AX = ZB, dual quaternions and "
+                               "Kronecker product (OpenCV 4.6 cv::calibrateRobotWorldHandEye)",
+                               OpenCvRobotWorldMethod::kLi),
+              true, true),
+      WithTargetMount(WithUncertainty(
+          {"robot-world",
+           "ours: AX = ZB over the absolute poses, closed-form Kronecker start, maximum likelihood "
+           "on SE(3) x SE(3) with the target-pose noise estimated, O(n)",
+           kPoseInput,
+           "estimates both mounts (the target mount is the fit's, not the consensus); the robot "
+           "poses are taken as exact (docs/METHOD_ROBOT_WORLD.md)",
+           MethodInput::kTargetPoses, true,
+           [](const std::vector<PoseSample>& s, const SolverOptions& o) { return SolveRobotWorld(s, o); },
+           nullptr, nullptr},
+          "1-sigma of both mounts: the inverse Fisher information at the optimum, rotation and "
+          "translation noise of the target poses estimated from the residuals "
+          "(docs/METHOD_ROBOT_WORLD.md)")),
       WithUncertainty({"reprojection",
        "maximum likelihood: camera and target mounts from the reprojection error of every corner, "
        "LM from the best of tsai/park, optional Huber/Cauchy loss, 1-sigma covariance",
