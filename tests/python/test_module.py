@@ -24,13 +24,27 @@ def runnable_methods():
     return [m["name"] for m in handeye.methods() if not m["needs_plan"]]
 
 
+@pytest.fixture(scope="module")
+def command_records(tmp_path_factory):
+    """result.json of every runnable method on each bundled dataset, one command run per setup
+    for the module's tests."""
+    cache = {}
+
+    def records(setup):
+        if setup not in cache:
+            out = tmp_path_factory.mktemp("command-" + setup) / "out"
+            cache[setup] = command_results(os.path.join(DATASETS, "sim-" + setup), runnable_methods(), out)
+        return cache[setup]
+    return records
+
+
 @pytest.mark.parametrize("setup", SETUPS)
-def test_dataset_results_equal_the_command(setup, tmp_path):
+def test_dataset_results_equal_the_command(setup, command_records):
     path = os.path.join(DATASETS, "sim-" + setup)
     ds = handeye.load_dataset(path)
     assert ds.setup == setup
     methods = runnable_methods()
-    records = command_results(path, methods, tmp_path / "out")
+    records = command_records(setup)
     ran = 0
     for m in methods:
         if records[m]["status"] == "not-run":
@@ -45,13 +59,14 @@ def test_dataset_results_equal_the_command(setup, tmp_path):
 
 
 @pytest.mark.parametrize("setup", SETUPS)
-def test_array_results_equal_the_command(setup, tmp_path):
+def test_array_results_equal_the_command(setup, command_records):
     path = os.path.join(DATASETS, "sim-" + setup)
     ds = handeye.load_dataset(path)
     assert ds.robot_poses.shape == (len(ds.ids), 4, 4)
     assert ds.target_poses.shape == ds.robot_poses.shape
     pose_methods = [m["name"] for m in handeye.methods() if m["input"] == "target poses" and not m["needs_plan"]]
-    records = command_results(path, pose_methods, tmp_path / "out")
+    records = command_records(setup)
+    assert set(pose_methods) <= set(records)
     for m in pose_methods:
         r = handeye.calibrate(ds.robot_poses, ds.target_poses, method=m, setup=setup, ids=ds.ids)
         assert_same(r, records[m], setup)
