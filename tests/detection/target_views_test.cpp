@@ -40,10 +40,11 @@ struct Case {
 // Largest point errors measured over these views (noise-free renders, the max_error_px property):
 // symmetric circle grids 0.092 px, asymmetric 0.065 px (findCirclesGrid's blob centres, averaged
 // over its binary thresholds; light-on-dark alike); ChArUco 0.048 px (the saddle of the smoothed
-// junction after cornerSubPix, charuco.h); AprilTags 0.10 px (one 100 mm tag), 0.22 px (tag25h9 grid) and
-// 0.24 px (tag36h11 grid, 40 mm tags: 6.7 px code cells at 0.45 m), the corners as intersections
-// of the fitted tag edges (apriltag.h). The tolerances keep about 1.3-1.5x; the chessboard's
-// (synthetic_test.cpp) are 0.2 px for classic + cornerSubPix and 0.3 px for SB.
+// junction after cornerSubPix, charuco.h); AprilTags 0.0064 px (one 100 mm tag), 0.011 px
+// (tag25h9 grid) and 0.014 px (tag36h11 grid, 40 mm tags: 6.7 px code cells at 0.45 m), the
+// corners as intersections of the fitted tag edges (apriltag.h). The tolerances keep about
+// 1.3-1.8x; the chessboard's (synthetic_test.cpp) are 0.2 px for classic + cornerSubPix and 0.3 px
+// for SB.
 class TargetView : public ::testing::TestWithParam<std::tuple<Case, View>> {};
 
 TEST_P(TargetView, IdsPointsAndPose) {
@@ -90,9 +91,9 @@ const Case kCases[] = {
     {"circles-asym:5x8:0.018", 0.12},  // even rows: OpenCV returns its rows out of order
     {"charuco:DICT_5X5_100:7x5:0.03:0.022", 0.07},
     {"charuco:DICT_4X4_50:9x6:0.025:0.018", 0.07},
-    {"apriltag:tag36h11:0.1", 0.3},
-    {"apriltag:tag36h11:4x3:0.04:0.012", 0.3},
-    {"apriltag:tag25h9:3x3:0.045:0.015", 0.3},
+    {"apriltag:tag36h11:0.1", 0.01},
+    {"apriltag:tag36h11:4x3:0.04:0.012", 0.02},
+    {"apriltag:tag25h9:3x3:0.045:0.015", 0.02},
 };
 
 INSTANTIATE_TEST_SUITE_P(

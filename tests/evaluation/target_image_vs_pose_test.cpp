@@ -167,7 +167,7 @@ void RunScenario(const Scenario& sc, std::uint64_t seed) {
     for (std::size_t v = 0; v < views.size(); ++v) {
       const detection::CornerDetection det = Detect(views[v], target, o.camera, sc.noise_dn, rng);
       ASSERT_TRUE(det.found) << "view " << v << " (" << ids[v].size() << " points noise-free): " << det.reason;
-      ASSERT_GE(det.point_ids.size(), 6u) << "view " << v;
+      ASSERT_GE(det.point_ids.size(), std::min<std::size_t>(6, static_cast<std::size_t>(target.PointCount()))) << "view " << v;
       // A partial view's corners at the image edge come and go with the noise: the pose level
       // replays each trial's corners (trial_ids), so both levels solve the same problems.
       trial_ids[static_cast<std::size_t>(t)].push_back(det.point_ids);
@@ -313,6 +313,13 @@ TEST(TargetImageVsPose, AprilTagGridPark) {
   sc.upper_only = true;
   sc.per_point_noise = true;
   RunScenario(sc, 34);
+}
+
+TEST(TargetImageVsPose, SingleAprilTagPark) {
+  // One 100 mm tag36h11 tag (12.5 mm code cells, 12-19 px at 0.4-0.6 m): its 4 corners per view.
+  // The two-sided bound with each view's sigma, which the grid's correlated corners do not meet
+  // (file comment), holds for one tag: measured ratios 1.10 / 1.05 (docs/IMAGES_AND_DEPTH.md).
+  RunScenario({"apriltag:tag36h11:0.1", 8.0, 90, 18, std::nullopt, 0, 0}, 35);
 }
 
 }  // namespace

@@ -21,10 +21,59 @@ bool Sample(const cv::Mat& img, double u, double v, double* value) {
   return true;
 }
 
+// The edge's offset along one normal profile (samples `offsets`, `step` apart, with the signed
+// intensity differences `diffs` across each): first the centroid of the gradient's magnitude
+// above a fifth of its largest (gradients below that are noise on the flat paper and ink), which
+// finds the edge; then the centroid of the signed gradient within 2.5 of that first centroid's
+// spread (at least 1.5 px) about the estimate, three times re-centred, its window's ends tapered
+// over one sample. The first alone is biased by up to 0.2 px on sharp edges, depending on where
+// the edge falls in its pixel (the floor cuts the two pixel intervals the edge's gradient spans
+// unequally); the signed centroid of a whole transition is its area-sampled position, with no
+// floor to cut it, and flat noise has zero mean in it. Where the window does not hold most of the
+// transition (noise), or the estimate leaves it, the first centroid stays. False when the profile
+// has no edge.
+bool EdgeOffset(const std::vector<double>& offsets, const std::vector<double>& diffs, double step, double* offset) {
+  double largest = 0, total = 0;
+  for (double d : diffs) {
+    largest = std::max(largest, std::abs(d));
+    total += d;
+  }
+  const double noise_floor = 0.2 * largest, sign = total < 0 ? -1.0 : 1.0;
+  double wsum = 0, ssum = 0;
+  for (std::size_t k = 0; k < offsets.size(); ++k) {
+    const double w = std::max(0.0, std::abs(diffs[k]) - noise_floor);
+    wsum += w;
+    ssum += w * offsets[k];
+  }
+  if (!(wsum > 0)) return false;
+  double centre = ssum / wsum, spread = 0;
+  for (std::size_t k = 0; k < offsets.size(); ++k)
+    spread += std::max(0.0, std::abs(diffs[k]) - noise_floor) * (offsets[k] - centre) * (offsets[k] - centre);
+  const double half_window = std::max(1.5, 2.5 * std::sqrt(spread / wsum));
+  const double found = centre;
+  for (int it = 0; it < 3; ++it) {
+    double ws = 0, ss = 0;
+    for (std::size_t k = 0; k < offsets.size(); ++k) {
+      const double taper = std::clamp((half_window - std::abs(offsets[k] - centre)) / step + 0.5, 0.0, 1.0);
+      ws += taper * sign * diffs[k];
+      ss += taper * sign * diffs[k] * offsets[k];
+    }
+    // The window must hold most of the transition (the profile's whole signed sum); on a profile
+    // that noise dominates it may not, and the first centroid stays.
+    if (!(ws > 0.5 * std::abs(total))) {
+      centre = found;
+      break;
+    }
+    centre = ss / ws;
+  }
+  *offset = std::abs(centre - found) <= half_window ? centre : found;
+  return true;
+}
+
 // The outer edge of a tag's black border between corners a and b, as a line n.x = d (n unit),
-// found from a start pixels off: along the middle 70 % of the edge, the edge's position on each normal profile (+- reach px) is
-// the centroid of the intensity gradient's magnitude; a total-least-squares line through those
-// positions. False when too few profiles are inside the image.
+// found from a start pixels off: along the middle 70 % of the edge, the edge's position on each
+// normal profile (+- reach px, EdgeOffset); a total-least-squares line through those positions.
+// False when too few profiles are inside the image.
 bool FitEdgeCentroid(const cv::Mat& img, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double reach, Eigen::Vector3d* line) {
   const Eigen::Vector2d dir = (b - a).normalized(), normal(-dir.y(), dir.x());
   const double length = (b - a).norm();
@@ -33,25 +82,17 @@ bool FitEdgeCentroid(const cv::Mat& img, const Eigen::Vector2d& a, const Eigen::
   std::vector<Eigen::Vector2d> points;
   for (int i = 0; i < samples; ++i) {
     const Eigen::Vector2d p = a + (0.15 + 0.7 * (i + 0.5) / samples) * (b - a);
-    std::vector<double> offsets, gradients;
+    std::vector<double> offsets, diffs;
     bool inside = true;
     for (double s = -reach; s <= reach + 1e-9 && inside; s += step) {
       double lo = 0, hi = 0;
       inside = Sample(img, p.x() + (s - step) * normal.x(), p.y() + (s - step) * normal.y(), &lo) &&
                Sample(img, p.x() + (s + step) * normal.x(), p.y() + (s + step) * normal.y(), &hi);
       offsets.push_back(s);
-      gradients.push_back(std::abs(hi - lo));
+      diffs.push_back(hi - lo);
     }
-    if (!inside) continue;
-    // Gradients below a fifth of the profile's largest are noise on the flat paper and ink.
-    const double noise_floor = 0.2 * *std::max_element(gradients.begin(), gradients.end());
-    double wsum = 0, ssum = 0;
-    for (std::size_t k = 0; k < offsets.size(); ++k) {
-      const double w = std::max(0.0, gradients[k] - noise_floor);
-      wsum += w;
-      ssum += w * offsets[k];
-    }
-    if (wsum > 0) points.push_back(p + (ssum / wsum) * normal);
+    double offset = 0;
+    if (inside && EdgeOffset(offsets, diffs, step, &offset)) points.push_back(p + offset * normal);
   }
   if (points.size() < 4) return false;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -61,101 +102,6 @@ bool FitEdgeCentroid(const cv::Mat& img, const Eigen::Vector2d& a, const Eigen::
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
   const Eigen::Vector2d n = eig.eigenvectors().col(0);  // smallest: the line's normal
   *line = Eigen::Vector3d(n.x(), n.y(), n.dot(mean));
-  return true;
-}
-
-// The same edge to sub-pixel accuracy, from the pixels themselves: over the middle 70 % of the
-// edge and within `reach` of it, a blurred step I = mu + h erf((n.p - d) / (sqrt(2) s)) fitted by
-// Gauss-Newton in (angle of n, d, mu, h, s) from the line through a and b. A gradient centroid
-// on interpolated samples is pulled towards pixel centres on sharp edges (0.1-0.2 px on edges
-// near a pixel row or column); the fit is not, and a symmetric blur or pixel footprint that the
-// erf does not model exactly changes the fitted s, not d. False when fewer than 12 pixels are in
-// the image, the fit does not converge, or the step is flat or wider than half the window.
-bool FitEdgeStep(const cv::Mat& img, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double reach, Eigen::Vector3d* line) {
-  const Eigen::Vector2d dir = (b - a).normalized(), normal0(-dir.y(), dir.x());
-  const double length = (b - a).norm();
-  std::vector<Eigen::Vector2d> p;
-  std::vector<double> value;
-  const double pad = reach + 1;
-  const int x0 = std::max(0, static_cast<int>(std::floor(std::min(a.x(), b.x()) - pad)));
-  const int x1 = std::min(img.cols - 1, static_cast<int>(std::ceil(std::max(a.x(), b.x()) + pad)));
-  const int y0 = std::max(0, static_cast<int>(std::floor(std::min(a.y(), b.y()) - pad)));
-  const int y1 = std::min(img.rows - 1, static_cast<int>(std::ceil(std::max(a.y(), b.y()) + pad)));
-  for (int y = y0; y <= y1; ++y) {
-    for (int x = x0; x <= x1; ++x) {
-      const Eigen::Vector2d q(x, y);
-      const double along = (q - a).dot(dir) / length, across = (q - a).dot(normal0);
-      if (along < 0.15 || along > 0.85 || std::abs(across) > reach) continue;
-      p.push_back(q);
-      value.push_back(img.at<float>(y, x));
-    }
-  }
-  if (p.size() < 12) return false;
-  const double root2 = std::sqrt(2.0);
-  double phi = std::atan2(normal0.y(), normal0.x()), d = normal0.dot(a), s = 0.5;
-  // mu and h for the starting line: linear least squares.
-  Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d atb = Eigen::Vector2d::Zero();
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    const Eigen::Vector2d row(1.0, std::erf((normal0.dot(p[k]) - d) / (root2 * s)));
-    ata += row * row.transpose();
-    atb += row * value[k];
-  }
-  if (std::abs(ata.determinant()) < 1e-9) return false;
-  const Eigen::Vector2d start = ata.ldlt().solve(atb);
-  double mu = start(0), h = start(1);
-  // Levenberg-Marquardt: an edge on a pixel boundary without blur is a step of almost no width,
-  // whose position between the two pixel centres the pixels barely tell; the damping keeps the
-  // steps there small, and the fit ends where the cost stops falling.
-  using Vector5d = Eigen::Matrix<double, 5, 1>;
-  auto cost = [&](const Vector5d& x) {
-    const Eigen::Vector2d n(std::cos(x(0)), std::sin(x(0)));
-    double sum = 0;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      const double r = value[k] - (x(2) + x(3) * std::erf((n.dot(p[k]) - x(1)) / (root2 * x(4))));
-      sum += r * r;
-    }
-    return sum;
-  };
-  Vector5d x;
-  x << phi, d, mu, h, s;
-  double current = cost(x), lambda = 1e-3;
-  bool converged = false;
-  for (int it = 0; it < 50 && !converged; ++it) {
-    const Eigen::Vector2d n(std::cos(x(0)), std::sin(x(0))), dn(-std::sin(x(0)), std::cos(x(0)));
-    Eigen::Matrix<double, 5, 5> jtj = Eigen::Matrix<double, 5, 5>::Zero();
-    Vector5d jtr = Vector5d::Zero();
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      const double z = (n.dot(p[k]) - x(1)) / (root2 * x(4));
-      const double e = std::erf(z), g = x(3) * (2.0 / std::sqrt(M_PI)) * std::exp(-z * z) / (root2 * x(4));
-      Vector5d j;
-      j << g * dn.dot(p[k]), -g, 1.0, e, -g * (n.dot(p[k]) - x(1)) / x(4);
-      jtj += j * j.transpose();
-      jtr += j * (value[k] - (x(2) + x(3) * e));
-    }
-    for (; lambda < 1e10; lambda *= 4) {
-      Eigen::Matrix<double, 5, 5> damped = jtj;
-      damped.diagonal() += lambda * jtj.diagonal().cwiseMax(1e-12);
-      Vector5d trial = x + damped.ldlt().solve(jtr);
-      trial(4) = std::clamp(trial(4), 0.05, reach);
-      if (!trial.allFinite()) continue;
-      const double next = cost(trial);
-      if (next > current) continue;
-      converged = std::abs(trial(1) - x(1)) < 1e-5 && std::abs(trial(0) - x(0)) * length < 1e-5;
-      x = trial;
-      current = next;
-      lambda = std::max(1e-6, lambda / 3);
-      break;
-    }
-    if (lambda >= 1e10) converged = true;  // no step lowers the cost: at the minimum
-  }
-  if (!converged && x(4) < 0.25) return FitEdgeCentroid(img, a, b, reach, line);
-  phi = x(0);
-  d = x(1);
-  h = x(3);
-  s = x(4);
-  if (!converged || std::abs(h) < 1.0 || s >= 0.5 * reach) return false;
-  *line = Eigen::Vector3d(std::cos(phi), std::sin(phi), d);
   return true;
 }
 
@@ -188,13 +134,13 @@ bool Settle(const cv::Mat& img, EdgeFit fit, double reach, double limit, const E
   return false;
 }
 
-// Refines a tag's four corners: first with the gradient-centroid edges (they find the edge from
-// a start pixels off), then with the fitted steps. False, and the corners unchanged, when either
-// does not settle within `limit` of the detected corners.
+// Refines a tag's four corners to the intersections of their centroid edges (FitEdgeCentroid: they
+// find the edge from a start pixels off and place it without pixel-phase bias). False, and the
+// corners unchanged, when they do not settle within `limit` of the detected corners.
 bool RefineTagCorners(const cv::Mat& img, double reach, double limit, std::vector<cv::Point2f>* corners) {
   Eigen::Vector2d start[4], c[4];
   for (int j = 0; j < 4; ++j) start[j] = c[j] = Eigen::Vector2d((*corners)[j].x, (*corners)[j].y);
-  if (!Settle(img, FitEdgeCentroid, reach, limit, start, c) || !Settle(img, FitEdgeStep, reach, limit, start, c)) return false;
+  if (!Settle(img, FitEdgeCentroid, reach, limit, start, c)) return false;
   for (int j = 0; j < 4; ++j) (*corners)[j] = cv::Point2f(static_cast<float>(c[j].x()), static_cast<float>(c[j].y()));
   return true;
 }
