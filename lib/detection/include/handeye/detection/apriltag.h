@@ -14,10 +14,10 @@ namespace handeye::detection {
 
 // cv::aruco::detectMarkers with the family's dictionary, then each corner refined to the
 // intersection of the tag's two outer edges through it: each edge over the middle 70 % of its
-// length, within 0.45 of the code cell or of half the gap between tags (at least 1.5 px), first
-// from gradient centroids on normal profiles, then from a blurred step (erf) fitted to the
-// pixels, each repeated until the corners move less than 0.01 px; a tag whose corners do not
-// settle is dropped (docs/DETECTION.md). Straight edges are assumed (lens distortion bends
+// length, within 0.45 of the code cell or of half the gap between tags (at least 1.5 px), from
+// normal profiles (the gradient magnitude's centroid finds the edge, the signed gradient's
+// centroid across the transition places it without pixel-phase bias), repeated until the corners
+// move less than 0.01 px; a tag whose corners do not settle is dropped (docs/DETECTION.md). Straight edges are assumed (lens distortion bends
 // them: a bias that grows with the distortion at the tag). options.subpix_window_px > 0 uses
 // cornerSubPix with that window
 // instead. Tags whose id is not one of the grid's
