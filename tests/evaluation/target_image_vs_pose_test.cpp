@@ -10,17 +10,15 @@
 // both levels use exactly the corners each view saw.
 //
 // AprilTag corners are intersections of fitted edges, and their noise differs from corner to
-// corner (an edge sharper than the pixels resolve is taken from the gradient centroid, noisier
-// than a fitted one), so the pose level draws each corner's noise with its own measured 2x2
-// covariance (Scenario::per_point_noise). The four corners of a tag also have correlated errors
-// (adjacent corners' coordinates -0.25 to -0.41 on AprilTagGridPark: a tilt of an edge moves its
-// two ends apart; corners of different tags are uncorrelated), which makes X more accurate than
-// independent corners of the same noise predict: image level 0.70 (rotation) and 0.63
-// (translation) of the pose level. Drawing each tag's full 8x8 covariance does not close the gap
-// for both (translation 1.07, rotation 1.45 with the per-view sigma): no pose-level model here
-// reproduces the AprilTag corners' noise exactly. So for AprilTags the bound is one-sided
-// (Scenario::upper_only): X from the images must not be less accurate than the independent
-// corners' prediction, and the bias bound holds as for every target.
+// corner (with the edge's length and contrast), so on the grid the pose level draws each corner's
+// noise with its own measured 2x2 covariance (Scenario::per_point_noise). The four corners of a
+// tag also have correlated errors (adjacent corners' coordinates correlate negatively: a tilt of
+// an edge moves its two ends apart; corners of different tags are uncorrelated), which makes X
+// more accurate than independent corners of the same noise predict: image level 0.60 (rotation)
+// and 0.63 (translation) of the pose level on the grid (docs/IMAGES_AND_DEPTH.md). So for the
+// AprilTag grid the bound is one-sided (Scenario::upper_only): X from the images must not be less
+// accurate than the independent corners' prediction, and the bias bound holds as for every
+// target. The single tag meets the two-sided bound with each view's sigma.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
