@@ -1,4 +1,5 @@
 #include "handeye/detection/apriltag.h"
+#include "target_input.h"
 
 #include <algorithm>
 #include <cmath>
@@ -159,24 +160,8 @@ double ReachPx(const TargetSpec& target, const std::vector<cv::Point2f>& tag) {
 
 CornerDetection DetectAprilTags(const cv::Mat& image, const TargetSpec& target, const DetectorOptions& options) {
   CornerDetection result;
-  std::string why;
-  if (target.type != TargetType::kAprilTag) {
-    result.reason = std::string("not an apriltag target: ") + ToString(target.type);
-    return result;
-  }
-  if (!target.IsValid(&why)) {
-    result.reason = "invalid target: " + why;
-    return result;
-  }
-  if (image.empty()) {
-    result.reason = "empty image";
-    return result;
-  }
-  const cv::Mat gray = ToGray8(image);
-  if (gray.empty()) {
-    result.reason = "unsupported image with " + std::to_string(image.channels()) + " channels";
-    return result;
-  }
+  const cv::Mat gray = CheckedGray(image, target, target.type == TargetType::kAprilTag, "an apriltag target", &result.reason);
+  if (gray.empty()) return result;
   std::vector<int> tag_ids;
   std::vector<std::vector<cv::Point2f>> tags;
   try {

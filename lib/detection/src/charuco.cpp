@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "handeye/detection/harris.h"
+#include "target_input.h"
 
 namespace handeye::detection {
 namespace {
@@ -146,24 +147,8 @@ int CheckAgainstNeighbours(const TargetSpec& target, const cv::Mat& gray, const 
 
 CornerDetection DetectCharuco(const cv::Mat& image, const TargetSpec& target, const DetectorOptions& options) {
   CornerDetection result;
-  std::string why;
-  if (target.type != TargetType::kCharuco) {
-    result.reason = std::string("not a charuco board: ") + ToString(target.type);
-    return result;
-  }
-  if (!target.IsValid(&why)) {
-    result.reason = "invalid target: " + why;
-    return result;
-  }
-  if (image.empty()) {
-    result.reason = "empty image";
-    return result;
-  }
-  const cv::Mat gray = ToGray8(image);
-  if (gray.empty()) {
-    result.reason = "unsupported image with " + std::to_string(image.channels()) + " channels";
-    return result;
-  }
+  const cv::Mat gray = CheckedGray(image, target, target.type == TargetType::kCharuco, "a charuco board", &result.reason);
+  if (gray.empty()) return result;
   std::vector<int> marker_ids;
   std::vector<std::vector<cv::Point2f>> markers, rejected;
   std::vector<cv::Point2f> corners;

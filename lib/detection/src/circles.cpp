@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "grid_labels.h"
+#include "target_input.h"
 
 namespace handeye::detection {
 namespace {
@@ -63,24 +64,9 @@ bool RefineCentroid(const cv::Mat& ink_dark, double radius, Eigen::Vector2d* c) 
 
 CornerDetection DetectCircleGrid(const cv::Mat& image, const TargetSpec& target, const DetectorOptions& options) {
   CornerDetection result;
-  std::string why;
-  if (target.type != TargetType::kCircles && target.type != TargetType::kCirclesAsymmetric) {
-    result.reason = std::string("not a circle grid: ") + ToString(target.type);
-    return result;
-  }
-  if (!target.IsValid(&why)) {
-    result.reason = "invalid target: " + why;
-    return result;
-  }
-  if (image.empty()) {
-    result.reason = "empty image";
-    return result;
-  }
-  cv::Mat gray = ToGray8(image);
-  if (gray.empty()) {
-    result.reason = "unsupported image with " + std::to_string(image.channels()) + " channels";
-    return result;
-  }
+  const bool grid = target.type == TargetType::kCircles || target.type == TargetType::kCirclesAsymmetric;
+  cv::Mat gray = CheckedGray(image, target, grid, "a circle grid", &result.reason);
+  if (gray.empty()) return result;
   if (target.polarity == Polarity::kLightOnDark) gray = 255 - gray;
   if (options.circle_smoothing_px > 0) {
     cv::Mat smoothed;  // never in place: gray may share the caller's pixels
@@ -128,6 +114,7 @@ CornerDetection DetectCircleGrid(const cv::Mat& image, const TargetSpec& target,
     }
     px.emplace_back(p.x, p.y);
   }
+  std::string why;
   if (!internal::LabelFullGrid(target, &px, &why)) {
     result.reason = why + " (" + result.detector + " detector)";
     result.detector.clear();
